@@ -1,0 +1,26 @@
+# Third-party dependencies, all from Debian packages: Eigen, orocos KDL, urdfdom (with console_bridge).
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+get_target_property(NATMOTION_EIGEN_INCLUDE_DIR Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+
+# Debian's orocos_kdl config defines variables but no imported target: wrap it in an interface
+# target that is exported with natmotion, carrying absolute paths so that consumers of the
+# installed package need no find_package of their own.
+find_package(orocos_kdl REQUIRED)
+find_library(NATMOTION_KDL_LIBRARY NAMES ${orocos_kdl_LIBRARIES} orocos-kdl
+             HINTS "${orocos_kdl_DIR}/../.." "${orocos_kdl_DIR}/../../..")
+if(NOT NATMOTION_KDL_LIBRARY)
+  message(FATAL_ERROR "liborocos-kdl not found (apt-get install liborocos-kdl-dev)")
+endif()
+add_library(natmotion_kdl INTERFACE)
+set_target_properties(natmotion_kdl PROPERTIES EXPORT_NAME kdl)
+target_include_directories(natmotion_kdl SYSTEM INTERFACE ${NATMOTION_EIGEN_INCLUDE_DIR})
+target_link_libraries(natmotion_kdl INTERFACE ${NATMOTION_KDL_LIBRARY})
+if(NATMOTION_NATIVE)
+  target_compile_options(natmotion_kdl INTERFACE -march=native)
+  target_compile_definitions(natmotion_kdl INTERFACE EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
+
+# urdfdom is used privately (model loading only); its CMake config predates imported targets too.
+find_package(urdfdom REQUIRED)
+find_package(console_bridge REQUIRED)

@@ -1,0 +1,43 @@
+add_library(natmotion
+  src/model.cpp
+  src/data.cpp
+  src/dynamics.cpp
+  src/operational_space.cpp
+  src/derivatives.cpp
+  src/friction.cpp
+  src/measures.cpp
+)
+add_library(natmotion::natmotion ALIAS natmotion)
+set_target_properties(natmotion PROPERTIES POSITION_INDEPENDENT_CODE ON VERSION ${PROJECT_VERSION}
+                                           SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(natmotion PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(natmotion PUBLIC natmotion_kdl)
+target_link_libraries(natmotion PRIVATE ${urdfdom_LIBRARIES} ${console_bridge_LIBRARIES})
+target_include_directories(natmotion SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${console_bridge_INCLUDE_DIRS})
+target_compile_options(natmotion PRIVATE -Wall -Wextra)
+target_compile_definitions(natmotion PRIVATE
+  NATMOTION_MODELS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/natmotion/models")
+
+install(TARGETS natmotion natmotion_kdl EXPORT natmotionTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT cpp
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT cpp
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cpp)
+install(DIRECTORY include/natmotion DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT cpp)
+install(FILES ${PROJECT_SOURCE_DIR}/models/kuka_lwr4plus.urdf
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/natmotion/models COMPONENT cpp)
+install(EXPORT natmotionTargets NAMESPACE natmotion:: FILE natmotionTargets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/natmotion COMPONENT cpp)
+
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/natmotionConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/natmotionConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/natmotion)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/natmotionConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/natmotionConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/natmotionConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/natmotion COMPONENT cpp)
+
+if(NATMOTION_BUILD_PYTHON)
+  add_subdirectory(bindings)
+endif()

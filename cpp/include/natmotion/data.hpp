@@ -1,0 +1,80 @@
+#pragma once
+//! Preallocated workspace for one RobotModel (Pinocchio's Model/Data idea): every algorithm writes
+//! its results here and allocates nothing once the Data is constructed.
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <kdl/chaindynparam.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+#include <kdl/jacobian.hpp>
+#include <kdl/jntarray.hpp>
+#include <kdl/jntspaceinertiamatrix.hpp>
+
+#include "natmotion/model.hpp"
+#include "natmotion/spectral_inverse.hpp"
+
+namespace natmotion {
+
+using Matrix6Xd = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+struct Data {
+    //! Sizes everything for the model; the model is kept alive (the KDL solvers reference its chain).
+    explicit Data(std::shared_ptr<const RobotModel> model);
+    Data(const Data&) = delete;
+    Data& operator=(const Data&) = delete;
+
+    std::shared_ptr<const RobotModel> model;
+    int n;
+
+    // --- kinematics and dynamics (dynamics.hpp) -------------------------------------------------
+    Eigen::VectorXd q;                 //!< configuration the kinematic results belong to, in [rad]
+    KDL::Frame tool_pose;              //!< tool frame in the base frame
+    Matrix6Xd jacobian;                //!< J = [Jv; Jw], tool point, base frame (6 x n)
+    Eigen::MatrixXd mass_matrix;       //!< A(q), in [kg m^2]
+    Eigen::LLT<Eigen::MatrixXd> mass_llt;
+    Eigen::MatrixXd mass_inverse;      //!< A(q)^-1
+    Eigen::VectorXd coriolis;          //!< b(q, qd) = C(q, qd) qd, in [Nm]
+    Eigen::VectorXd gravity_torque;    //!< g(q), in [Nm]
+
+    // --- operational space (operational_space.hpp) ----------------------------------------------
+    Eigen::Matrix<double, Eigen::Dynamic, 6> minv_jt;  //!< A^-1 J^T (n x 6)
+    Eigen::Matrix3d lambda_v_inv;      //!< Jv A^-1 Jv^T, in [1/kg]
+    Eigen::Matrix3d lambda_w_inv;      //!< Jw A^-1 Jw^T, in [1/(kg m^2)]
+    Matrix6d lambda_inv;               //!< J A^-1 J^T
+    SpectralInverse<3> lambda_v;       //!< Lambda_v, in [kg] (singularity-damped, see spectral_inverse.hpp)
+    SpectralInverse<3> lambda_w;       //!< Lambda_w, in [kg m^2]
+    SpectralInverse<6> lambda;         //!< full 6 x 6 Lambda
+    Eigen::Matrix<double, Eigen::Dynamic, 3> jv_bar;  //!< A^-1 Jv^T Lambda_v (n x 3)
+    Eigen::Matrix<double, Eigen::Dynamic, 3> jw_bar;  //!< A^-1 Jw^T Lambda_w (n x 3)
+    Eigen::Matrix<double, Eigen::Dynamic, 6> j_bar;   //!< A^-1 J^T Lambda (n x 6)
+    Eigen::MatrixXd nullspace;         //!< N = I - J_bar J (n x n)
+
+    // --- derivatives with respect to q (derivatives.hpp) ----------------------------------------
+    std::vector<KDL::Twist> joint_axes;                 //!< unit twist of each joint, base frame, at the base origin
+    std::vector<KDL::RigidBodyInertia> composite;       //!< inertia of bodies k..n, base frame
+    std::vector<KDL::Wrench> composite_axis;            //!< composite[m] * joint_axes[j] for m >= j, at m * n + j
+    std::vector<Eigen::MatrixXd> dmass_dq;              //!< dA/dq_k (n of n x n)
+    std::vector<Matrix6Xd> djacobian_dq;                //!< dJ/dq_k (n of 6 x n)
+    std::vector<Eigen::Matrix3d> dlambda_v_inv_dq;      //!< d Lambda_v^-1 / dq_k
+    std::vector<Eigen::Matrix3d> dlambda_w_inv_dq;      //!< d Lambda_w^-1 / dq_k
+    std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> djv_bar_dq;  //!< d Jv_bar / dq_k (n of n x 3)
+    std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> djw_bar_dq;  //!< d Jw_bar / dq_k
+
+    // --- scratch for the measures (measures.hpp) ------------------------------------------------
+    Eigen::Matrix<double, Eigen::Dynamic, 3> scratch_n3;
+    Eigen::VectorXd scratch_qd, scratch_tau, scratch_slope, scratch_dqd;
+    Eigen::VectorXd gradient_term, measure_gradient;
+
+    // --- KDL solvers and their buffers ----------------------------------------------------------
+    KDL::JntArray kdl_q, kdl_qd, kdl_torque;
+    KDL::Jacobian kdl_jacobian;
+    KDL::JntSpaceInertiaMatrix kdl_mass;
+    KDL::ChainJntToJacSolver jacobian_solver;
+    KDL::ChainDynParam dynamics_solver;
+};
+
+}  // namespace natmotion

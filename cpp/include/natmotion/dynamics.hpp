@@ -1,0 +1,24 @@
+#pragma once
+//! Forward kinematics, Jacobian and joint-space dynamics of the tool point, computed with KDL.
+//! All functions are real-time safe: noexcept, no allocation. q and qd must have model.dof() entries.
+
+#include <Eigen/Core>
+
+#include "natmotion/data.hpp"
+
+namespace natmotion {
+
+//! Tool pose and J = [Jv; Jw] (tool point, base frame) at q -> data.q, data.tool_pose, data.jacobian.
+void compute_kinematics(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+
+//! A(q), its Cholesky factor and its inverse -> data.mass_matrix, data.mass_llt, data.mass_inverse.
+void compute_mass_matrix(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+
+//! Coriolis and centrifugal torques b(q, qd) in [Nm] -> data.coriolis.
+void compute_coriolis(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                      const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
+
+//! Gravity torques g(q) in [Nm] -> data.gravity_torque.
+void compute_gravity(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+
+}  // namespace natmotion

@@ -1,0 +1,97 @@
+#pragma once
+//! Robot model: a URDF (parsed with urdfdom) turned into a KDL chain from a base link to a tip
+//! link, with every off-chain body lumped into the chain link that carries it.
+
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <kdl/chain.hpp>
+#include <kdl/frames.hpp>
+
+namespace natmotion {
+
+//! Any problem with a robot description or with the options used to load it.
+class ModelError : public std::invalid_argument {
+public:
+    using std::invalid_argument::invalid_argument;
+};
+
+//! The URDF file named does not exist or cannot be read.
+class FileNotFoundError : public ModelError {
+public:
+    using ModelError::ModelError;
+};
+
+//! How a URDF is turned into a chain.
+struct ModelOptions {
+    //! Base link of the chain; empty: the URDF's root link.
+    std::string base;
+    //! Tip link of the chain; empty: the single leaf below the base (error when there are several).
+    std::string tip;
+    //! Fixed tool-centre-point transform after the tip link (position in [m]).
+    KDL::Frame tool = KDL::Frame::Identity();
+    //! Gravity acceleration in the base frame, in [m/s^2].
+    Eigen::Vector3d gravity{0.0, 0.0, -9.81};
+    //! Positions of movable off-chain joints (fingers, ...) in [rad] or [m]; unnamed ones are locked at 0.
+    std::map<std::string, double> locked_positions;
+};
+
+//! A loaded robot. Immutable after loading; KDL solvers in a Data keep a reference to its chain,
+//! so it is neither copyable nor movable: it lives behind a shared_ptr.
+class RobotModel {
+public:
+    RobotModel(const RobotModel&) = delete;
+    RobotModel& operator=(const RobotModel&) = delete;
+    RobotModel(RobotModel&&) = delete;
+    RobotModel& operator=(RobotModel&&) = delete;
+
+    //! Number of movable joints on the chain.
+    int dof() const { return static_cast<int>(joint_names.size()); }
+
+    //! One KDL segment per movable joint, each carrying the lumped inertia of its rigid body,
+    //! expressed in the segment's tip frame. The last segment's tip is the tool frame.
+    KDL::Chain chain;
+
+    std::string robot_name;
+    std::string base_link;
+    std::string tip_link;
+    std::vector<std::string> joint_names;
+    //! Position limits in [rad] (or [m] for prismatic joints); +-inf for continuous joints.
+    Eigen::VectorXd lower_limits;
+    Eigen::VectorXd upper_limits;
+    //! Velocity limits in [rad/s]; +inf where the URDF gives none.
+    Eigen::VectorXd velocity_limits;
+    //! Effort limits in [Nm]; +inf where the URDF gives none.
+    Eigen::VectorXd effort_limits;
+    //! URDF <dynamics friction> (Coulomb, [Nm]) and damping (viscous, [Nm s/rad]) per joint.
+    Eigen::VectorXd urdf_friction;
+    Eigen::VectorXd urdf_damping;
+    //! Gravity acceleration in the base frame, in [m/s^2].
+    Eigen::Vector3d gravity;
+    //! Tool-centre-point transform after the tip link.
+    KDL::Frame tool;
+    //! Total mass moved by the joints (links after the first movable joint, lumped bodies included), in [kg].
+    double moving_mass = 0.0;
+    //! Names of the off-chain links lumped into a chain link.
+    std::vector<std::string> lumped_links;
+
+    friend std::shared_ptr<const RobotModel> load_urdf_string(const std::string&, const ModelOptions&);
+
+private:
+    RobotModel() = default;
+};
+
+//! Load a robot from URDF text. Throws ModelError (malformed XML, unknown or ambiguous links, ...).
+std::shared_ptr<const RobotModel> load_urdf_string(const std::string& xml, const ModelOptions& options = {});
+
+//! Load a robot from a URDF file. Throws FileNotFoundError or ModelError.
+std::shared_ptr<const RobotModel> load_urdf_file(const std::string& path, const ModelOptions& options = {});
+
+//! Path of a robot description installed with the C++ library, e.g. installed_model_path("kuka_lwr4plus.urdf").
+std::string installed_model_path(const std::string& file_name);
+
+}  // namespace natmotion

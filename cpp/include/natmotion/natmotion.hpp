@@ -1,0 +1,11 @@
+#pragma once
+//! natmotion: null-space mass and friction optimization for hands-on robotics (Petersen et al., T-RO 2015).
+
+#include "natmotion/data.hpp"
+#include "natmotion/derivatives.hpp"
+#include "natmotion/dynamics.hpp"
+#include "natmotion/friction.hpp"
+#include "natmotion/measures.hpp"
+#include "natmotion/model.hpp"
+#include "natmotion/operational_space.hpp"
+#include "natmotion/spectral_inverse.hpp"

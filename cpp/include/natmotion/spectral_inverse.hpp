@@ -1,0 +1,88 @@
+#pragma once
+//! Inverse of a symmetric positive semi-definite matrix that stays bounded at singularities.
+//!
+//! M = V diag(l) V^T is inverted eigenvalue by eigenvalue with f(l) = l / (l^2 + e(l)^2), where
+//! e(l) = e0 (1 - (l/e0)^2) for l < e0 and 0 above. Above the threshold e0 the inverse is exact;
+//! below it f stays finite (f(0) = 0, max f about 0.65/e0) and is continuously differentiable, so
+//! gradients stay consistent with values. The derivative of f(M) along dM is the Daleckii-Krein
+//! formula V (F o (V^T dM V)) V^T with F_ij the divided differences of f.
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+
+namespace natmotion {
+
+template <int N>
+class SpectralInverse {
+public:
+    using Matrix = Eigen::Matrix<double, N, N>;
+    using Vector = Eigen::Matrix<double, N, 1>;
+
+    //! threshold: eigenvalue below which damping starts, in the units of M.
+    explicit SpectralInverse(double threshold = 1e-3) : threshold_(threshold) {}
+
+    void set_threshold(double threshold) { threshold_ = threshold; }
+    double threshold() const { return threshold_; }
+
+    void compute(const Matrix& m) noexcept {
+        solver_.compute(m);
+        eigenvalues_ = solver_.eigenvalues().cwiseMax(0.0);
+        for (int i = 0; i < N; ++i) {
+            f_[i] = f(eigenvalues_[i]);
+            df_[i] = df(eigenvalues_[i]);
+        }
+        inverse_.noalias() = solver_.eigenvectors() * f_.asDiagonal() * solver_.eigenvectors().transpose();
+    }
+
+    //! The (damped) inverse.
+    const Matrix& inverse() const { return inverse_; }
+    const Vector& eigenvalues() const { return eigenvalues_; }
+    const Matrix& eigenvectors() const { return solver_.eigenvectors(); }
+    //! True when some eigenvalue is in the damped range.
+    bool damped() const { return eigenvalues_.minCoeff() < threshold_; }
+
+    //! d(inverse) for a symmetric perturbation dm of M.
+    Matrix derivative(const Matrix& dm) const noexcept {
+        const Matrix& v = solver_.eigenvectors();
+        Matrix d = v.transpose() * dm * v;
+        for (int i = 0; i < N; ++i) {
+            for (int j = 0; j < N; ++j) {
+                const double gap = eigenvalues_[i] - eigenvalues_[j];
+                const double scale = std::abs(eigenvalues_[i]) + std::abs(eigenvalues_[j]) + threshold_;
+                const double divided =
+                    std::abs(gap) > 1e-9 * scale ? (f_[i] - f_[j]) / gap : 0.5 * (df_[i] + df_[j]);
+                d(i, j) *= divided;
+            }
+        }
+        return v * d * v.transpose();
+    }
+
+private:
+    double e2(double l) const {
+        if (l >= threshold_) return 0.0;
+        const double r = l / threshold_;
+        return threshold_ * threshold_ * (1.0 - r * r) * (1.0 - r * r);
+    }
+    double f(double l) const {
+        if (l >= threshold_) return 1.0 / l;
+        return l / (l * l + e2(l));
+    }
+    double df(double l) const {
+        if (l >= threshold_) return -1.0 / (l * l);
+        const double r = l / threshold_;
+        const double de2 = -4.0 * l * (1.0 - r * r);  // d e^2 / dl
+        const double den = l * l + e2(l);
+        return (den - l * (2.0 * l + de2)) / (den * den);
+    }
+
+    double threshold_;
+    Eigen::SelfAdjointEigenSolver<Matrix> solver_;
+    Vector eigenvalues_ = Vector::Zero();
+    Vector f_ = Vector::Zero();
+    Vector df_ = Vector::Zero();
+    Matrix inverse_ = Matrix::Zero();
+};
+
+}  // namespace natmotion

@@ -1,0 +1,53 @@
+#include "natmotion/data.hpp"
+
+namespace natmotion {
+
+namespace {
+KDL::Vector to_kdl(const Eigen::Vector3d& v) { return KDL::Vector(v.x(), v.y(), v.z()); }
+}  // namespace
+
+Data::Data(std::shared_ptr<const RobotModel> model_in)
+    : model(std::move(model_in)),
+      n(model->dof()),
+      q(Eigen::VectorXd::Zero(n)),
+      jacobian(Matrix6Xd::Zero(6, n)),
+      mass_matrix(Eigen::MatrixXd::Identity(n, n)),
+      mass_llt(n),
+      mass_inverse(Eigen::MatrixXd::Identity(n, n)),
+      coriolis(Eigen::VectorXd::Zero(n)),
+      gravity_torque(Eigen::VectorXd::Zero(n)),
+      minv_jt(Eigen::MatrixXd::Zero(n, 6)),
+      lambda_v_inv(Eigen::Matrix3d::Zero()),
+      lambda_w_inv(Eigen::Matrix3d::Zero()),
+      lambda_inv(Matrix6d::Zero()),
+      jv_bar(Eigen::MatrixXd::Zero(n, 3)),
+      jw_bar(Eigen::MatrixXd::Zero(n, 3)),
+      j_bar(Eigen::MatrixXd::Zero(n, 6)),
+      nullspace(Eigen::MatrixXd::Identity(n, n)),
+      joint_axes(n),
+      composite(n, KDL::RigidBodyInertia::Zero()),
+      composite_axis(n * n),
+      dmass_dq(n, Eigen::MatrixXd::Zero(n, n)),
+      djacobian_dq(n, Matrix6Xd::Zero(6, n)),
+      dlambda_v_inv_dq(n, Eigen::Matrix3d::Zero()),
+      dlambda_w_inv_dq(n, Eigen::Matrix3d::Zero()),
+      djv_bar_dq(n, Eigen::MatrixXd::Zero(n, 3)),
+      djw_bar_dq(n, Eigen::MatrixXd::Zero(n, 3)),
+      scratch_n3(Eigen::MatrixXd::Zero(n, 3)),
+      scratch_qd(Eigen::VectorXd::Zero(n)),
+      scratch_tau(Eigen::VectorXd::Zero(n)),
+      scratch_slope(Eigen::VectorXd::Zero(n)),
+      scratch_dqd(Eigen::VectorXd::Zero(n)),
+      gradient_term(Eigen::VectorXd::Zero(n)),
+      measure_gradient(Eigen::VectorXd::Zero(n)),
+      kdl_q(n),
+      kdl_qd(n),
+      kdl_torque(n),
+      kdl_jacobian(n),
+      kdl_mass(n),
+      jacobian_solver(model->chain),
+      dynamics_solver(model->chain, to_kdl(model->gravity)) {
+    mass_llt.compute(mass_matrix);
+}
+
+}  // namespace natmotion

@@ -1,0 +1,299 @@
+#include "natmotion/measures.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "natmotion/derivatives.hpp"
+#include "natmotion/operational_space.hpp"
+
+namespace natmotion {
+namespace {
+
+using MatrixN3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
+using Kind = MeasureTerm::Kind;
+
+//! Adjugate of a 3 x 3 matrix: its rows are the cross products of M's columns, so d det(M) = tr(adj(M) dM).
+Eigen::Matrix3d adjugate(const Eigen::Matrix3d& m) {
+    Eigen::Matrix3d adj;
+    adj.row(0) = m.col(1).cross(m.col(2)).transpose();
+    adj.row(1) = m.col(2).cross(m.col(0)).transpose();
+    adj.row(2) = m.col(0).cross(m.col(1)).transpose();
+    return adj;
+}
+
+//! Derivatives of one 3-row block (offset 0: linear, 3: angular) of the operational space.
+void block_derivatives(Data& d, int offset, const SpectralInverse<3>& lambda, std::vector<Eigen::Matrix3d>& dlambda_inv,
+                       std::vector<MatrixN3>& dj_bar) noexcept {
+    const auto x = d.minv_jt.middleCols<3>(offset);    // A^-1 J_b^T
+    const auto jb = d.jacobian.middleRows<3>(offset);  // J_b
+    for (int k = 0; k < d.n; ++k) {
+        const auto djb = d.djacobian_dq[k].middleRows<3>(offset);
+        // dX = A^-1 (dJ_b^T - dA X), kept in dj_bar[k] until dJ_bar replaces it.
+        d.scratch_n3.noalias() = djb.transpose();
+        d.scratch_n3.noalias() -= d.dmass_dq[k] * x;
+        MatrixN3& dx = dj_bar[k];
+        dx.noalias() = d.mass_inverse * d.scratch_n3;
+        Eigen::Matrix3d dl;
+        dl.noalias() = djb * x;
+        dl.noalias() += jb * dx;
+        dl = 0.5 * (dl + dl.transpose()).eval();
+        dlambda_inv[k] = dl;
+        const Eigen::Matrix3d dlambda = lambda.derivative(dl);
+        // dJ_bar = dX Lambda + X dLambda
+        d.scratch_n3.noalias() = dx * lambda.inverse();
+        d.scratch_n3.noalias() += x * dlambda;
+        dj_bar[k] = d.scratch_n3;
+    }
+}
+
+//! Friction felt at the tool for potential velocities s * u (u = each axis when direction is null).
+double friction_term(const FrictionModel& friction, Data& d, const MatrixN3& j_bar, const std::vector<MatrixN3>& dj_bar,
+                     double speed, const Eigen::Vector3d* direction, double* gradient) noexcept {
+    double value = 0.0;
+    const int count = direction ? 1 : 3;
+    for (int a = 0; a < count; ++a) {
+        const Eigen::Vector3d u = direction ? *direction : Eigen::Vector3d::Unit(a);
+        d.scratch_qd.noalias() = speed * (j_bar * u);
+        for (int i = 0; i < d.n; ++i) {
+            d.scratch_tau[i] = friction.torque(i, d.scratch_qd[i]);
+            d.scratch_slope[i] = friction.slope(i, d.scratch_qd[i]);
+        }
+        const Eigen::Vector3d force = j_bar.transpose() * d.scratch_tau;
+        value += force.squaredNorm();
+        if (!gradient) continue;
+        for (int k = 0; k < d.n; ++k) {
+            d.scratch_dqd.noalias() = speed * (dj_bar[k] * u);
+            d.scratch_dqd.array() *= d.scratch_slope.array();
+            Eigen::Vector3d dforce = dj_bar[k].transpose() * d.scratch_tau;
+            dforce.noalias() += j_bar.transpose() * d.scratch_dqd;
+            gradient[k] += 2.0 * force.dot(dforce);
+        }
+    }
+    return value;
+}
+
+double determinant_term(const Eigen::Matrix3d& lambda_inv, const std::vector<Eigen::Matrix3d>& dlambda_inv, int n,
+                        double* gradient) noexcept {
+    if (gradient) {
+        const Eigen::Matrix3d adj_t = adjugate(lambda_inv).transpose();
+        for (int k = 0; k < n; ++k) gradient[k] -= adj_t.cwiseProduct(dlambda_inv[k]).sum();
+    }
+    return -lambda_inv.determinant();
+}
+
+double directional_term(const Eigen::Matrix3d& lambda_inv, const std::vector<Eigen::Matrix3d>& dlambda_inv, int n,
+                        const Eigen::Vector3d& u, int exponent, double* gradient) noexcept {
+    constexpr double kFloor = 1e-12;  // keeps 1/m_u finite at an exact singularity
+    const double inverse_mass = std::max(u.dot(lambda_inv * u), kFloor);
+    const double factor = exponent > 0 ? 1.0 : -1.0 / (inverse_mass * inverse_mass);
+    if (gradient) {
+        for (int k = 0; k < n; ++k) gradient[k] += factor * u.dot(dlambda_inv[k] * u);
+    }
+    return exponent > 0 ? inverse_mass : 1.0 / inverse_mass;
+}
+
+double joint_limit_term(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q, double margin,
+                        double* gradient) noexcept {
+    double value = 0.0;
+    for (int i = 0; i < model.dof(); ++i) {
+        const double lo = model.lower_limits[i], hi = model.upper_limits[i];
+        if (!std::isfinite(lo) || !std::isfinite(hi)) continue;
+        const double width = margin * (hi - lo);
+        // Distance into the lower and the upper margin (> 0 inside); d(inside)/dq_i = -1 and +1.
+        const double inside[2] = {width - (q[i] - lo), width - (hi - q[i])};
+        const double sign[2] = {-1.0, 1.0};
+        for (int side = 0; side < 2; ++side) {
+            if (inside[side] <= 0.0) continue;
+            const double r = inside[side] / width;
+            value += r * r * r;
+            if (gradient) gradient[i] += sign[side] * 3.0 * r * r / width;
+        }
+    }
+    return value;
+}
+
+void check_term(const MeasureTerm& t, std::size_t index) {
+    const std::string where = "measure term " + std::to_string(index) + " (" + t.name() + "): ";
+    if (!std::isfinite(t.weight)) throw std::invalid_argument(where + "weight must be finite");
+    if (!(t.scale > 0.0) || !std::isfinite(t.scale)) throw std::invalid_argument(where + "scale must be finite and > 0");
+    const bool directional = t.kind == Kind::directional_mass || t.kind == Kind::directional_inertia ||
+                             t.kind == Kind::directional_friction_force || t.kind == Kind::directional_friction_torque;
+    if (directional && !(std::abs(t.direction.norm() - 1.0) < 1e-9)) {
+        throw std::invalid_argument(where + "direction must be a unit vector");
+    }
+    if ((t.kind == Kind::directional_mass || t.kind == Kind::directional_inertia) && t.exponent != 1 &&
+        t.exponent != -1) {
+        throw std::invalid_argument(where + "exponent must be +1 or -1");
+    }
+    if (t.uses_friction() && !(t.speed > 0.0 && std::isfinite(t.speed))) {
+        throw std::invalid_argument(where + "speed must be finite and > 0");
+    }
+    if (t.kind == Kind::joint_limits && !(t.margin > 0.0 && t.margin <= 0.5)) {
+        throw std::invalid_argument(where + "margin must be in (0, 0.5]");
+    }
+}
+
+}  // namespace
+
+MeasureTerm MeasureTerm::mass(double weight) { return MeasureTerm{Kind::mass, weight}; }
+MeasureTerm MeasureTerm::inertia(double weight) { return MeasureTerm{Kind::inertia, weight}; }
+MeasureTerm MeasureTerm::directional_mass(const Eigen::Vector3d& u, int exponent, double weight) {
+    MeasureTerm t{Kind::directional_mass, weight};
+    t.direction = u;
+    t.exponent = exponent;
+    return t;
+}
+MeasureTerm MeasureTerm::directional_inertia(const Eigen::Vector3d& u, int exponent, double weight) {
+    MeasureTerm t = directional_mass(u, exponent, weight);
+    t.kind = Kind::directional_inertia;
+    return t;
+}
+MeasureTerm MeasureTerm::friction_force(double speed, double weight) {
+    MeasureTerm t{Kind::friction_force, weight};
+    t.speed = speed;
+    return t;
+}
+MeasureTerm MeasureTerm::friction_torque(double speed, double weight) {
+    MeasureTerm t{Kind::friction_torque, weight};
+    t.speed = speed;
+    return t;
+}
+MeasureTerm MeasureTerm::directional_friction_force(const Eigen::Vector3d& u, double speed, double weight) {
+    MeasureTerm t{Kind::directional_friction_force, weight};
+    t.direction = u;
+    t.speed = speed;
+    return t;
+}
+MeasureTerm MeasureTerm::directional_friction_torque(const Eigen::Vector3d& u, double speed, double weight) {
+    MeasureTerm t = directional_friction_force(u, speed, weight);
+    t.kind = Kind::directional_friction_torque;
+    return t;
+}
+MeasureTerm MeasureTerm::joint_limits(double margin, double weight) {
+    MeasureTerm t{Kind::joint_limits, weight};
+    t.margin = margin;
+    return t;
+}
+
+bool MeasureTerm::uses_friction() const {
+    return kind == Kind::friction_force || kind == Kind::friction_torque || kind == Kind::directional_friction_force ||
+           kind == Kind::directional_friction_torque;
+}
+bool MeasureTerm::uses_linear_block() const {
+    return kind == Kind::mass || kind == Kind::directional_mass || kind == Kind::friction_force ||
+           kind == Kind::directional_friction_force;
+}
+bool MeasureTerm::uses_angular_block() const {
+    return kind == Kind::inertia || kind == Kind::directional_inertia || kind == Kind::friction_torque ||
+           kind == Kind::directional_friction_torque;
+}
+
+std::string MeasureTerm::name() const {
+    switch (kind) {
+        case Kind::mass: return "mass";
+        case Kind::inertia: return "inertia";
+        case Kind::directional_mass: return "directional_mass";
+        case Kind::directional_inertia: return "directional_inertia";
+        case Kind::friction_force: return "friction_force";
+        case Kind::friction_torque: return "friction_torque";
+        case Kind::directional_friction_force: return "directional_friction_force";
+        case Kind::directional_friction_torque: return "directional_friction_torque";
+        case Kind::joint_limits: return "joint_limits";
+    }
+    return "unknown";
+}
+
+void compute_operational_space_derivatives(Data& data, bool linear, bool angular) noexcept {
+    if (linear) block_derivatives(data, 0, data.lambda_v, data.dlambda_v_inv_dq, data.djv_bar_dq);
+    if (angular) block_derivatives(data, 3, data.lambda_w, data.dlambda_w_inv_dq, data.djw_bar_dq);
+}
+
+Measure::Measure(const RobotModel& model, std::vector<MeasureTerm> terms, std::shared_ptr<const FrictionModel> friction)
+    : terms_(std::move(terms)), friction_(std::move(friction)) {
+    if (terms_.empty()) throw std::invalid_argument("a measure needs at least one term");
+    for (std::size_t i = 0; i < terms_.size(); ++i) {
+        check_term(terms_[i], i);
+        needs_linear_ = needs_linear_ || terms_[i].uses_linear_block();
+        needs_angular_ = needs_angular_ || terms_[i].uses_angular_block();
+        if (terms_[i].uses_friction()) {
+            if (!friction_) throw std::invalid_argument("measure term " + terms_[i].name() + " needs a friction model");
+            if (friction_->dof() != model.dof()) {
+                throw std::invalid_argument("friction model has " + std::to_string(friction_->dof()) +
+                                            " joints, the robot " + std::to_string(model.dof()));
+            }
+        }
+    }
+}
+
+double Measure::evaluate(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                         Eigen::VectorXd* gradient, double* term_values) const noexcept {
+    compute_operational_space(model, data, q);
+    if (gradient) {
+        gradient->setZero();
+        compute_derivatives(model, data, q);
+        compute_operational_space_derivatives(data, needs_linear_, needs_angular_);
+    }
+    const int n = data.n;
+    double total = 0.0;
+    for (std::size_t t = 0; t < terms_.size(); ++t) {
+        const MeasureTerm& term = terms_[t];
+        double* g = nullptr;
+        if (gradient) {
+            data.gradient_term.setZero();
+            g = data.gradient_term.data();
+        }
+        double value = 0.0;
+        switch (term.kind) {
+            case Kind::mass: value = determinant_term(data.lambda_v_inv, data.dlambda_v_inv_dq, n, g); break;
+            case Kind::inertia: value = determinant_term(data.lambda_w_inv, data.dlambda_w_inv_dq, n, g); break;
+            case Kind::directional_mass:
+                value = directional_term(data.lambda_v_inv, data.dlambda_v_inv_dq, n, term.direction, term.exponent, g);
+                break;
+            case Kind::directional_inertia:
+                value = directional_term(data.lambda_w_inv, data.dlambda_w_inv_dq, n, term.direction, term.exponent, g);
+                break;
+            case Kind::friction_force:
+                value = friction_term(*friction_, data, data.jv_bar, data.djv_bar_dq, term.speed, nullptr, g);
+                break;
+            case Kind::friction_torque:
+                value = friction_term(*friction_, data, data.jw_bar, data.djw_bar_dq, term.speed, nullptr, g);
+                break;
+            case Kind::directional_friction_force:
+                value = friction_term(*friction_, data, data.jv_bar, data.djv_bar_dq, term.speed, &term.direction, g);
+                break;
+            case Kind::directional_friction_torque:
+                value = friction_term(*friction_, data, data.jw_bar, data.djw_bar_dq, term.speed, &term.direction, g);
+                break;
+            case Kind::joint_limits: value = joint_limit_term(model, q, term.margin, g); break;
+        }
+        if (term_values) term_values[t] = value;
+        const double factor = term.weight / term.scale;
+        total += factor * value;
+        if (gradient) *gradient += factor * data.gradient_term;
+    }
+    return total;
+}
+
+double Measure::value(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                      double* term_values) const noexcept {
+    return evaluate(model, data, q, nullptr, term_values);
+}
+
+double Measure::value_and_gradient(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                   Eigen::Ref<Eigen::VectorXd> gradient, double* term_values) const noexcept {
+    double total = evaluate(model, data, q, &data.measure_gradient, term_values);
+    gradient = data.measure_gradient;
+    return total;
+}
+
+void Measure::normalize_at(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
+    std::vector<double> values(terms_.size());
+    value(model, data, q, values.data());
+    for (std::size_t t = 0; t < terms_.size(); ++t) {
+        if (terms_[t].kind == Kind::joint_limits) continue;
+        const double magnitude = std::abs(values[t]);
+        terms_[t].scale = (magnitude > 0.0 && std::isfinite(magnitude)) ? magnitude : 1.0;
+    }
+}
+
+}  // namespace natmotion

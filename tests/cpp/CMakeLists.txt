@@ -1,0 +1,6 @@
+foreach(name test_gradients)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE natmotion::natmotion)
+  target_compile_definitions(${name} PRIVATE NATMOTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+endforeach()

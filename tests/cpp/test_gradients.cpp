@@ -1,0 +1,95 @@
+// Analytic derivatives against high-accuracy central differences on random LWR 4+ configurations.
+#include "check.hpp"
+#include "fixtures.hpp"
+
+using namespace natmotion;
+
+namespace {
+
+double relative_error(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return (a - b).norm() / std::max(b.norm(), 1e-300);
+}
+
+}  // namespace
+
+TEST_CASE("dA/dq and dJ/dq match central differences of KDL's A and J") {
+    auto model = fixtures::lwr();
+    Data data(model), probe(model);
+    std::mt19937 rng(1);
+    for (int trial = 0; trial < 20; ++trial) {
+        const Eigen::VectorXd q = fixtures::random_configuration(*model, rng);
+        compute_derivatives(*model, data, q);
+        for (int k = 0; k < model->dof(); ++k) {
+            const double h = 1e-4;
+            Eigen::VectorXd qp = q, qm = q;
+            qp[k] += h;
+            qm[k] -= h;
+            compute_mass_matrix(*model, probe, qp);
+            Eigen::MatrixXd ap = probe.mass_matrix;
+            compute_mass_matrix(*model, probe, qm);
+            const Eigen::MatrixXd fd_a = (ap - probe.mass_matrix) / (2 * h);
+            CHECK((data.dmass_dq[k] - fd_a).norm() <= 1e-6 * (1.0 + fd_a.norm()));
+            compute_kinematics(*model, probe, qp);
+            Matrix6Xd jp = probe.jacobian;
+            compute_kinematics(*model, probe, qm);
+            const Matrix6Xd fd_j = (jp - probe.jacobian) / (2 * h);
+            CHECK((data.djacobian_dq[k] - fd_j).norm() <= 1e-6 * (1.0 + fd_j.norm()));
+        }
+    }
+}
+
+TEST_CASE("every measure's gradient matches a sixth-order central difference to 1e-6 relative") {
+    auto model = fixtures::lwr();
+    Data data(model);
+    auto friction = std::make_shared<AtanFriction>(model->dof(), 1.5, 10.0);
+    const Eigen::Vector3d u = Eigen::Vector3d(1.0, -2.0, 0.5).normalized();
+    const std::vector<MeasureTerm> terms = {
+        MeasureTerm::mass(),
+        MeasureTerm::inertia(),
+        MeasureTerm::directional_mass(u, 1),
+        MeasureTerm::directional_mass(u, -1),
+        MeasureTerm::directional_inertia(u, 1),
+        MeasureTerm::directional_inertia(u, -1),
+        MeasureTerm::friction_force(),
+        MeasureTerm::friction_torque(),
+        MeasureTerm::directional_friction_force(u),
+        MeasureTerm::directional_friction_torque(u),
+        MeasureTerm::joint_limits(0.3),
+    };
+    std::mt19937 rng(2);
+    for (const MeasureTerm& term : terms) {
+        const Measure measure(*model, {term}, friction);
+        double worst = 0.0;
+        for (int trial = 0; trial < 20; ++trial) {
+            const Eigen::VectorXd q = fixtures::random_configuration(*model, rng);
+            Eigen::VectorXd gradient(model->dof());
+            measure.value_and_gradient(*model, data, q, gradient);
+            const Eigen::VectorXd fd = fixtures::central_difference(
+                [&](const Eigen::VectorXd& x) { return measure.value(*model, data, x); }, q, 1e-3);
+            worst = std::max(worst, relative_error(gradient, fd));
+        }
+        std::printf("  %-28s worst relative error %.2e\n", term.name().c_str(), worst);
+        CHECK(worst < 1e-6);
+    }
+}
+
+TEST_CASE("combined normalised measure: gradient is the weighted sum of the term gradients") {
+    auto model = fixtures::lwr();
+    Data data(model);
+    auto friction = std::make_shared<AtanFriction>(model->dof());
+    std::mt19937 rng(3);
+    const Eigen::VectorXd q0 = fixtures::random_configuration(*model, rng);
+    Measure combined(*model, {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5)}, friction);
+    combined.normalize_at(*model, data, q0);
+    double terms[2];
+    const double c0 = combined.value(*model, data, q0, terms);
+    CHECK_NEAR(c0, 0.5 * (-1.0) + 0.5 * 1.0, 1e-12);
+    const Eigen::VectorXd q = fixtures::random_configuration(*model, rng);
+    Eigen::VectorXd g(model->dof());
+    combined.value_and_gradient(*model, data, q, g);
+    const Eigen::VectorXd fd = fixtures::central_difference(
+        [&](const Eigen::VectorXd& x) { return combined.value(*model, data, x); }, q, 1e-3);
+    CHECK(relative_error(g, fd) < 1e-6);
+}
+
+TEST_MAIN()

@@ -6,6 +6,10 @@ add_library(natmotion
   src/derivatives.cpp
   src/friction.cpp
   src/measures.cpp
+  src/strategies.cpp
+  src/controller.cpp
+  src/simulation.cpp
+  src/step.cpp
 )
 add_library(natmotion::natmotion ALIAS natmotion)
 set_target_properties(natmotion PROPERTIES POSITION_INDEPENDENT_CODE ON VERSION ${PROJECT_VERSION}

@@ -16,6 +16,8 @@ Data::Data(std::shared_ptr<const RobotModel> model_in)
       mass_inverse(Eigen::MatrixXd::Identity(n, n)),
       coriolis(Eigen::VectorXd::Zero(n)),
       gravity_torque(Eigen::VectorXd::Zero(n)),
+      bias_torque(Eigen::VectorXd::Zero(n)),
+      jdot_qdot(Eigen::Matrix<double, 6, 1>::Zero()),
       minv_jt(Eigen::MatrixXd::Zero(n, 6)),
       lambda_v_inv(Eigen::Matrix3d::Zero()),
       lambda_w_inv(Eigen::Matrix3d::Zero()),
@@ -42,11 +44,16 @@ Data::Data(std::shared_ptr<const RobotModel> model_in)
       measure_gradient(Eigen::VectorXd::Zero(n)),
       kdl_q(n),
       kdl_qd(n),
+      kdl_qdd(n),
       kdl_torque(n),
+      kdl_qvel(n),
+      kdl_wrenches(model->chain.getNrOfSegments(), KDL::Wrench::Zero()),
       kdl_jacobian(n),
       kdl_mass(n),
       jacobian_solver(model->chain),
-      dynamics_solver(model->chain, to_kdl(model->gravity)) {
+      dynamics_solver(model->chain, to_kdl(model->gravity)),
+      newton_euler_solver(model->chain, to_kdl(model->gravity)),
+      jacobian_dot_solver(model->chain) {
     mass_llt.compute(mass_matrix);
 }
 

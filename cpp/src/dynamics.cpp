@@ -42,4 +42,24 @@ void compute_gravity(const RobotModel&, Data& data, const Eigen::Ref<const Eigen
     data.gravity_torque = data.kdl_torque.data;
 }
 
+void compute_bias_torque(const RobotModel&, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                         const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+    load(data.kdl_q, q);
+    load(data.kdl_qd, qd);
+    data.kdl_qdd.data.setZero();
+    data.newton_euler_solver.CartToJnt(data.kdl_q, data.kdl_qd, data.kdl_qdd, data.kdl_wrenches, data.kdl_torque);
+    data.bias_torque = data.kdl_torque.data;
+}
+
+void compute_jacobian_dot_qdot(const RobotModel&, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                               const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+    load(data.kdl_qvel.q, q);
+    load(data.kdl_qvel.qdot, qd);
+    data.jacobian_dot_solver.JntToJacDot(data.kdl_qvel, data.kdl_twist);
+    for (int r = 0; r < 3; ++r) {
+        data.jdot_qdot[r] = data.kdl_twist.vel[r];
+        data.jdot_qdot[r + 3] = data.kdl_twist.rot[r];
+    }
+}
+
 }  // namespace natmotion

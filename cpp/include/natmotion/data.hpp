@@ -8,9 +8,12 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <kdl/chaindynparam.hpp>
+#include <kdl/chainidsolver_recursive_newton_euler.hpp>
+#include <kdl/chainjnttojacdotsolver.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/jacobian.hpp>
 #include <kdl/jntarray.hpp>
+#include <kdl/jntarrayvel.hpp>
 #include <kdl/jntspaceinertiamatrix.hpp>
 
 #include "natmotion/model.hpp"
@@ -39,6 +42,8 @@ struct Data {
     Eigen::MatrixXd mass_inverse;      //!< A(q)^-1
     Eigen::VectorXd coriolis;          //!< b(q, qd) = C(q, qd) qd, in [Nm]
     Eigen::VectorXd gravity_torque;    //!< g(q), in [Nm]
+    Eigen::VectorXd bias_torque;       //!< b(q, qd) + g(q) in one Newton-Euler pass, in [Nm]
+    Eigen::Matrix<double, 6, 1> jdot_qdot;  //!< dJ/dt qd: tool acceleration at qdd = 0, [m/s^2; rad/s^2]
 
     // --- operational space (operational_space.hpp) ----------------------------------------------
     Eigen::Matrix<double, Eigen::Dynamic, 6> minv_jt;  //!< A^-1 J^T (n x 6)
@@ -70,11 +75,16 @@ struct Data {
     Eigen::VectorXd gradient_term, measure_gradient;
 
     // --- KDL solvers and their buffers ----------------------------------------------------------
-    KDL::JntArray kdl_q, kdl_qd, kdl_torque;
+    KDL::JntArray kdl_q, kdl_qd, kdl_qdd, kdl_torque;
+    KDL::JntArrayVel kdl_qvel;
+    KDL::Wrenches kdl_wrenches;
+    KDL::Twist kdl_twist;
     KDL::Jacobian kdl_jacobian;
     KDL::JntSpaceInertiaMatrix kdl_mass;
     KDL::ChainJntToJacSolver jacobian_solver;
     KDL::ChainDynParam dynamics_solver;
+    KDL::ChainIdSolver_RNE newton_euler_solver;
+    KDL::ChainJntToJacDotSolver jacobian_dot_solver;
 };
 
 }  // namespace natmotion

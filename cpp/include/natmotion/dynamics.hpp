@@ -21,4 +21,12 @@ void compute_coriolis(const RobotModel& model, Data& data, const Eigen::Ref<cons
 //! Gravity torques g(q) in [Nm] -> data.gravity_torque.
 void compute_gravity(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
 
+//! b(q, qd) + g(q) in one recursive Newton-Euler pass, in [Nm] -> data.bias_torque.
+void compute_bias_torque(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                         const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
+
+//! dJ/dt qd of the tool point (base frame, linear rows first) -> data.jdot_qdot.
+void compute_jacobian_dot_qdot(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                               const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
+
 }  // namespace natmotion

@@ -20,8 +20,15 @@ public:
     using Matrix = Eigen::Matrix<double, N, N>;
     using Vector = Eigen::Matrix<double, N, 1>;
 
-    //! threshold: eigenvalue below which damping starts, in the units of M.
-    explicit SpectralInverse(double threshold = 1e-3) : threshold_(threshold) {}
+    //! threshold: eigenvalue below which damping starts, in the units of M; size: rows of M
+    //! (only for N = Eigen::Dynamic, where everything is sized here once).
+    explicit SpectralInverse(double threshold = 1e-3, int size = N)
+        : threshold_(threshold),
+          solver_(size),
+          eigenvalues_(Vector::Zero(size)),
+          f_(Vector::Zero(size)),
+          df_(Vector::Zero(size)),
+          inverse_(Matrix::Zero(size, size)) {}
 
     void set_threshold(double threshold) { threshold_ = threshold; }
     double threshold() const { return threshold_; }
@@ -29,7 +36,7 @@ public:
     void compute(const Matrix& m) noexcept {
         solver_.compute(m);
         eigenvalues_ = solver_.eigenvalues().cwiseMax(0.0);
-        for (int i = 0; i < N; ++i) {
+        for (Eigen::Index i = 0; i < eigenvalues_.size(); ++i) {
             f_[i] = f(eigenvalues_[i]);
             df_[i] = df(eigenvalues_[i]);
         }
@@ -43,12 +50,12 @@ public:
     //! True when some eigenvalue is in the damped range.
     bool damped() const { return eigenvalues_.minCoeff() < threshold_; }
 
-    //! d(inverse) for a symmetric perturbation dm of M.
+    //! d(inverse) for a symmetric perturbation dm of M (allocates when N is Eigen::Dynamic).
     Matrix derivative(const Matrix& dm) const noexcept {
         const Matrix& v = solver_.eigenvectors();
         Matrix d = v.transpose() * dm * v;
-        for (int i = 0; i < N; ++i) {
-            for (int j = 0; j < N; ++j) {
+        for (Eigen::Index i = 0; i < d.rows(); ++i) {
+            for (Eigen::Index j = 0; j < d.cols(); ++j) {
                 const double gap = eigenvalues_[i] - eigenvalues_[j];
                 const double scale = std::abs(eigenvalues_[i]) + std::abs(eigenvalues_[j]) + threshold_;
                 const double divided =
@@ -59,15 +66,17 @@ public:
         return v * d * v.transpose();
     }
 
+    //! The damped spectral function applied to one eigenvalue.
+    double f(double l) const {
+        if (l >= threshold_) return 1.0 / l;
+        return l / (l * l + e2(l));
+    }
+
 private:
     double e2(double l) const {
         if (l >= threshold_) return 0.0;
         const double r = l / threshold_;
         return threshold_ * threshold_ * (1.0 - r * r) * (1.0 - r * r);
-    }
-    double f(double l) const {
-        if (l >= threshold_) return 1.0 / l;
-        return l / (l * l + e2(l));
     }
     double df(double l) const {
         if (l >= threshold_) return -1.0 / (l * l);
@@ -79,10 +88,10 @@ private:
 
     double threshold_;
     Eigen::SelfAdjointEigenSolver<Matrix> solver_;
-    Vector eigenvalues_ = Vector::Zero();
-    Vector f_ = Vector::Zero();
-    Vector df_ = Vector::Zero();
-    Matrix inverse_ = Matrix::Zero();
+    Vector eigenvalues_;
+    Vector f_;
+    Vector df_;
+    Matrix inverse_;
 };
 
 }  // namespace natmotion

@@ -1,0 +1,12 @@
+# The Python extension module natmotion._core (built by scikit-build-core, see pyproject.toml).
+# Everything installed here belongs to COMPONENT python, so a wheel carries none of the C++ install.
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+
+pybind11_add_module(_core python.cpp)
+target_link_libraries(_core PRIVATE natmotion::natmotion)
+target_compile_options(_core PRIVATE -Wall -Wextra)
+target_compile_definitions(_core PRIVATE NATMOTION_VERSION="${PROJECT_VERSION}")
+
+install(TARGETS _core LIBRARY DESTINATION natmotion COMPONENT python)
+install(FILES ${PROJECT_SOURCE_DIR}/models/kuka_lwr4plus.urdf DESTINATION natmotion/data COMPONENT python)

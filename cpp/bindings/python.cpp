@@ -1,0 +1,951 @@
+// Python bindings of natmotion: the extension module natmotion._core.
+//
+// Conventions: every array argument is converted with numpy (lists, integer arrays, any memory order
+// and non-contiguous views are accepted); its size is checked (ValueError naming the argument and the
+// expected size) and so is every entry (ValueError naming argument and index for NaN or inf), before
+// any noexcept core routine sees it. Every array returned is a fresh, C-ordered float64 array.
+// The GIL is held throughout: a Robot's Data is shared by everything evaluated on that Robot.
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SVD>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "natmotion/natmotion.hpp"
+
+#ifndef NATMOTION_VERSION
+#define NATMOTION_VERSION "unknown"
+#endif
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+namespace nm = natmotion;
+
+namespace {
+
+using Vector = Eigen::VectorXd;
+using FloatArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// ------------------------------------------------------------------------------------------------
+// Messages
+
+std::string number(double v) {
+    if (std::isnan(v)) return "nan";
+    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+    std::ostringstream s;
+    s.precision(6);
+    s << v;
+    return s.str();
+}
+
+std::string shape_string(const py::array& a) {
+    std::string s = "(";
+    for (py::ssize_t d = 0; d < a.ndim(); ++d) {
+        s += (d ? ", " : "") + std::to_string(a.shape(d));
+    }
+    if (a.ndim() == 1) s += ",";
+    return s + ")";
+}
+
+//! "[i]" or "[i, j, ...]" for a flat index into a C-ordered array.
+std::string index_string(py::ssize_t flat, const py::array& a) {
+    std::vector<py::ssize_t> idx(static_cast<std::size_t>(a.ndim()));
+    for (py::ssize_t d = a.ndim() - 1; d >= 0; --d) {
+        idx[static_cast<std::size_t>(d)] = flat % a.shape(d);
+        flat /= a.shape(d);
+    }
+    std::string s = "[";
+    for (std::size_t d = 0; d < idx.size(); ++d) s += (d ? ", " : "") + std::to_string(idx[d]);
+    return s + "]";
+}
+
+// ------------------------------------------------------------------------------------------------
+// Input conversion
+
+//! Any array-like of real numbers -> C-ordered float64 array (no size check yet).
+FloatArray float_array(py::handle obj, const std::string& name) {
+    py::module_ np = py::module_::import("numpy");
+    py::object arr;
+    try {
+        arr = np.attr("asarray")(obj);
+    } catch (py::error_already_set& e) {
+        const std::string text = name + " must be an array of real numbers: " + py::str(e.value()).cast<std::string>();
+        if (e.matches(PyExc_ValueError)) throw py::value_error(text);
+        throw py::type_error(text);
+    }
+    const std::string kind = arr.attr("dtype").attr("kind").cast<std::string>();
+    if (kind == "O") {
+        try {
+            arr = arr.attr("astype")("float64");
+        } catch (py::error_already_set& e) {
+            throw py::type_error(name + " must be an array of real numbers: " + py::str(e.value()).cast<std::string>());
+        }
+    } else if (kind != "b" && kind != "i" && kind != "u" && kind != "f") {
+        throw py::type_error(name + " must be an array of real numbers, got dtype " +
+                             py::str(arr.attr("dtype")).cast<std::string>());
+    }
+    FloatArray out = FloatArray::ensure(arr);
+    if (!out) throw py::type_error(name + " could not be converted to a float64 array");
+    return out;
+}
+
+void check_finite(const FloatArray& a, const std::string& name) {
+    const double* p = a.data();
+    for (py::ssize_t i = 0; i < a.size(); ++i) {
+        if (!std::isfinite(p[i])) {
+            throw py::value_error(name + index_string(i, a) + " must be finite, got " + number(p[i]));
+        }
+    }
+}
+
+//! A 1-D vector of exactly `expected` finite entries.
+Vector to_vector(py::handle obj, const std::string& name, Eigen::Index expected) {
+    const FloatArray a = float_array(obj, name);
+    if (a.ndim() != 1) {
+        throw py::value_error(name + " must be a 1-D array with " + std::to_string(expected) + " entries, got " +
+                              (a.ndim() == 0 ? std::string("a scalar") : "shape " + shape_string(a)));
+    }
+    if (a.shape(0) != expected) {
+        throw py::value_error(name + " must have " + std::to_string(expected) + " entries, got " +
+                              std::to_string(a.shape(0)));
+    }
+    check_finite(a, name);
+    return Eigen::Map<const Vector>(a.data(), expected);
+}
+
+//! A finite real scalar.
+double to_scalar(double v, const std::string& name) {
+    if (!std::isfinite(v)) throw py::value_error(name + " must be finite, got " + number(v));
+    return v;
+}
+
+//! A 4 x 4 homogeneous transform: finite, bottom row [0 0 0 1], proper orthonormal rotation.
+KDL::Frame to_frame(py::handle obj, const std::string& name) {
+    const FloatArray a = float_array(obj, name);
+    if (a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4) {
+        throw py::value_error(name + " must be a 4x4 homogeneous transform, got " +
+                              (a.ndim() == 0 ? std::string("a scalar") : "shape " + shape_string(a)));
+    }
+    check_finite(a, name);
+    const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> t(a.data());
+    const Eigen::RowVector4d bottom(0.0, 0.0, 0.0, 1.0);
+    if ((t.row(3) - bottom).cwiseAbs().maxCoeff() > 1e-9) {
+        throw py::value_error(name + " must have the bottom row [0, 0, 0, 1]");
+    }
+    const Eigen::Matrix3d r = t.topLeftCorner<3, 3>();
+    const double error = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+    if (error > 1e-6) {
+        throw py::value_error(name + " rotation (upper-left 3x3 block) must be orthonormal, max |R^T R - I| = " +
+                              number(error));
+    }
+    if (r.determinant() < 0.0) {
+        throw py::value_error(name + " rotation (upper-left 3x3 block) must be a proper rotation (det +1), got det -1");
+    }
+    // Remove the residual (<= 1e-6) non-orthogonality: the nearest rotation, U V^T.
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Eigen::Matrix3d m = svd.matrixU() * svd.matrixV().transpose();
+    return KDL::Frame(KDL::Rotation(m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2)),
+                      KDL::Vector(t(0, 3), t(1, 3), t(2, 3)));
+}
+
+// ------------------------------------------------------------------------------------------------
+// Output conversion (fresh C-ordered float64 arrays)
+
+template <class Derived>
+py::array_t<double> matrix_out(const Eigen::MatrixBase<Derived>& m) {
+    py::array_t<double> out({static_cast<py::ssize_t>(m.rows()), static_cast<py::ssize_t>(m.cols())});
+    auto r = out.template mutable_unchecked<2>();
+    for (Eigen::Index i = 0; i < m.rows(); ++i) {
+        for (Eigen::Index j = 0; j < m.cols(); ++j) r(i, j) = m(i, j);
+    }
+    return out;
+}
+
+template <class Derived>
+py::array_t<double> vector_out(const Eigen::MatrixBase<Derived>& v) {
+    py::array_t<double> out(static_cast<py::ssize_t>(v.size()));
+    auto r = out.template mutable_unchecked<1>();
+    for (Eigen::Index i = 0; i < v.size(); ++i) r(i) = v(i);
+    return out;
+}
+
+Eigen::Matrix4d frame_matrix(const KDL::Frame& f) {
+    Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) t(i, j) = f.M(i, j);
+        t(i, 3) = f.p[i];
+    }
+    return t;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Wrapped types
+
+//! A loaded model and the workspace every evaluation on it uses.
+struct Robot {
+    explicit Robot(std::shared_ptr<const nm::RobotModel> m)
+        : model(std::move(m)), data(std::make_unique<nm::Data>(model)) {}
+
+    int dof() const { return model->dof(); }
+    Vector q(py::handle obj, const char* name = "q") const { return to_vector(obj, name, dof()); }
+
+    std::shared_ptr<const nm::RobotModel> model;
+    std::unique_ptr<nm::Data> data;
+};
+
+//! A copy of the operational-space quantities at one q.
+struct OperationalSpace {
+    Vector q;
+    Eigen::Matrix4d tool_pose;
+    Eigen::MatrixXd jacobian, mass_matrix;
+    Eigen::Matrix3d lambda_v_inv, lambda_w_inv, lambda_v, lambda_w;
+    nm::Matrix6d lambda_inv, lambda;
+    Eigen::MatrixXd jv_bar, jw_bar, j_bar, nullspace;
+    bool damped_v = false, damped_w = false, damped = false;
+};
+
+//! A Measure bound to the Robot it was made for (kept alive by py::keep_alive).
+struct PyMeasure {
+    Robot* robot;
+    std::shared_ptr<nm::FrictionModel> friction;
+    nm::Measure measure;
+};
+
+std::unique_ptr<Robot> load(bool from_file, const std::string& source, const std::optional<std::string>& base,
+                            const std::optional<std::string>& tip, py::object tool, py::object gravity,
+                            const std::optional<std::map<std::string, double>>& locked) {
+    nm::ModelOptions options;
+    if (base) options.base = *base;
+    if (tip) options.tip = *tip;
+    if (!tool.is_none()) options.tool = to_frame(tool, "tool");
+    if (!gravity.is_none()) options.gravity = to_vector(gravity, "gravity", 3);
+    if (locked) {
+        for (const auto& [name, value] : *locked) {
+            if (!std::isfinite(value)) {
+                throw py::value_error("locked['" + name + "'] must be finite, got " + number(value));
+            }
+        }
+        options.locked_positions = *locked;
+    }
+    auto model = from_file ? nm::load_urdf_file(source, options) : nm::load_urdf_string(source, options);
+    return std::make_unique<Robot>(std::move(model));
+}
+
+std::string path_string(py::handle path) {
+    py::module_ os = py::module_::import("os");
+    const std::string p = os.attr("fsdecode")(path).cast<std::string>();
+    if (os.attr("path").attr("isdir")(p).cast<bool>()) {
+        PyErr_SetString(PyExc_IsADirectoryError, ("URDF path is a directory: '" + p + "'").c_str());
+        throw py::error_already_set();
+    }
+    return p;
+}
+
+OperationalSpace operational_space(Robot& r, py::handle q_obj) {
+    const Vector q = r.q(q_obj);
+    nm::compute_operational_space(*r.model, *r.data, q);
+    const nm::Data& d = *r.data;
+    OperationalSpace os;
+    os.q = q;
+    os.tool_pose = frame_matrix(d.tool_pose);
+    os.jacobian = d.jacobian;
+    os.mass_matrix = d.mass_matrix;
+    os.lambda_v_inv = d.lambda_v_inv;
+    os.lambda_w_inv = d.lambda_w_inv;
+    os.lambda_v = d.lambda_v.inverse();
+    os.lambda_w = d.lambda_w.inverse();
+    os.lambda_inv = d.lambda_inv;
+    os.lambda = d.lambda.inverse();
+    os.jv_bar = d.jv_bar;
+    os.jw_bar = d.jw_bar;
+    os.j_bar = d.j_bar;
+    os.nullspace = d.nullspace;
+    os.damped_v = d.lambda_v.damped();
+    os.damped_w = d.lambda_w.damped();
+    os.damped = d.lambda.damped();
+    return os;
+}
+
+//! FrictionModel.torque / slope on an array: a last axis of dof entries, or any shape for one joint.
+py::object friction_eval(const nm::FrictionModel& f, py::handle qd_obj, std::optional<int> joint, bool slope) {
+    const FloatArray a = float_array(qd_obj, "qd");
+    const int dof = f.dof();
+    if (joint) {
+        if (*joint < 0 || *joint >= dof) {
+            throw py::value_error("joint must be in [0, " + std::to_string(dof) + "), got " + std::to_string(*joint));
+        }
+    } else if (a.ndim() == 0 || a.shape(a.ndim() - 1) != dof) {
+        if (a.ndim() == 1) {
+            throw py::value_error("qd must have " + std::to_string(dof) + " entries, got " + std::to_string(a.shape(0)));
+        }
+        throw py::value_error("qd must have " + std::to_string(dof) + " entries along its last axis, got " +
+                              (a.ndim() == 0 ? std::string("a scalar (pass joint= for one joint)")
+                                             : "shape " + shape_string(a)));
+    }
+    check_finite(a, "qd");
+    std::vector<py::ssize_t> shape(a.shape(), a.shape() + a.ndim());
+    py::array_t<double> out(shape);
+    const double* in = a.data();
+    double* o = out.mutable_data();
+    for (py::ssize_t i = 0; i < a.size(); ++i) {
+        const int j = joint ? *joint : static_cast<int>(i % dof);
+        o[i] = slope ? f.slope(j, in[i]) : f.torque(j, in[i]);
+    }
+    if (a.ndim() == 0) return py::float_(o[0]);
+    return std::move(out);
+}
+
+//! Per-joint parameter: a scalar broadcast to dof entries, or an array of dof entries; -1 dof: from the array.
+Vector per_joint(py::handle obj, const std::string& name, int dof) {
+    const FloatArray a = float_array(obj, name);
+    if (a.ndim() == 0) {
+        if (dof < 0) return Vector();  // caller decides
+        return Vector::Constant(dof, to_scalar(a.data()[0], name));
+    }
+    return to_vector(obj, name, dof < 0 ? a.shape(0) : dof);
+}
+
+bool is_scalar(py::handle obj, const std::string& name) { return float_array(obj, name).ndim() == 0; }
+
+int check_dof(int dof) {
+    if (dof < 1) throw py::value_error("dof must be >= 1, got " + std::to_string(dof));
+    return dof;
+}
+
+// MeasureTerm factory argument checks (the Measure constructor checks again, against the model).
+double check_weight(double w) { return to_scalar(w, "weight"); }
+double check_speed(double s) {
+    if (!(std::isfinite(s) && s > 0.0)) throw py::value_error("speed must be finite and > 0, got " + number(s));
+    return s;
+}
+Eigen::Vector3d check_direction(py::handle u) {
+    const Eigen::Vector3d v = to_vector(u, "u", 3);
+    if (!(std::abs(v.norm() - 1.0) < 1e-9)) {
+        throw py::value_error("u must be a unit vector, got norm " + number(v.norm()));
+    }
+    return v;
+}
+int check_exponent(int e) {
+    if (e != 1 && e != -1) throw py::value_error("exponent must be +1 or -1, got " + std::to_string(e));
+    return e;
+}
+
+std::string term_repr(const nm::MeasureTerm& t) {
+    using Kind = nm::MeasureTerm::Kind;
+    auto u = [&] {
+        return "u=[" + number(t.direction[0]) + ", " + number(t.direction[1]) + ", " + number(t.direction[2]) + "], ";
+    };
+    std::string args;
+    switch (t.kind) {
+        case Kind::mass:
+        case Kind::inertia: break;
+        case Kind::directional_mass:
+        case Kind::directional_inertia: args = u() + "exponent=" + std::to_string(t.exponent) + ", "; break;
+        case Kind::friction_force:
+        case Kind::friction_torque: args = "speed=" + number(t.speed) + ", "; break;
+        case Kind::directional_friction_force:
+        case Kind::directional_friction_torque: args = u() + "speed=" + number(t.speed) + ", "; break;
+        case Kind::joint_limits: args = "margin=" + number(t.margin) + ", "; break;
+    }
+    std::string s = "MeasureTerm." + t.name() + "(" + args + "weight=" + number(t.weight) + ")";
+    if (t.scale != 1.0) s += " / scale " + number(t.scale);
+    return s;
+}
+
+std::vector<nm::MeasureTerm> term_list(py::handle terms) {
+    std::vector<nm::MeasureTerm> out;
+    if (py::isinstance<nm::MeasureTerm>(terms)) {
+        out.push_back(terms.cast<nm::MeasureTerm>());
+        return out;
+    }
+    if (!py::isinstance<py::iterable>(terms) || py::isinstance<py::str>(terms)) {
+        throw py::type_error("terms must be a MeasureTerm or a sequence of MeasureTerm");
+    }
+    std::size_t i = 0;
+    for (py::handle t : terms) {
+        if (!py::isinstance<nm::MeasureTerm>(t)) {
+            throw py::type_error("terms[" + std::to_string(i) + "] must be a MeasureTerm, got " +
+                                 py::str(py::type::of(t).attr("__name__")).cast<std::string>());
+        }
+        out.push_back(t.cast<nm::MeasureTerm>());
+        ++i;
+    }
+    return out;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Docstrings
+
+constexpr const char* kModuleDoc = R"doc(
+natmotion._core: the C++ core of natmotion (null-space mass and friction optimization after
+Petersen, Bowyer, Rodriguez y Baena, IEEE T-RO 2015), bound with pybind11.
+
+Units are SI throughout: lengths in m, angles in rad, masses in kg, inertias in kg m^2, joint
+speeds in rad/s, torques in Nm, forces in N. Array arguments accept any array-like of real
+numbers (lists, integer arrays, any memory order); results are fresh C-ordered float64 arrays.
+Wrong sizes and non-finite entries raise ValueError naming the argument.
+)doc";
+
+constexpr const char* kLoadArgs = R"doc(
+base: base link of the chain; None: the URDF's root link.
+tip: tip link of the chain; None: the single leaf below the base (ModelError when the tree
+    below the base has several leaves).
+tool: 4x4 homogeneous transform of the tool centre point in the tip link frame (position in m);
+    None: identity. Must be finite with a proper orthonormal rotation block.
+gravity: gravity acceleration in the base frame, 3 entries in m/s^2; None: [0, 0, -9.81].
+locked: positions (rad or m) of movable joints off the chain (fingers, ...), or of chain joints
+    to lock, by joint name; joints not named are locked at 0. Mimic joints are always locked.
+
+Off-chain bodies are lumped into the chain link that carries them.
+Raises ModelError (a ValueError) for unknown or ambiguous links, a malformed URDF or bad
+options, ValueError for malformed tool/gravity arrays)doc";
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+    m.doc() = kModuleDoc;
+    m.attr("__version__") = NATMOTION_VERSION;
+
+    // --- exceptions -----------------------------------------------------------------------------
+    auto& model_error = py::register_exception<nm::ModelError>(m, "ModelError", PyExc_ValueError);
+    model_error.attr("__doc__") =
+        "A problem with a robot description or with the options used to load it (malformed URDF, unknown or "
+        "ambiguous links, ...). A subclass of ValueError.";
+    // Registered after ModelError, so tried first: a missing file is Python's FileNotFoundError.
+    py::register_exception_translator([](std::exception_ptr p) {
+        try {
+            if (p) std::rethrow_exception(p);
+        } catch (const nm::FileNotFoundError& e) {
+            PyErr_SetString(PyExc_FileNotFoundError, e.what());
+        }
+    });
+
+    // --- OperationalSpace -----------------------------------------------------------------------
+    py::class_<OperationalSpace> os_class(m, "OperationalSpace", R"doc(
+Operational-space quantities of the tool point at one configuration q (method.md eqs. 2-5), as
+returned by Robot.operational_space(q). Each attribute returns a fresh copy.
+
+Lambda^-1 = J A^-1 J^T is always exact. Lambda = (Lambda^-1)^-1 is computed eigenvalue by
+eigenvalue and damped below the robot's singular_threshold (default 1e-3 in SI units), so Lambda,
+the dynamically consistent inverses and the null-space projector stay finite at singularities;
+there J J_bar = I and J N = 0 hold only on the non-singular directions (see the damped flags).
+)doc");
+    auto os_prop = [&os_class](const char* name, auto getter, const char* doc) {
+        os_class.def_property_readonly(name, getter, doc);
+    };
+    os_prop("q", [](const OperationalSpace& o) { return vector_out(o.q); }, "Configuration q, in [rad] (n,).");
+    os_prop("tool_pose", [](const OperationalSpace& o) { return matrix_out(o.tool_pose); },
+            "Tool frame in the base frame, 4x4 homogeneous transform (position in [m]).");
+    os_prop("jacobian", [](const OperationalSpace& o) { return matrix_out(o.jacobian); },
+            "J = [Jv; Jw] of the tool point in the base frame (6, n); Jv in [m/rad], Jw in [1].");
+    os_prop("mass_matrix", [](const OperationalSpace& o) { return matrix_out(o.mass_matrix); },
+            "Joint-space mass matrix A(q) (n, n), in [kg m^2].");
+    os_prop("lambda_v_inv", [](const OperationalSpace& o) { return matrix_out(o.lambda_v_inv); },
+            "Lambda_v^-1 = Jv A^-1 Jv^T (3, 3), in [1/kg].");
+    os_prop("lambda_w_inv", [](const OperationalSpace& o) { return matrix_out(o.lambda_w_inv); },
+            "Lambda_w^-1 = Jw A^-1 Jw^T (3, 3), in [1/(kg m^2)].");
+    os_prop("lambda_v", [](const OperationalSpace& o) { return matrix_out(o.lambda_v); },
+            "Tool mass matrix Lambda_v (3, 3), in [kg] (singularity-damped inverse of lambda_v_inv).");
+    os_prop("lambda_w", [](const OperationalSpace& o) { return matrix_out(o.lambda_w); },
+            "Tool rotational inertia Lambda_w (3, 3), in [kg m^2] (singularity-damped).");
+    os_prop("lambda_inv", [](const OperationalSpace& o) { return matrix_out(o.lambda_inv); },
+            "Full Lambda^-1 = J A^-1 J^T (6, 6), linear block first.");
+    os_prop("lambda_", [](const OperationalSpace& o) { return matrix_out(o.lambda); },
+            "Full 6x6 operational-space inertia Lambda (singularity-damped inverse of lambda_inv).");
+    os_prop("jv_bar", [](const OperationalSpace& o) { return matrix_out(o.jv_bar); },
+            "Dynamically consistent inverse Jv_bar = A^-1 Jv^T Lambda_v (n, 3), in [rad/m].");
+    os_prop("jw_bar", [](const OperationalSpace& o) { return matrix_out(o.jw_bar); },
+            "Dynamically consistent inverse Jw_bar = A^-1 Jw^T Lambda_w (n, 3).");
+    os_prop("j_bar", [](const OperationalSpace& o) { return matrix_out(o.j_bar); },
+            "Dynamically consistent inverse of the full task J_bar = A^-1 J^T Lambda (n, 6).");
+    os_prop("nullspace", [](const OperationalSpace& o) { return matrix_out(o.nullspace); },
+            "Dynamically consistent null-space projector N = I - J_bar J (n, n).");
+    os_prop("damped_v", [](const OperationalSpace& o) { return o.damped_v; },
+            "True when Lambda_v is damped (an eigenvalue of lambda_v_inv is below the singular threshold).");
+    os_prop("damped_w", [](const OperationalSpace& o) { return o.damped_w; },
+            "True when Lambda_w is damped.");
+    os_prop("damped", [](const OperationalSpace& o) { return o.damped; },
+            "True when the full Lambda is damped (the configuration is at or near a singularity).");
+    os_class.def(
+        "as_dict",
+        [](const OperationalSpace& o) {
+            py::dict d;
+            d["q"] = vector_out(o.q);
+            d["tool_pose"] = matrix_out(o.tool_pose);
+            d["jacobian"] = matrix_out(o.jacobian);
+            d["mass_matrix"] = matrix_out(o.mass_matrix);
+            d["lambda_v_inv"] = matrix_out(o.lambda_v_inv);
+            d["lambda_w_inv"] = matrix_out(o.lambda_w_inv);
+            d["lambda_v"] = matrix_out(o.lambda_v);
+            d["lambda_w"] = matrix_out(o.lambda_w);
+            d["lambda_inv"] = matrix_out(o.lambda_inv);
+            d["lambda_"] = matrix_out(o.lambda);
+            d["jv_bar"] = matrix_out(o.jv_bar);
+            d["jw_bar"] = matrix_out(o.jw_bar);
+            d["j_bar"] = matrix_out(o.j_bar);
+            d["nullspace"] = matrix_out(o.nullspace);
+            return d;
+        },
+        "All arrays as a dict keyed by attribute name.");
+    os_class.def("__repr__", [](const OperationalSpace& o) {
+        return "<natmotion.OperationalSpace n=" + std::to_string(o.q.size()) + (o.damped ? " damped" : "") + ">";
+    });
+
+    // --- Robot ----------------------------------------------------------------------------------
+    py::class_<Robot> robot(m, "Robot", R"doc(
+A serial chain loaded from a URDF (base link to tip link, with an optional tool transform), with
+its own preallocated workspace. Create one with Robot.from_urdf or Robot.from_urdf_string (or
+natmotion.models.lwr4plus()).
+
+Every method takes the joint configuration q (dof entries, in [rad], or [m] for prismatic joints).
+A Robot is not thread-safe: its workspace is shared by its methods and by every Measure made
+for it.
+)doc");
+    robot.def_static(
+        "from_urdf",
+        [](py::object path, std::optional<std::string> base, std::optional<std::string> tip, py::object tool,
+           py::object gravity, std::optional<std::map<std::string, double>> locked) {
+            return load(true, path_string(path), base, tip, tool, gravity, locked);
+        },
+        "path"_a, "base"_a = py::none(), "tip"_a = py::none(), "tool"_a = py::none(), "gravity"_a = py::none(),
+        "locked"_a = py::none(),
+        (std::string("Load a robot from a URDF file.\n\npath: the URDF file (str or os.PathLike).\n") + kLoadArgs +
+         ", FileNotFoundError when the file does not exist.")
+            .c_str());
+    robot.def_static(
+        "from_urdf_string",
+        [](const std::string& xml, std::optional<std::string> base, std::optional<std::string> tip, py::object tool,
+           py::object gravity, std::optional<std::map<std::string, double>> locked) {
+            return load(false, xml, base, tip, tool, gravity, locked);
+        },
+        "xml"_a, "base"_a = py::none(), "tip"_a = py::none(), "tool"_a = py::none(), "gravity"_a = py::none(),
+        "locked"_a = py::none(),
+        (std::string("Load a robot from URDF text.\n\nxml: the URDF document.\n") + kLoadArgs + ".").c_str());
+
+    robot.def_property_readonly("dof", &Robot::dof, "Number of movable joints on the chain (n).");
+    robot.def_property_readonly("name", [](const Robot& r) { return r.model->robot_name; }, "The URDF robot name.");
+    robot.def_property_readonly("joint_names", [](const Robot& r) { return r.model->joint_names; },
+                                "Names of the chain's movable joints, base to tip (the order of q).");
+    robot.def_property_readonly("base_link", [](const Robot& r) { return r.model->base_link; },
+                                "Base link of the chain (the frame of every Cartesian quantity).");
+    robot.def_property_readonly("tip_link", [](const Robot& r) { return r.model->tip_link; },
+                                "Tip link of the chain (the tool transform follows it).");
+    robot.def_property_readonly("lower_limits", [](const Robot& r) { return vector_out(r.model->lower_limits); },
+                                "Lower position limits (n,), in [rad] ([m] for prismatic); -inf for continuous joints.");
+    robot.def_property_readonly("upper_limits", [](const Robot& r) { return vector_out(r.model->upper_limits); },
+                                "Upper position limits (n,), in [rad] ([m] for prismatic); +inf for continuous joints.");
+    robot.def_property_readonly("velocity_limits", [](const Robot& r) { return vector_out(r.model->velocity_limits); },
+                                "Velocity limits (n,), in [rad/s]; +inf where the URDF gives none.");
+    robot.def_property_readonly("effort_limits", [](const Robot& r) { return vector_out(r.model->effort_limits); },
+                                "Effort limits (n,), in [Nm]; +inf where the URDF gives none.");
+    robot.def_property_readonly("urdf_friction", [](const Robot& r) { return vector_out(r.model->urdf_friction); },
+                                "URDF <dynamics friction> per joint (Coulomb), in [Nm]; 0 where absent.");
+    robot.def_property_readonly("urdf_damping", [](const Robot& r) { return vector_out(r.model->urdf_damping); },
+                                "URDF <dynamics damping> per joint (viscous), in [Nm s/rad]; 0 where absent.");
+    robot.def_property_readonly("gravity", [](const Robot& r) { return vector_out(r.model->gravity); },
+                                "Gravity acceleration in the base frame (3,), in [m/s^2].");
+    robot.def_property_readonly("tool", [](const Robot& r) { return matrix_out(frame_matrix(r.model->tool)); },
+                                "Tool transform after the tip link, 4x4 homogeneous (position in [m]).");
+    robot.def_property_readonly("moving_mass", [](const Robot& r) { return r.model->moving_mass; },
+                                "Total mass moved by the joints (lumped bodies included), in [kg].");
+    robot.def_property_readonly("lumped_links", [](const Robot& r) { return r.model->lumped_links; },
+                                "Names of the off-chain links lumped into a chain link.");
+    robot.def_property(
+        "singular_threshold", [](const Robot& r) { return r.data->lambda_v.threshold(); },
+        [](Robot& r, double t) {
+            if (!(std::isfinite(t) && t > 0.0)) {
+                throw py::value_error("singular_threshold must be finite and > 0, got " + number(t));
+            }
+            nm::set_singular_threshold(*r.data, t);
+        },
+        "Eigenvalue of Lambda^-1 below which Lambda_v, Lambda_w and Lambda are damped (SI units of Lambda^-1, "
+        "default 1e-3: an effective mass of 1000 kg). Applies to everything evaluated on this Robot.");
+
+    robot.def(
+        "forward_kinematics",
+        [](Robot& r, py::handle q) {
+            nm::compute_kinematics(*r.model, *r.data, r.q(q));
+            return matrix_out(frame_matrix(r.data->tool_pose));
+        },
+        "q"_a, "Tool frame in the base frame at q: 4x4 homogeneous transform (position in [m]).");
+    robot.def(
+        "jacobian",
+        [](Robot& r, py::handle q) {
+            nm::compute_kinematics(*r.model, *r.data, r.q(q));
+            return matrix_out(r.data->jacobian);
+        },
+        "q"_a,
+        "Geometric Jacobian J = [Jv; Jw] of the tool point at q (6, n), linear rows first, in the base frame: "
+        "[v; w] = J qd with v in [m/s], w in [rad/s].");
+    robot.def(
+        "mass_matrix",
+        [](Robot& r, py::handle q) {
+            nm::compute_mass_matrix(*r.model, *r.data, r.q(q));
+            return matrix_out(r.data->mass_matrix);
+        },
+        "q"_a, "Joint-space mass matrix A(q) (n, n), in [kg m^2] for revolute joints.");
+    robot.def(
+        "coriolis",
+        [](Robot& r, py::handle q, py::handle qd) {
+            const Vector qv = r.q(q);
+            const Vector qdv = r.q(qd, "qd");
+            nm::compute_coriolis(*r.model, *r.data, qv, qdv);
+            return vector_out(r.data->coriolis);
+        },
+        "q"_a, "qd"_a,
+        "Coriolis and centrifugal torques b(q, qd) = C(q, qd) qd (n,), in [Nm]; qd in [rad/s].");
+    robot.def(
+        "gravity_torque",
+        [](Robot& r, py::handle q) {
+            nm::compute_gravity(*r.model, *r.data, r.q(q));
+            return vector_out(r.data->gravity_torque);
+        },
+        "q"_a, "Gravity torques g(q) (n,), in [Nm]: the torques that hold the arm still against gravity.");
+    robot.def("operational_space", &operational_space, "q"_a,
+              "Every operational-space quantity of the tool point at q (method.md eqs. 2-5), as an "
+              "OperationalSpace.");
+    robot.def(
+        "mass_matrix_derivatives",
+        [](Robot& r, py::handle q) {
+            nm::compute_derivatives(*r.model, *r.data, r.q(q));
+            const int n = r.dof();
+            py::array_t<double> out({n, n, n});
+            auto o = out.mutable_unchecked<3>();
+            for (int k = 0; k < n; ++k) {
+                for (int i = 0; i < n; ++i) {
+                    for (int j = 0; j < n; ++j) o(k, i, j) = r.data->dmass_dq[k](i, j);
+                }
+            }
+            return out;
+        },
+        "q"_a, "Analytic partial derivatives of A(q): array (n, n, n) with [k] = dA/dq_k, in [kg m^2/rad].");
+    robot.def(
+        "jacobian_derivatives",
+        [](Robot& r, py::handle q) {
+            nm::compute_derivatives(*r.model, *r.data, r.q(q));
+            const int n = r.dof();
+            py::array_t<double> out({n, 6, n});
+            auto o = out.mutable_unchecked<3>();
+            for (int k = 0; k < n; ++k) {
+                for (int i = 0; i < 6; ++i) {
+                    for (int j = 0; j < n; ++j) o(k, i, j) = r.data->djacobian_dq[k](i, j);
+                }
+            }
+            return out;
+        },
+        "q"_a, "Analytic partial derivatives of the tool Jacobian: array (n, 6, n) with [k] = dJ/dq_k.");
+    robot.def("__repr__", [](const Robot& r) {
+        return "<natmotion.Robot '" + r.model->robot_name + "' " + std::to_string(r.dof()) + " dof, " +
+               r.model->base_link + " -> " + r.model->tip_link + ">";
+    });
+
+    // --- friction -------------------------------------------------------------------------------
+    py::class_<nm::FrictionModel, std::shared_ptr<nm::FrictionModel>> friction(m, "FrictionModel", R"doc(
+Joint friction law tau_f(qd), per joint (base class; use AtanFriction or CoulombViscousFriction).
+A friction model is a parameter of the friction measures, never a constant.
+)doc");
+    friction.def_property_readonly("dof", &nm::FrictionModel::dof, "Number of joints the model has parameters for.");
+    friction.def(
+        "torque",
+        [](const nm::FrictionModel& f, py::handle qd, std::optional<int> joint) {
+            return friction_eval(f, qd, joint, false);
+        },
+        "qd"_a, "joint"_a = py::none(),
+        "Friction torque in [Nm] at joint speeds qd in [rad/s] (same sign as qd).\n\n"
+        "joint None: qd has dof entries along its last axis (shape (..., dof)), entry j uses joint j's law.\n"
+        "joint j: qd has any shape and every entry uses joint j's law (a float for a scalar qd).");
+    friction.def(
+        "slope",
+        [](const nm::FrictionModel& f, py::handle qd, std::optional<int> joint) {
+            return friction_eval(f, qd, joint, true);
+        },
+        "qd"_a, "joint"_a = py::none(),
+        "d torque / d qd in [Nm s/rad] at joint speeds qd in [rad/s]; shapes as for torque().");
+    friction.def("describe", &nm::FrictionModel::describe, "One-line description with the parameters and units.");
+    friction.def("__repr__", [](py::handle self) {
+        return "<natmotion." + py::type::of(self).attr("__name__").cast<std::string>() + ": " +
+               self.cast<const nm::FrictionModel&>().describe() + ">";
+    });
+
+    py::class_<nm::AtanFriction, nm::FrictionModel, std::shared_ptr<nm::AtanFriction>> atan(m, "AtanFriction", R"doc(
+Smoothed Coulomb friction, method.md eq. (23): tau = tau_max (2/pi) atan(beta qd), per joint.
+
+Defaults: tau_max = 1.5 Nm, the nominal sliding torque of the LWR 4+ joint impedance (Petersen
+et al. 2015), and beta = 100 s/rad, a choice (the paper gives none) made from physics: the law is
+then within 7 % of Coulomb friction at 0.1 rad/s, the joint speed a 5 cm/s tool speed gives on a
+0.5 m lever, and within 1 % above 0.64 rad/s. Small beta (<= 0.01 s/rad) gives a near-viscous
+law with slope tau_max (2/pi) beta.
+
+AtanFriction(dof, tau_max=1.5, beta=100.0): dof joints; tau_max [Nm] and beta [s/rad] are scalars
+    or arrays of dof entries.
+AtanFriction(tau_max, beta=100.0): per-joint arrays; dof is their length.
+tau_max must be finite and >= 0, beta finite and > 0.
+)doc");
+    atan.attr("DEFAULT_TAU_MAX") = nm::AtanFriction::kDefaultTauMax;
+    atan.attr("DEFAULT_BETA") = nm::AtanFriction::kDefaultBeta;
+    atan.def(py::init([](int dof, py::object tau_max, py::object beta) {
+                 check_dof(dof);
+                 return std::make_shared<nm::AtanFriction>(per_joint(tau_max, "tau_max", dof),
+                                                           per_joint(beta, "beta", dof));
+             }),
+             "dof"_a, "tau_max"_a = nm::AtanFriction::kDefaultTauMax, "beta"_a = nm::AtanFriction::kDefaultBeta,
+             "dof joints; tau_max [Nm] and beta [s/rad]: scalars or arrays of dof entries.");
+    atan.def(py::init([](py::object tau_max, py::object beta) {
+                 if (is_scalar(tau_max, "tau_max")) {
+                     throw py::value_error("AtanFriction needs dof, or tau_max as an array of per-joint values");
+                 }
+                 const Vector t = per_joint(tau_max, "tau_max", -1);
+                 check_dof(static_cast<int>(t.size()));
+                 return std::make_shared<nm::AtanFriction>(t, per_joint(beta, "beta", static_cast<int>(t.size())));
+             }),
+             "tau_max"_a, "beta"_a = nm::AtanFriction::kDefaultBeta,
+             "Per-joint tau_max [Nm] (array); beta [s/rad]: scalar or array of the same length.");
+    atan.def_property_readonly("tau_max", [](const nm::AtanFriction& f) { return vector_out(f.tau_max()); },
+                               "Sliding torque per joint, in [Nm].");
+    atan.def_property_readonly("beta", [](const nm::AtanFriction& f) { return vector_out(f.beta()); },
+                               "Slope parameter per joint, in [s/rad].");
+
+    py::class_<nm::CoulombViscousFriction, nm::FrictionModel, std::shared_ptr<nm::CoulombViscousFriction>> cv(
+        m, "CoulombViscousFriction", R"doc(
+Coulomb plus viscous friction: tau = coulomb * s(qd) + viscous * qd, per joint, with
+s = tanh(qd / smoothing).
+
+coulomb: Coulomb torque per joint, in [Nm] (finite, >= 0).
+viscous: viscous coefficient per joint, in [Nm s/rad] (finite, >= 0).
+    Either may be a scalar broadcast to the other's length, or to dof when dof is given.
+smoothing: smoothing speed in [rad/s] (finite, >= 0); 0 gives the sign function, whose slope
+    is taken as 0.
+)doc");
+    cv.def(py::init([](py::object coulomb, py::object viscous, double smoothing, std::optional<int> dof) {
+               int n = dof ? check_dof(*dof) : -1;
+               if (n < 0) {
+                   const bool sc = is_scalar(coulomb, "coulomb"), sv = is_scalar(viscous, "viscous");
+                   if (sc && sv) {
+                       throw py::value_error(
+                           "CoulombViscousFriction needs dof, or coulomb or viscous as an array of per-joint values");
+                   }
+                   n = static_cast<int>(sc ? per_joint(viscous, "viscous", -1).size()
+                                           : per_joint(coulomb, "coulomb", -1).size());
+                   check_dof(n);
+               }
+               return std::make_shared<nm::CoulombViscousFriction>(per_joint(coulomb, "coulomb", n),
+                                                                   per_joint(viscous, "viscous", n), smoothing);
+           }),
+           "coulomb"_a, "viscous"_a, "smoothing"_a = 1e-3, py::kw_only(), "dof"_a = py::none(),
+           "Per-joint coulomb [Nm] and viscous [Nm s/rad] (arrays, or scalars with dof), smoothing [rad/s].");
+    cv.def_static(
+        "from_robot",
+        [](const Robot& r, double smoothing) {
+            return std::make_shared<nm::CoulombViscousFriction>(r.model->urdf_friction, r.model->urdf_damping,
+                                                                smoothing);
+        },
+        "robot"_a, "smoothing"_a = 1e-3,
+        "The friction the robot's URDF states: coulomb = robot.urdf_friction, viscous = robot.urdf_damping.");
+    cv.def_property_readonly("coulomb", [](const nm::CoulombViscousFriction& f) { return vector_out(f.coulomb()); },
+                             "Coulomb torque per joint, in [Nm].");
+    cv.def_property_readonly("viscous", [](const nm::CoulombViscousFriction& f) { return vector_out(f.viscous()); },
+                             "Viscous coefficient per joint, in [Nm s/rad].");
+    cv.def_property_readonly("smoothing", &nm::CoulombViscousFriction::smoothing,
+                             "Smoothing speed of the Coulomb part, in [rad/s] (0: sign function).");
+
+    // --- MeasureTerm ----------------------------------------------------------------------------
+    py::class_<nm::MeasureTerm> term(m, "MeasureTerm", R"doc(
+One term of a posture measure (method.md eqs. 8-18); create it with a static factory. A Measure
+sums weight * value / scale over its terms; every measure is to be minimised. Term values (SI):
+
+  mass                 -det(Lambda_v^-1)                                  (8), [kg^-3]
+  inertia              -det(Lambda_w^-1)                                  (8) on Lambda_w, [(kg m^2)^-3]
+  directional_mass     (u^T Lambda_v^-1 u)^e: e = +1 inverse mass 1/m_u [1/kg], e = -1 mass m_u [kg]  (10)-(12)
+  directional_inertia  (u^T Lambda_w^-1 u)^e                              (10)-(12)
+  friction_force       sum_i ||Jv_bar^T tau_f(Jv_bar s e_i)||^2, s in [m/s]    (15), [N^2]
+  friction_torque      sum_i ||Jw_bar^T tau_f(Jw_bar s e_i)||^2, s in [rad/s]  (16), [(Nm)^2]
+  directional_friction_force   ||Jv_bar^T tau_f(Jv_bar s u)||^2           (13)-(14), [N^2]
+  directional_friction_torque  ||Jw_bar^T tau_f(Jw_bar s u)||^2           (13)-(14), [(Nm)^2]
+  joint_limits         sum_i ((m_i - d_i)/m_i)^3 over joints closer than m_i = margin * range_i to
+                       a limit (dimensionless, twice continuously differentiable)
+
+(9) is mass + inertia with weights; (11) is directional_mass(u, exponent=1, weight=-1); (17) is
+friction_force + friction_torque; (18) any weighted sum (see Measure.normalize_at).
+Directions u are unit 3-vectors in the base frame.
+)doc");
+    term.def_static(
+        "mass", [](double weight) { return nm::MeasureTerm::mass(check_weight(weight)); }, "weight"_a = 1.0,
+        "-det(Lambda_v^-1), eq. (8), in [kg^-3].");
+    term.def_static(
+        "inertia", [](double weight) { return nm::MeasureTerm::inertia(check_weight(weight)); }, "weight"_a = 1.0,
+        "-det(Lambda_w^-1), eq. (8) on the rotational block, in [(kg m^2)^-3].");
+    term.def_static(
+        "directional_mass",
+        [](py::handle u, int exponent, double weight) {
+            return nm::MeasureTerm::directional_mass(check_direction(u), check_exponent(exponent),
+                                                     check_weight(weight));
+        },
+        "u"_a, "exponent"_a = 1, "weight"_a = 1.0,
+        "(u^T Lambda_v^-1 u)^exponent for the unit direction u: exponent +1 gives the inverse mass 1/m_u "
+        "[1/kg], -1 the effective mass m_u [kg], eqs. (10)-(12).");
+    term.def_static(
+        "directional_inertia",
+        [](py::handle u, int exponent, double weight) {
+            return nm::MeasureTerm::directional_inertia(check_direction(u), check_exponent(exponent),
+                                                        check_weight(weight));
+        },
+        "u"_a, "exponent"_a = 1, "weight"_a = 1.0,
+        "(u^T Lambda_w^-1 u)^exponent for the unit axis u: +1 gives 1/I_u [1/(kg m^2)], -1 gives I_u [kg m^2].");
+    term.def_static(
+        "friction_force",
+        [](double speed, double weight) {
+            return nm::MeasureTerm::friction_force(check_speed(speed), check_weight(weight));
+        },
+        "speed"_a = nm::MeasureTerm::kDefaultLinearSpeed, "weight"_a = 1.0,
+        "Friction force felt at the tool, eq. (15): sum over the base axes e_i of ||Jv_bar^T tau_f(Jv_bar speed "
+        "e_i)||^2 in [N^2], for a potential tool speed in [m/s] (default 0.05, Petersen 2015).");
+    term.def_static(
+        "friction_torque",
+        [](double speed, double weight) {
+            return nm::MeasureTerm::friction_torque(check_speed(speed), check_weight(weight));
+        },
+        "speed"_a = nm::MeasureTerm::kDefaultAngularSpeed, "weight"_a = 1.0,
+        "Friction torque felt at the tool, eq. (16): sum over the base axes of ||Jw_bar^T tau_f(Jw_bar speed "
+        "e_i)||^2 in [(Nm)^2], for a potential angular speed in [rad/s] (default 0.05).");
+    term.def_static(
+        "directional_friction_force",
+        [](py::handle u, double speed, double weight) {
+            return nm::MeasureTerm::directional_friction_force(check_direction(u), check_speed(speed),
+                                                               check_weight(weight));
+        },
+        "u"_a, "speed"_a = nm::MeasureTerm::kDefaultLinearSpeed, "weight"_a = 1.0,
+        "||Jv_bar^T tau_f(Jv_bar speed u)||^2 in [N^2] for the unit direction u and speed in [m/s], "
+        "eqs. (13)-(14).");
+    term.def_static(
+        "directional_friction_torque",
+        [](py::handle u, double speed, double weight) {
+            return nm::MeasureTerm::directional_friction_torque(check_direction(u), check_speed(speed),
+                                                                check_weight(weight));
+        },
+        "u"_a, "speed"_a = nm::MeasureTerm::kDefaultAngularSpeed, "weight"_a = 1.0,
+        "||Jw_bar^T tau_f(Jw_bar speed u)||^2 in [(Nm)^2] for the unit axis u and speed in [rad/s], "
+        "eqs. (13)-(14).");
+    term.def_static(
+        "joint_limits",
+        [](double margin, double weight) {
+            if (!(margin > 0.0 && margin <= 0.5)) {
+                throw py::value_error("margin must be in (0, 0.5], got " + number(margin));
+            }
+            return nm::MeasureTerm::joint_limits(margin, check_weight(weight));
+        },
+        "margin"_a = 0.1, "weight"_a = 1.0,
+        "Joint-limit barrier: sum_i ((m_i - d_i)/m_i)^3 over joints whose distance d_i to a limit is below "
+        "m_i = margin * (upper_i - lower_i); zero elsewhere; dimensionless. Joints without finite limits are "
+        "skipped.");
+    term.attr("DEFAULT_LINEAR_SPEED") = nm::MeasureTerm::kDefaultLinearSpeed;
+    term.attr("DEFAULT_ANGULAR_SPEED") = nm::MeasureTerm::kDefaultAngularSpeed;
+    term.def_property_readonly("kind", &nm::MeasureTerm::name,
+                               "The term's kind: 'mass', 'inertia', 'directional_mass', 'directional_inertia', "
+                               "'friction_force', 'friction_torque', 'directional_friction_force', "
+                               "'directional_friction_torque' or 'joint_limits'.");
+    term.def_property_readonly("name", &nm::MeasureTerm::name, "Same as kind.");
+    term.def_property_readonly("weight", [](const nm::MeasureTerm& t) { return t.weight; },
+                               "Weight of the term in the measure.");
+    term.def_property_readonly("scale", [](const nm::MeasureTerm& t) { return t.scale; },
+                               "The term enters as weight * value / scale (1 unless set by Measure.normalize_at).");
+    term.def_property_readonly("direction", [](const nm::MeasureTerm& t) { return vector_out(t.direction); },
+                               "Unit direction u in the base frame (3,) (directional kinds; x otherwise).");
+    term.def_property_readonly("exponent", [](const nm::MeasureTerm& t) { return t.exponent; },
+                               "+1 or -1 (directional mass/inertia).");
+    term.def_property_readonly("speed", [](const nm::MeasureTerm& t) { return t.speed; },
+                               "Potential speed of the friction kinds, in [m/s] (force) or [rad/s] (torque).");
+    term.def_property_readonly("margin", [](const nm::MeasureTerm& t) { return t.margin; },
+                               "joint_limits: margin as a fraction of each joint's range.");
+    term.def_property_readonly("uses_friction", &nm::MeasureTerm::uses_friction,
+                               "True for the friction kinds (they need a FrictionModel).");
+    term.def("__repr__", &term_repr);
+
+    // --- Measure --------------------------------------------------------------------------------
+    py::class_<PyMeasure> measure(m, "Measure", R"doc(
+A posture measure c(q) = sum_t weight_t * value_t(q) / scale_t (method.md eq. 18), to be
+minimised, with its exact gradient dc/dq.
+
+Measure(robot, terms, friction=None)
+robot: the Robot the measure is evaluated on (kept alive by the measure; evaluations use and
+    overwrite the robot's workspace).
+terms: a MeasureTerm or a sequence of MeasureTerm (at least one).
+friction: a FrictionModel with robot.dof joints; required when a friction term is present.
+Raises ValueError for an empty or invalid term list or a missing or mis-sized friction model.
+)doc");
+    measure.def(py::init([](Robot& r, py::handle terms, std::shared_ptr<nm::FrictionModel> f) {
+                    return std::make_unique<PyMeasure>(PyMeasure{&r, f, nm::Measure(*r.model, term_list(terms), f)});
+                }),
+                "robot"_a, "terms"_a, "friction"_a = py::none(), py::keep_alive<1, 2>(),
+                "Measure(robot, terms, friction=None); see the class documentation.");
+    measure.def(
+        "value", [](const PyMeasure& pm, py::handle q) {
+            const Vector qv = pm.robot->q(q);
+            return pm.measure.value(*pm.robot->model, *pm.robot->data, qv);
+        },
+        "q"_a, "c(q), in the units of the terms divided by their scales.");
+    measure.def(
+        "value_and_gradient",
+        [](const PyMeasure& pm, py::handle q) {
+            const Vector qv = pm.robot->q(q);
+            Vector g(pm.robot->dof());
+            const double c = pm.measure.value_and_gradient(*pm.robot->model, *pm.robot->data, qv, g);
+            return py::make_tuple(c, vector_out(g));
+        },
+        "q"_a, "(c(q), dc/dq) with the exact analytic gradient (n,) per [rad].");
+    measure.def(
+        "gradient",
+        [](const PyMeasure& pm, py::handle q) {
+            const Vector qv = pm.robot->q(q);
+            Vector g(pm.robot->dof());
+            pm.measure.value_and_gradient(*pm.robot->model, *pm.robot->data, qv, g);
+            return vector_out(g);
+        },
+        "q"_a, "dc/dq (n,), the exact analytic gradient.");
+    measure.def(
+        "term_values",
+        [](const PyMeasure& pm, py::handle q) {
+            const Vector qv = pm.robot->q(q);
+            Vector values(static_cast<Eigen::Index>(pm.measure.terms().size()));
+            pm.measure.value(*pm.robot->model, *pm.robot->data, qv, values.data());
+            return vector_out(values);
+        },
+        "q"_a, "The raw value of each term at q (unweighted, unscaled; SI units as in MeasureTerm).");
+    measure.def(
+        "normalize_at",
+        [](PyMeasure& pm, py::handle q) {
+            const Vector qv = pm.robot->q(q);
+            pm.measure.normalize_at(*pm.robot->model, *pm.robot->data, qv);
+        },
+        "q"_a,
+        "Set every term's scale to |value_t(q)| (1 where that is zero or not finite; joint_limits keeps 1), so "
+        "each normalised term starts at +-1 and the weights state relative importance at q.");
+    measure.def_property_readonly(
+        "terms",
+        [](const PyMeasure& pm) {
+            return std::vector<nm::MeasureTerm>(pm.measure.terms().begin(), pm.measure.terms().end());
+        },
+        "Copies of the terms, with their current scales.");
+    measure.def_property_readonly("friction", [](const PyMeasure& pm) { return pm.friction; },
+                                  "The FrictionModel, or None.");
+    measure.def_property_readonly(
+        "robot", [](const PyMeasure& pm) { return pm.robot; }, py::return_value_policy::reference,
+        "The Robot the measure evaluates on.");
+    measure.def("__repr__", [](const PyMeasure& pm) {
+        std::string s = "<natmotion.Measure";
+        for (std::size_t i = 0; i < pm.measure.terms().size(); ++i) {
+            s += (i ? " + " : " ") + term_repr(pm.measure.terms()[i]);
+        }
+        return s + ">";
+    });
+}

@@ -1,0 +1,145 @@
+#pragma once
+//! Recursive dynamically consistent null-space control (Sentis), method.md eq. (21)-(22):
+//!     Gamma = sum_k J_{k|prec(k)}^T F_{k|prec(k)},   J_{k|prec(k)} = J_k N_prec(k),
+//!     N_prec(k) = I - sum_{i<k} J_bar_{i|prec(i)} J_{i|prec(i)},
+//! for an ordered list of tasks, highest priority first. The paper's controller (22) is
+//! [ToolTask, PostureTask(strategy)]:  Gamma = J_t^T (u_t + p_t) + N_t^T (F_p + b + g), with the
+//! posture Jacobian J_p = I so that u_p + p_p = b + g. A further task (a joint-limit barrier, an
+//! elbow task, ...) is another Task in the list; the controller does not change.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "natmotion/damped_inverse.hpp"
+#include "natmotion/data.hpp"
+#include "natmotion/strategies.hpp"
+
+namespace natmotion {
+
+//! What a task sees when it computes its force: the robot state and the task's quantities
+//! restricted to the null space of the tasks above it.
+struct TaskContext {
+    const RobotModel& model;
+    const Data& dynamics;               //!< A, A^-1, tool J, b + g, dJ/dt qd at (q, qd)
+    const Eigen::VectorXd& q;
+    const Eigen::VectorXd& qd;
+    const Eigen::MatrixXd& jacobian;    //!< J_{k|prec(k)} (m x n)
+    const Eigen::MatrixXd& lambda;      //!< Lambda_{k|prec(k)} (m x m), damped at singularities
+    const Eigen::MatrixXd& jacobian_bar;  //!< J_bar_{k|prec(k)} = A^-1 J^T Lambda (n x m)
+};
+
+class Task {
+public:
+    virtual ~Task() = default;
+    //! Rows of the task Jacobian.
+    virtual int dimension() const = 0;
+    //! Once per control period, before the integrator stages.
+    virtual void begin_step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+        (void)q;
+        (void)qd;
+    }
+    //! The task Jacobian J_k at q (m x n); `dynamics` already holds the tool Jacobian at q.
+    virtual void jacobian(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
+                          Eigen::Ref<Eigen::MatrixXd> jacobian) noexcept = 0;
+    //! False when force() needs neither Lambda nor J_bar; then, for the last task, they are not
+    //! computed (context.lambda and context.jacobian_bar are left as they were).
+    virtual bool needs_lambda() const { return true; }
+    //! The task force F_{k|prec(k)} (m entries).
+    virtual void force(const TaskContext& context, Eigen::Ref<Eigen::VectorXd> force) noexcept = 0;
+    virtual std::string name() const = 0;
+};
+
+//! Task 1 of (22): dynamic compensation at the tool point, F = u_t + p_t with
+//! u_t = J_bar^T b - Lambda dJ/dt qd and p_t = J_bar^T g, so that the tool moves as a free body of
+//! mass Lambda under the user's wrench. Optional tool impedance (default off: stiffness and damping
+//! zero, as in the paper) adds Lambda (Kp e + Kd (xd_target - xd)).
+class ToolTask : public Task {
+public:
+    ToolTask() = default;
+    int dimension() const override { return 6; }
+    void jacobian(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
+                  Eigen::Ref<Eigen::MatrixXd> jacobian) noexcept override;
+    void force(const TaskContext& context, Eigen::Ref<Eigen::VectorXd> force) noexcept override;
+    std::string name() const override { return "tool"; }
+
+    //! Impedance towards a target pose and twist [m/s; rad/s]; gains in [1/s^2] and [1/s] (they multiply Lambda).
+    void set_impedance(double stiffness, double damping);
+    void set_target(const KDL::Frame& pose, const Eigen::Matrix<double, 6, 1>& twist) noexcept;
+
+private:
+    double stiffness_ = 0.0;
+    double damping_ = 0.0;
+    KDL::Frame target_pose_ = KDL::Frame::Identity();
+    Eigen::Matrix<double, 6, 1> target_twist_ = Eigen::Matrix<double, 6, 1>::Zero();
+};
+
+//! Task 2 of (22): a joint-space posture (J_p = I), F = F_p + b + g with F_p from a redundancy strategy.
+class PostureTask : public Task {
+public:
+    PostureTask(int dof, std::shared_ptr<RedundancyStrategy> strategy);
+    int dimension() const override { return dof_; }
+    void begin_step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept override;
+    void jacobian(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
+                  Eigen::Ref<Eigen::MatrixXd> jacobian) noexcept override;
+    bool needs_lambda() const override { return false; }
+    void force(const TaskContext& context, Eigen::Ref<Eigen::VectorXd> force) noexcept override;
+    std::string name() const override { return "posture:" + strategy_->name(); }
+    const std::shared_ptr<RedundancyStrategy>& strategy() const { return strategy_; }
+    //! F_p of the last evaluation, before projection, in [Nm].
+    const Eigen::VectorXd& posture_force() const { return posture_force_; }
+
+private:
+    int dof_;
+    std::shared_ptr<RedundancyStrategy> strategy_;
+    Eigen::VectorXd posture_force_;
+};
+
+class NullSpaceController {
+public:
+    //! singular_threshold: eigenvalue of Lambda^-1 below which Lambda is damped (see spectral_inverse.hpp).
+    NullSpaceController(std::shared_ptr<const RobotModel> model, std::vector<std::shared_ptr<Task>> tasks,
+                        double singular_threshold = 1e-3);
+
+    //! The paper's controller (22): [ToolTask, PostureTask(strategy)].
+    static std::shared_ptr<NullSpaceController> two_task(std::shared_ptr<const RobotModel> model,
+                                                         std::shared_ptr<RedundancyStrategy> strategy);
+
+    //! Once per control period (forwards to the tasks: zero-order-hold gradients are taken here).
+    void begin_step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
+
+    //! Gamma at (q, qd) -> torque(). Fills `data` with A, A^-1, J, b + g and dJ/dt qd at (q, qd).
+    void compute(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
+
+    const Eigen::VectorXd& torque() const { return torque_; }
+    //! The projected torque of task k alone, J_{k|prec}^T F_{k|prec}, from the last compute().
+    const Eigen::VectorXd& task_torque(int k) const { return levels_[k].torque; }
+    //! N_prec after task k (the null space left for the tasks below it).
+    const Eigen::MatrixXd& nullspace_after(int k) const { return levels_[k].nullspace_after; }
+    const std::vector<std::shared_ptr<Task>>& tasks() const { return tasks_; }
+    const std::shared_ptr<const RobotModel>& model() const { return model_; }
+
+private:
+    struct Level {
+        Level(int m, int n, double threshold);
+        Eigen::MatrixXd task_jacobian;   // J_k
+        Eigen::MatrixXd jacobian;        // J_k N_prec
+        Eigen::MatrixXd minv_jt;         // A^-1 J^T
+        Eigen::MatrixXd lambda_inv;
+        DampedInverse lambda;
+        Eigen::MatrixXd jacobian_bar;
+        Eigen::VectorXd force;
+        Eigen::VectorXd torque;
+        Eigen::MatrixXd nullspace_after;
+    };
+    std::shared_ptr<const RobotModel> model_;
+    std::vector<std::shared_ptr<Task>> tasks_;
+    std::vector<Level> levels_;
+    Eigen::MatrixXd nullspace_;
+    Eigen::VectorXd q_, qd_;
+    Eigen::VectorXd torque_;
+};
+
+}  // namespace natmotion

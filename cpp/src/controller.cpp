@@ -1,0 +1,141 @@
+#include "natmotion/controller.hpp"
+
+#include <stdexcept>
+
+#include "natmotion/dynamics.hpp"
+
+namespace natmotion {
+
+void ToolTask::jacobian(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>&,
+                        Eigen::Ref<Eigen::MatrixXd> jacobian) noexcept {
+    jacobian = dynamics.jacobian;
+}
+
+void ToolTask::force(const TaskContext& c, Eigen::Ref<Eigen::VectorXd> force) noexcept {
+    // u_t + p_t = J_bar^T (b + g) - Lambda dJ/dt qd
+    force.noalias() = c.jacobian_bar.transpose() * c.dynamics.bias_torque;
+    force.noalias() -= c.lambda * c.dynamics.jdot_qdot;
+    if (stiffness_ > 0.0 || damping_ > 0.0) {
+        const KDL::Twist error = KDL::diff(c.dynamics.tool_pose, target_pose_);
+        Eigen::Matrix<double, 6, 1> acceleration;
+        for (int r = 0; r < 3; ++r) {
+            acceleration[r] = stiffness_ * error.vel[r];
+            acceleration[r + 3] = stiffness_ * error.rot[r];
+        }
+        acceleration.noalias() += damping_ * (target_twist_ - c.dynamics.jacobian * c.qd);
+        force.noalias() += c.lambda * acceleration;
+    }
+}
+
+void ToolTask::set_impedance(double stiffness, double damping) {
+    if (!(stiffness >= 0.0 && damping >= 0.0 && std::isfinite(stiffness) && std::isfinite(damping))) {
+        throw std::invalid_argument("tool impedance gains must be finite and >= 0");
+    }
+    stiffness_ = stiffness;
+    damping_ = damping;
+}
+
+void ToolTask::set_target(const KDL::Frame& pose, const Eigen::Matrix<double, 6, 1>& twist) noexcept {
+    target_pose_ = pose;
+    target_twist_ = twist;
+}
+
+PostureTask::PostureTask(int dof, std::shared_ptr<RedundancyStrategy> strategy)
+    : dof_(dof), strategy_(std::move(strategy)), posture_force_(Eigen::VectorXd::Zero(dof)) {
+    if (!strategy_) throw std::invalid_argument("PostureTask needs a strategy");
+}
+
+void PostureTask::begin_step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+    strategy_->begin_step(q, qd);
+}
+
+void PostureTask::jacobian(const Data&, const Eigen::Ref<const Eigen::VectorXd>&,
+                           Eigen::Ref<Eigen::MatrixXd> jacobian) noexcept {
+    jacobian.setIdentity();
+}
+
+void PostureTask::force(const TaskContext& c, Eigen::Ref<Eigen::VectorXd> force) noexcept {
+    strategy_->posture_force(c.dynamics, c.q, c.qd, posture_force_);
+    force = posture_force_ + c.dynamics.bias_torque;  // F_p + u_p + p_p with J_p = I
+}
+
+NullSpaceController::Level::Level(int m, int n, double threshold)
+    : task_jacobian(Eigen::MatrixXd::Zero(m, n)),
+      jacobian(Eigen::MatrixXd::Zero(m, n)),
+      minv_jt(Eigen::MatrixXd::Zero(n, m)),
+      lambda_inv(Eigen::MatrixXd::Zero(m, m)),
+      lambda(m, threshold),
+      jacobian_bar(Eigen::MatrixXd::Zero(n, m)),
+      force(Eigen::VectorXd::Zero(m)),
+      torque(Eigen::VectorXd::Zero(n)),
+      nullspace_after(Eigen::MatrixXd::Identity(n, n)) {}
+
+NullSpaceController::NullSpaceController(std::shared_ptr<const RobotModel> model,
+                                         std::vector<std::shared_ptr<Task>> tasks, double singular_threshold)
+    : model_(std::move(model)), tasks_(std::move(tasks)) {
+    const int n = model_->dof();
+    if (tasks_.empty()) throw std::invalid_argument("the controller needs at least one task");
+    if (!(singular_threshold > 0.0)) throw std::invalid_argument("singular_threshold must be > 0");
+    for (const auto& task : tasks_) {
+        if (!task) throw std::invalid_argument("a task is null");
+        if (task->dimension() < 1) throw std::invalid_argument("task " + task->name() + " has no rows");
+        levels_.emplace_back(task->dimension(), n, singular_threshold);
+    }
+    nullspace_ = Eigen::MatrixXd::Identity(n, n);
+    q_ = Eigen::VectorXd::Zero(n);
+    qd_ = Eigen::VectorXd::Zero(n);
+    torque_ = Eigen::VectorXd::Zero(n);
+}
+
+std::shared_ptr<NullSpaceController> NullSpaceController::two_task(std::shared_ptr<const RobotModel> model,
+                                                                  std::shared_ptr<RedundancyStrategy> strategy) {
+    const int n = model->dof();
+    std::vector<std::shared_ptr<Task>> tasks{std::make_shared<ToolTask>(),
+                                             std::make_shared<PostureTask>(n, std::move(strategy))};
+    return std::make_shared<NullSpaceController>(std::move(model), std::move(tasks));
+}
+
+void NullSpaceController::begin_step(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                     const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+    for (auto& task : tasks_) task->begin_step(q, qd);
+}
+
+void NullSpaceController::compute(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                  const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+    const RobotModel& model = *model_;
+    q_ = q;
+    qd_ = qd;
+    compute_kinematics(model, data, q);
+    compute_mass_matrix(model, data, q);
+    compute_bias_torque(model, data, q, qd);
+    compute_jacobian_dot_qdot(model, data, q, qd);
+
+    nullspace_.setIdentity();
+    torque_.setZero();
+    const std::size_t last = tasks_.size() - 1;
+    for (std::size_t k = 0; k < tasks_.size(); ++k) {
+        Task& task = *tasks_[k];
+        Level& level = levels_[k];
+        task.jacobian(data, q_, level.task_jacobian);
+        if (k == 0) {
+            level.jacobian = level.task_jacobian;
+        } else {
+            level.jacobian.noalias() = level.task_jacobian * nullspace_;
+        }
+        const bool restricted_needed = k < last || task.needs_lambda();
+        if (restricted_needed) {
+            level.minv_jt.noalias() = data.mass_inverse * level.jacobian.transpose();
+            level.lambda_inv.noalias() = level.jacobian * level.minv_jt;
+            level.lambda.compute(level.lambda_inv);
+            level.jacobian_bar.noalias() = level.minv_jt * level.lambda.inverse();
+        }
+        const TaskContext context{model, data, q_, qd_, level.jacobian, level.lambda.inverse(), level.jacobian_bar};
+        task.force(context, level.force);
+        level.torque.noalias() = level.jacobian.transpose() * level.force;
+        torque_ += level.torque;
+        if (k < last) nullspace_.noalias() -= level.jacobian_bar * level.jacobian;
+        level.nullspace_after = nullspace_;
+    }
+}
+
+}  // namespace natmotion

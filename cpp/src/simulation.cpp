@@ -1,0 +1,89 @@
+#include "natmotion/simulation.hpp"
+
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+
+#include <boost/array.hpp>
+#include <boost/numeric/odeint.hpp>
+#include <boost/numeric/odeint/external/eigen/eigen.hpp>
+
+namespace natmotion {
+
+namespace odeint = boost::numeric::odeint;
+
+//! Dormand-Prince 5: the six stages and fifth-order weights of DP5(4) (b7 = 0).
+struct Simulation::Stepper {
+    using Base = odeint::explicit_generic_rk<6, 5, Eigen::VectorXd, double, Eigen::VectorXd, double,
+                                             odeint::vector_space_algebra>;
+    static Base make() {
+        const boost::array<double, 1> a1 = {{1.0 / 5.0}};
+        const boost::array<double, 2> a2 = {{3.0 / 40.0, 9.0 / 40.0}};
+        const boost::array<double, 3> a3 = {{44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0}};
+        const boost::array<double, 4> a4 = {{19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0}};
+        const boost::array<double, 5> a5 = {
+            {9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0}};
+        const boost::array<double, 6> b = {
+            {35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0}};
+        const boost::array<double, 6> c = {{0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0}};
+        const Base::coef_a_type a = boost::fusion::make_vector(a1, a2, a3, a4, a5);
+        return Base(a, b, c);
+    }
+    Stepper() : rk(make()) {}
+    Base rk;
+};
+
+Simulation::Simulation(std::shared_ptr<const RobotModel> model, std::shared_ptr<NullSpaceController> controller,
+                       std::shared_ptr<const FrictionModel> friction, SimulationOptions options)
+    : model_(std::move(model)),
+      controller_(std::move(controller)),
+      friction_(std::move(friction)),
+      options_(options),
+      n_(model_->dof()),
+      data_(model_),
+      state_(Eigen::VectorXd::Zero(2 * model_->dof())),
+      torque_(Eigen::VectorXd::Zero(model_->dof())),
+      stepper_(std::make_unique<Stepper>()) {
+    if (!controller_) throw std::invalid_argument("Simulation needs a controller");
+    if (controller_->model()->dof() != n_) throw std::invalid_argument("controller and model differ in joints");
+    if (friction_ && friction_->dof() != n_) throw std::invalid_argument("friction model and model differ in joints");
+    if (!(options_.dt > 0.0 && std::isfinite(options_.dt))) throw std::invalid_argument("dt must be finite and > 0");
+    if (options_.substeps < 1) throw std::invalid_argument("substeps must be >= 1");
+    stepper_->rk.adjust_size(state_);  // size the stage buffers now, not in the first step
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+    if (q.size() != n_ || qd.size() != n_) {
+        throw std::invalid_argument("q and qd must have " + std::to_string(n_) + " entries");
+    }
+    if (!q.allFinite() || !qd.allFinite()) throw std::invalid_argument("q and qd must be finite");
+    state_ << q, qd;
+    time_ = 0.0;
+}
+
+void Simulation::operator()(const Eigen::VectorXd& x, Eigen::VectorXd& dxdt, double) noexcept {
+    ++evaluations_;
+    const auto q = x.head(n_);
+    const auto qd = x.tail(n_);
+    controller_->compute(data_, q, qd);  // fills data_ with A^-1, J, b + g at (q, qd)
+    torque_ = controller_->torque() - data_.bias_torque;
+    torque_.noalias() += data_.jacobian.transpose() * tool_wrench_;
+    if (friction_) {
+        for (int i = 0; i < n_; ++i) torque_[i] -= friction_->torque(i, qd[i]);
+    }
+    dxdt.head(n_) = qd;
+    dxdt.tail(n_).noalias() = data_.mass_inverse * torque_;
+}
+
+void Simulation::step() noexcept {
+    controller_->begin_step(state_.head(n_), state_.tail(n_));
+    const double h = options_.dt / options_.substeps;
+    for (int s = 0; s < options_.substeps; ++s) {
+        stepper_->rk.do_step(std::ref(*this), state_, time_, h);
+        time_ += h;
+    }
+}
+
+}  // namespace natmotion

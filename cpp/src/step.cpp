@@ -1,0 +1,174 @@
+#include "natmotion/step.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "natmotion/dynamics.hpp"
+#include "natmotion/operational_space.hpp"
+
+namespace natmotion {
+namespace {
+
+Eigen::Matrix<double, 6, 1> to_vector(const KDL::Twist& t) {
+    Eigen::Matrix<double, 6, 1> v;
+    v << t.vel.x(), t.vel.y(), t.vel.z(), t.rot.x(), t.rot.y(), t.rot.z();
+    return v;
+}
+
+KDL::Frame tool_pose(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q) {
+    KDL::Frame pose = KDL::Frame::Identity();
+    for (int k = 0; k < model.dof(); ++k) pose = pose * model.chain.getSegment(k).pose(q[k]);
+    return pose;
+}
+
+}  // namespace
+
+const char* to_string(StepStatus status) noexcept {
+    switch (status) {
+        case StepStatus::ok: return "ok";
+        case StepStatus::not_initialized: return "not_initialized";
+        case StepStatus::invalid_pose: return "invalid_pose";
+        case StepStatus::non_unit_quaternion: return "non_unit_quaternion";
+        case StepStatus::pose_jump: return "pose_jump";
+        case StepStatus::invalid_configuration: return "invalid_configuration";
+        case StepStatus::configuration_out_of_limits: return "configuration_out_of_limits";
+        case StepStatus::projection_failed: return "projection_failed";
+        case StepStatus::simulation_diverged: return "simulation_diverged";
+    }
+    return "unknown";
+}
+
+RealtimeStep::RealtimeStep(std::shared_ptr<Simulation> simulation, StepOptions options)
+    : simulation_(std::move(simulation)),
+      options_(options),
+      n_(simulation_ ? simulation_->model()->dof() : 0),
+      data_(simulation_ ? simulation_->model() : throw std::invalid_argument("RealtimeStep needs a simulation")),
+      q_desired_(Eigen::VectorXd::Zero(n_)),
+      saved_state_(Eigen::VectorXd::Zero(2 * n_)),
+      measured_(Eigen::VectorXd::Zero(n_)),
+      correction_(Eigen::VectorXd::Zero(n_)),
+      error_(Eigen::Matrix<double, 6, 1>::Zero()),
+      tool_twist_(Eigen::Matrix<double, 6, 1>::Zero()) {
+    if (!(options_.max_position_jump > 0.0 && options_.max_rotation_jump > 0.0 && options_.quaternion_tolerance > 0.0 &&
+          options_.projection_iterations >= 1 && options_.projection_tolerance > 0.0 && options_.resync_tolerance > 0.0 &&
+          options_.limit_tolerance >= 0.0)) {
+        throw std::invalid_argument("StepOptions: thresholds must be > 0 and projection_iterations >= 1");
+    }
+}
+
+void RealtimeStep::reset(const Eigen::VectorXd& q) {
+    const RobotModel& model = *simulation_->model();
+    if (q.size() != n_) throw std::invalid_argument("q must have " + std::to_string(n_) + " entries");
+    for (int i = 0; i < n_; ++i) {
+        if (!std::isfinite(q[i])) throw std::invalid_argument("q[" + std::to_string(i) + "] is not finite");
+        if (q[i] < model.lower_limits[i] || q[i] > model.upper_limits[i]) {
+            throw std::invalid_argument("q[" + std::to_string(i) + "] is outside the joint limits");
+        }
+    }
+    simulation_->reset(q, Eigen::VectorXd::Zero(n_));
+    start_from(q);
+}
+
+void RealtimeStep::start_from(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+    simulation_->state().head(n_) = q;
+    simulation_->state().tail(n_).setZero();
+    q_desired_ = q;
+    compute_operational_space(*simulation_->model(), data_, q);
+    last_pose_ = data_.tool_pose;
+    initialized_ = true;
+    last_rejected_ = false;
+    position_error_ = rotation_error_ = 0.0;
+}
+
+bool RealtimeStep::pose_from_input(const Eigen::Vector3d& position, const Eigen::Vector4d& quaternion,
+                                   StepStatus& status) noexcept {
+    if (!position.allFinite() || !quaternion.allFinite()) {
+        status = StepStatus::invalid_pose;
+        return false;
+    }
+    const double norm = quaternion.norm();
+    if (std::abs(norm - 1.0) > options_.quaternion_tolerance) {
+        status = StepStatus::non_unit_quaternion;
+        return false;
+    }
+    const Eigen::Vector4d u = quaternion / norm;
+    pose_ = KDL::Frame(KDL::Rotation::Quaternion(u[1], u[2], u[3], u[0]), KDL::Vector(position[0], position[1], position[2]));
+    return true;
+}
+
+bool RealtimeStep::project(const KDL::Frame& pose) noexcept {
+    const RobotModel& model = *simulation_->model();
+    Eigen::VectorXd& state = simulation_->state();
+    for (int iteration = 0; iteration <= options_.projection_iterations; ++iteration) {
+        compute_operational_space(model, data_, state.head(n_));
+        const KDL::Twist error = KDL::diff(data_.tool_pose, pose);
+        position_error_ = error.vel.Norm();
+        rotation_error_ = error.rot.Norm();
+        if (position_error_ < options_.projection_tolerance && rotation_error_ < options_.projection_tolerance) return true;
+        if (iteration == options_.projection_iterations) break;
+        error_ = to_vector(error);
+        correction_.noalias() = data_.j_bar * error_;
+        state.head(n_) += correction_;
+    }
+    // Not converged to the tolerance: acceptable while still within the resync tolerance.
+    return position_error_ < options_.resync_tolerance && rotation_error_ < options_.resync_tolerance;
+}
+
+StepStatus RealtimeStep::step(const Eigen::Vector3d& position, const Eigen::Vector4d& quaternion_wxyz,
+                              const double* measured_q) noexcept {
+    const RobotModel& model = *simulation_->model();
+    StepStatus status = StepStatus::ok;
+    auto reject = [&](StepStatus s) {
+        last_rejected_ = true;
+        return s;
+    };
+    if (!pose_from_input(position, quaternion_wxyz, status)) return reject(status);
+    if (measured_q) {
+        for (int i = 0; i < n_; ++i) {
+            measured_[i] = measured_q[i];
+            if (!std::isfinite(measured_[i])) return reject(StepStatus::invalid_configuration);
+            if (measured_[i] < model.lower_limits[i] - options_.limit_tolerance ||
+                measured_[i] > model.upper_limits[i] + options_.limit_tolerance) {
+                return reject(StepStatus::configuration_out_of_limits);
+            }
+        }
+        if (!initialized_ || last_rejected_) {
+            // Start or resync from the robot when its measured q agrees with the measured pose.
+            const KDL::Twist offset = KDL::diff(tool_pose(model, measured_), pose_);
+            if (offset.vel.Norm() < options_.resync_tolerance && offset.rot.Norm() < options_.resync_tolerance) {
+                start_from(measured_);
+            }
+        }
+    }
+    if (!initialized_) return reject(StepStatus::not_initialized);
+
+    const KDL::Twist motion = KDL::diff(last_pose_, pose_);
+    if (motion.vel.Norm() > options_.max_position_jump || motion.rot.Norm() > options_.max_rotation_jump) {
+        return reject(StepStatus::pose_jump);
+    }
+    const double dt = simulation_->options().dt;
+    tool_twist_ = to_vector(motion) / dt;
+
+    Eigen::VectorXd& state = simulation_->state();
+    saved_state_ = state;
+    // data_ holds the operational space at the current q (from the last projection or start_from).
+    error_ = tool_twist_ - data_.jacobian * state.tail(n_);
+    state.tail(n_).noalias() += data_.j_bar * error_;
+    simulation_->step();
+    if (!state.allFinite()) {
+        state = saved_state_;
+        compute_operational_space(model, data_, state.head(n_));
+        return reject(StepStatus::simulation_diverged);
+    }
+    if (!project(pose_)) {
+        state = saved_state_;
+        compute_operational_space(model, data_, state.head(n_));
+        return reject(StepStatus::projection_failed);
+    }
+    q_desired_ = state.head(n_);
+    last_pose_ = pose_;
+    last_rejected_ = false;
+    return StepStatus::ok;
+}
+
+}  // namespace natmotion

@@ -1,0 +1,108 @@
+#include "natmotion/strategies.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace natmotion {
+namespace {
+
+void check_gains(const SentisGains& g) {
+    if (!(g.kp > 0.0 && std::isfinite(g.kp))) throw std::invalid_argument("kp must be finite and > 0");
+    if (!(g.kd > 0.0 && std::isfinite(g.kd))) throw std::invalid_argument("kd must be finite and > 0");
+    if (!(g.w_max > 0.0 && std::isfinite(g.w_max))) throw std::invalid_argument("w_max must be finite and > 0");
+}
+
+//! Damping of a joint impedance of stiffness K and damping ratio zeta on inertia A_ii: 2 zeta sqrt(K A_ii).
+double joint_damping(double stiffness, double damping_ratio, double inertia) {
+    return 2.0 * damping_ratio * std::sqrt(stiffness * std::max(inertia, 0.0));
+}
+
+}  // namespace
+
+void sentis_force(const SentisGains& gains, const Eigen::Ref<const Eigen::VectorXd>& gradient,
+                  const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> force) noexcept {
+    // w_des = -(kp/kd) grad; v = min(1, w_max/|w_des|); F_p = -kd (qd - v w_des)
+    const double speed = (gains.kp / gains.kd) * gradient.norm();
+    const double v = speed > gains.w_max ? gains.w_max / speed : 1.0;
+    force = -gains.kd * qd - v * gains.kp * gradient;
+}
+
+ActiveStrategy::ActiveStrategy(std::shared_ptr<const RobotModel> model, Measure measure, SentisGains gains,
+                               GradientTiming timing)
+    : model_(std::move(model)),
+      measure_(std::move(measure)),
+      gains_(gains),
+      timing_(timing),
+      data_(model_),
+      gradient_(Eigen::VectorXd::Zero(model_->dof())) {
+    check_gains(gains_);
+}
+
+void ActiveStrategy::begin_step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>&) noexcept {
+    if (timing_ == GradientTiming::zero_order_hold) value_ = measure_.value_and_gradient(*model_, data_, q, gradient_);
+}
+
+void ActiveStrategy::posture_force(const Data&, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                   const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> force) noexcept {
+    if (timing_ == GradientTiming::every_stage) value_ = measure_.value_and_gradient(*model_, data_, q, gradient_);
+    sentis_force(gains_, gradient_, qd, force);
+}
+
+FixedPostureStrategy::FixedPostureStrategy(const Eigen::VectorXd& target, double stiffness, double damping_ratio)
+    : target_(target), stiffness_(stiffness), damping_ratio_(damping_ratio) {
+    if (!target_.allFinite()) throw std::invalid_argument("fixed posture target must be finite");
+    if (!(stiffness > 0.0 && std::isfinite(stiffness))) throw std::invalid_argument("stiffness must be finite and > 0");
+    if (!(damping_ratio >= 0.0 && std::isfinite(damping_ratio))) {
+        throw std::invalid_argument("damping_ratio must be finite and >= 0");
+    }
+}
+
+void FixedPostureStrategy::posture_force(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                         const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                         Eigen::Ref<Eigen::VectorXd> force) noexcept {
+    for (Eigen::Index i = 0; i < q.size(); ++i) {
+        const double d = joint_damping(stiffness_, damping_ratio_, dynamics.mass_matrix(i, i));
+        force[i] = stiffness_ * (target_[i] - q[i]) - d * qd[i];
+    }
+}
+
+ElbowUpStrategy::ElbowUpStrategy(std::shared_ptr<const RobotModel> model, SentisGains gains, int elbow_joint)
+    : model_(std::move(model)),
+      gains_(gains),
+      elbow_joint_(elbow_joint < 0 ? model_->dof() / 2 : elbow_joint),
+      jacobian_solver_(model_->chain),
+      kdl_q_(model_->dof()),
+      jacobian_(model_->dof()),
+      gradient_(Eigen::VectorXd::Zero(model_->dof())) {
+    check_gains(gains_);
+    if (elbow_joint_ >= model_->dof()) throw std::invalid_argument("elbow_joint is beyond the last joint");
+}
+
+void ElbowUpStrategy::posture_force(const Data&, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                    const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> force) noexcept {
+    kdl_q_.data = q;
+    // Jacobian of the elbow frame's origin (columns after the elbow are zero); c = -z, grad c = -Jv_z.
+    jacobian_solver_.JntToJac(kdl_q_, jacobian_, elbow_joint_ + 1);
+    gradient_ = -jacobian_.data.row(2).transpose();
+    KDL::Frame elbow = KDL::Frame::Identity();
+    for (int k = 0; k <= elbow_joint_; ++k) elbow = elbow * model_->chain.getSegment(k).pose(q[k]);
+    height_ = elbow.p.z();
+    sentis_force(gains_, gradient_, qd, force);
+}
+
+DampedStrategy::DampedStrategy(double reference_stiffness, double damping_ratio)
+    : stiffness_(reference_stiffness), damping_ratio_(damping_ratio) {
+    if (!(reference_stiffness > 0.0 && std::isfinite(reference_stiffness))) {
+        throw std::invalid_argument("reference_stiffness must be finite and > 0");
+    }
+    if (!(damping_ratio > 0.0 && std::isfinite(damping_ratio))) throw std::invalid_argument("damping_ratio must be > 0");
+}
+
+void DampedStrategy::posture_force(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                   const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> force) noexcept {
+    for (Eigen::Index i = 0; i < q.size(); ++i) {
+        force[i] = -joint_damping(stiffness_, damping_ratio_, dynamics.mass_matrix(i, i)) * qd[i];
+    }
+}
+
+}  // namespace natmotion

@@ -1,0 +1,69 @@
+# Quick start on a fresh Debian 12 machine, as root:  make demo  /  make test
+# Every target installs what it needs first; a second run skips what is already done.
+SHELL := /bin/bash
+.DEFAULT_GOAL := demo
+
+PYTHON ?= python3
+VENV := .venv
+VENV_PY := $(VENV)/bin/python
+BUILD := build
+CPP_BUILD := $(BUILD)/cpp
+INSTALL_PREFIX := $(CURDIR)/$(BUILD)/install
+JOBS ?= 2
+DEB_PACKAGES := build-essential cmake pkg-config libeigen3-dev liborocos-kdl-dev liburdfdom-dev \
+                liburdfdom-headers-dev libconsole-bridge-dev libboost-dev python3-venv python3-dev
+PY_SOURCES := $(shell find cpp python models cmake -type f -not -path '*/__pycache__/*') CMakeLists.txt pyproject.toml
+
+.PHONY: demo test deps cpp cpp-test python python-test downstream bench clean
+
+## demo: install, build, run the main job
+demo: python
+	$(VENV)/bin/natmotion inspect --robot lwr4plus --q "0.3,-0.6,0.2,1.2,-0.4,0.8,0.1"
+
+## test: install, build, run every test (C++ unit tests, downstream consumer, Python tests)
+test: cpp-test downstream python-test
+
+## deps: Debian packages (apt-get only when one is missing)
+deps:
+	@missing=$$(for p in $(DEB_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing Debian packages:" $$missing; \
+	  apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $$missing; \
+	fi
+
+## cpp: the C++ library, tests and benchmarks, installed into build/install
+cpp: deps
+	@[ -f $(CPP_BUILD)/CMakeCache.txt ] || cmake -S . -B $(CPP_BUILD) -DCMAKE_BUILD_TYPE=Release \
+	  -DCMAKE_INSTALL_PREFIX=$(INSTALL_PREFIX)
+	cmake --build $(CPP_BUILD) -j$(JOBS)
+	cmake --install $(CPP_BUILD) > /dev/null
+
+cpp-test: cpp
+	cd $(CPP_BUILD) && ctest --output-on-failure -j$(JOBS)
+
+## downstream: a separate CMake project that find_package()s the installed library
+downstream: cpp
+	cmake -S tests/downstream -B $(BUILD)/downstream -DCMAKE_PREFIX_PATH=$(INSTALL_PREFIX) > /dev/null
+	cmake --build $(BUILD)/downstream -j$(JOBS)
+	$(BUILD)/downstream/natmotion_downstream
+
+$(VENV_PY):
+	$(PYTHON) -m venv $(VENV)
+	$(VENV)/bin/pip install -q --upgrade pip
+
+## python: build the wheel from source and install it (with the test extras) into .venv
+python: deps $(VENV)/.installed
+$(VENV)/.installed: $(VENV_PY) $(PY_SOURCES)
+	$(VENV)/bin/pip install ".[test]"
+	touch $@
+
+python-test: python
+	$(VENV)/bin/python -m pytest tests/python -q
+
+## bench: every benchmark; figures in bench/results/latest.json
+bench: cpp python
+	$(VENV)/bin/pip install -q pytest-benchmark
+	$(VENV_PY) bench/run_all.py --build-dir $(CPP_BUILD)
+
+clean:
+	rm -rf $(BUILD) $(VENV)

@@ -75,6 +75,7 @@ std::string index_string(py::ssize_t flat, const py::array& a) {
 
 //! Any array-like of real numbers -> C-ordered float64 array (no size check yet).
 FloatArray float_array(py::handle obj, const std::string& name) {
+    if (obj.is_none()) throw py::type_error(name + " must be an array of real numbers, got None");
     py::module_ np = py::module_::import("numpy");
     py::object arr;
     try {
@@ -437,9 +438,11 @@ Operational-space quantities of the tool point at one configuration q (method.md
 returned by Robot.operational_space(q). Each attribute returns a fresh copy.
 
 Lambda^-1 = J A^-1 J^T is always exact. Lambda = (Lambda^-1)^-1 is computed eigenvalue by
-eigenvalue and damped below the robot's singular_threshold (default 1e-3 in SI units), so Lambda,
-the dynamically consistent inverses and the null-space projector stay finite at singularities;
-there J J_bar = I and J N = 0 hold only on the non-singular directions (see the damped flags).
+eigenvalue and damped below a threshold (Robot.block_singular_threshold, default 1e-3 in SI units,
+for Lambda_v and Lambda_w; Robot.full_singular_threshold, default 1e-6, for the full 6x6 Lambda),
+so Lambda, the dynamically consistent inverses and the null-space projector stay finite at
+singularities; there J J_bar = I and J N = 0 hold only on the non-singular directions (see the
+damped flags).
 )doc");
     auto os_prop = [&os_class](const char* name, auto getter, const char* doc) {
         os_class.def_property_readonly(name, getter, doc);
@@ -562,15 +565,26 @@ for it.
     robot.def_property_readonly("lumped_links", [](const Robot& r) { return r.model->lumped_links; },
                                 "Names of the off-chain links lumped into a chain link.");
     robot.def_property(
-        "singular_threshold", [](const Robot& r) { return r.data->lambda_v.threshold(); },
+        "block_singular_threshold", [](const Robot& r) { return r.data->lambda_v.threshold(); },
         [](Robot& r, double t) {
             if (!(std::isfinite(t) && t > 0.0)) {
-                throw py::value_error("singular_threshold must be finite and > 0, got " + number(t));
+                throw py::value_error("block_singular_threshold must be finite and > 0, got " + number(t));
             }
-            nm::set_singular_threshold(*r.data, t);
+            nm::set_singular_thresholds(*r.data, t, r.data->lambda.threshold());
         },
-        "Eigenvalue of Lambda^-1 below which Lambda_v, Lambda_w and Lambda are damped (SI units of Lambda^-1, "
-        "default 1e-3: an effective mass of 1000 kg). Applies to everything evaluated on this Robot.");
+        "Eigenvalue of Lambda_v^-1 [1/kg] and of Lambda_w^-1 [1/(kg m^2)] below which Lambda_v and Lambda_w are "
+        "damped (default 1e-3: an effective mass of 1000 kg, an inertia of 1000 kg m^2). Applies to everything "
+        "evaluated on this Robot.");
+    robot.def_property(
+        "full_singular_threshold", [](const Robot& r) { return r.data->lambda.threshold(); },
+        [](Robot& r, double t) {
+            if (!(std::isfinite(t) && t > 0.0)) {
+                throw py::value_error("full_singular_threshold must be finite and > 0, got " + number(t));
+            }
+            nm::set_singular_thresholds(*r.data, r.data->lambda_v.threshold(), t);
+        },
+        "Eigenvalue of the full 6x6 Lambda^-1 (SI units, mixed) below which Lambda, J_bar and N are damped "
+        "(default 1e-6). Applies to everything evaluated on this Robot.");
 
     robot.def(
         "forward_kinematics",

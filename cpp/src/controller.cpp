@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "natmotion/dynamics.hpp"
+#include "natmotion/pose.hpp"
 
 namespace natmotion {
 
@@ -16,12 +17,7 @@ void ToolTask::force(const TaskContext& c, Eigen::Ref<Eigen::VectorXd> force) no
     force.noalias() = c.jacobian_bar.transpose() * c.dynamics.bias_torque;
     force.noalias() -= c.lambda * c.dynamics.jdot_qdot;
     if (stiffness_ > 0.0 || damping_ > 0.0) {
-        const KDL::Twist error = KDL::diff(c.dynamics.tool_pose, target_pose_);
-        Eigen::Matrix<double, 6, 1> acceleration;
-        for (int r = 0; r < 3; ++r) {
-            acceleration[r] = stiffness_ * error.vel[r];
-            acceleration[r + 3] = stiffness_ * error.rot[r];
-        }
+        Eigen::Matrix<double, 6, 1> acceleration = stiffness_ * pose_error(c.dynamics.tool_pose, target_pose_);
         acceleration.noalias() += damping_ * (target_twist_ - c.dynamics.jacobian * c.qd);
         force.noalias() += c.lambda * acceleration;
     }
@@ -108,7 +104,7 @@ void NullSpaceController::compute(Data& data, const Eigen::Ref<const Eigen::Vect
     compute_kinematics(model, data, q);
     compute_mass_matrix(model, data, q);
     compute_bias_torque(model, data, q, qd);
-    compute_jacobian_dot_qdot(model, data, q, qd);
+    compute_jacobian_dot_qdot(model, data, qd);
 
     nullspace_.setIdentity();
     torque_.setZero();

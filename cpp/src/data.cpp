@@ -1,5 +1,7 @@
 #include "natmotion/data.hpp"
 
+#include "natmotion/operational_space.hpp"
+
 namespace natmotion {
 
 namespace {
@@ -10,6 +12,8 @@ Data::Data(std::shared_ptr<const RobotModel> model_in)
     : model(std::move(model_in)),
       n(model->dof()),
       q(Eigen::VectorXd::Zero(n)),
+      body_frames(n),
+      joint_axes(n),
       jacobian(Matrix6Xd::Zero(6, n)),
       mass_matrix(Eigen::MatrixXd::Identity(n, n)),
       mass_llt(n),
@@ -22,11 +26,13 @@ Data::Data(std::shared_ptr<const RobotModel> model_in)
       lambda_v_inv(Eigen::Matrix3d::Zero()),
       lambda_w_inv(Eigen::Matrix3d::Zero()),
       lambda_inv(Matrix6d::Zero()),
+      lambda_v(kBlockSingularThreshold),
+      lambda_w(kBlockSingularThreshold),
+      lambda(kFullSingularThreshold),
       jv_bar(Eigen::MatrixXd::Zero(n, 3)),
       jw_bar(Eigen::MatrixXd::Zero(n, 3)),
       j_bar(Eigen::MatrixXd::Zero(n, 6)),
       nullspace(Eigen::MatrixXd::Identity(n, n)),
-      joint_axes(n),
       composite(n, KDL::RigidBodyInertia::Zero()),
       composite_axis(n * n),
       dmass_dq(n, Eigen::MatrixXd::Zero(n, n)),

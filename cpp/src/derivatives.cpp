@@ -1,22 +1,14 @@
 #include "natmotion/derivatives.hpp"
 
+#include "natmotion/dynamics.hpp"
+
 namespace natmotion {
 
 void compute_derivatives(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
     const int n = data.n;
-    // Joint twists and body inertias in the base frame.
-    KDL::Frame parent = KDL::Frame::Identity();
-    for (int k = 0; k < n; ++k) {
-        const KDL::Segment& segment = model.chain.getSegment(k);
-        const KDL::Joint& joint = segment.getJoint();
-        const KDL::Vector axis = parent.M * joint.JointAxis();
-        const KDL::Vector origin = parent * joint.JointOrigin();
-        const bool prismatic = joint.getType() >= KDL::Joint::TransAxis && joint.getType() <= KDL::Joint::TransZ;
-        data.joint_axes[k] = prismatic ? KDL::Twist(axis, KDL::Vector::Zero()) : KDL::Twist(origin * axis, axis);
-        parent = parent * segment.pose(q[k]);
-        data.composite[k] = parent * segment.getInertia();
-    }
-    const KDL::Vector tool = parent.p;
+    compute_kinematics(model, data, q);
+    for (int k = 0; k < n; ++k) data.composite[k] = data.body_frames[k] * model.chain.getSegment(k).getInertia();
+    const KDL::Vector tool = data.tool_pose.p;
     for (int k = n - 2; k >= 0; --k) data.composite[k] = data.composite[k] + data.composite[k + 1];
     for (int m = 0; m < n; ++m) {
         for (int j = 0; j <= m; ++j) data.composite_axis[m * n + j] = data.composite[m] * data.joint_axes[j];

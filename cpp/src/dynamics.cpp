@@ -10,13 +10,26 @@ void load(KDL::JntArray& target, const Eigen::Ref<const Eigen::VectorXd>& source
 
 void compute_kinematics(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
     data.q = q;
-    load(data.kdl_q, q);
-    // Tool pose: product of the segment poses (the chain has one segment per joint).
-    KDL::Frame pose = KDL::Frame::Identity();
-    for (int k = 0; k < data.n; ++k) pose = pose * model.chain.getSegment(k).pose(q[k]);
-    data.tool_pose = pose;
-    data.jacobian_solver.JntToJac(data.kdl_q, data.kdl_jacobian);
-    data.jacobian = data.kdl_jacobian.data;
+    KDL::Frame frame = KDL::Frame::Identity();
+    for (int k = 0; k < data.n; ++k) {
+        const KDL::Segment& segment = model.chain.getSegment(k);
+        const KDL::Joint& joint = segment.getJoint();
+        const KDL::Vector axis = frame.M * joint.JointAxis();
+        const bool prismatic = joint.getType() >= KDL::Joint::TransAxis && joint.getType() <= KDL::Joint::TransZ;
+        data.joint_axes[k] =
+            prismatic ? KDL::Twist(axis, KDL::Vector::Zero()) : KDL::Twist((frame * joint.JointOrigin()) * axis, axis);
+        frame = frame * segment.pose(q[k]);
+        data.body_frames[k] = frame;
+    }
+    data.tool_pose = frame;
+    for (int i = 0; i < data.n; ++i) {
+        const KDL::Twist& s = data.joint_axes[i];
+        const KDL::Vector linear = s.vel + s.rot * frame.p;
+        for (int r = 0; r < 3; ++r) {
+            data.jacobian(r, i) = linear[r];
+            data.jacobian(r + 3, i) = s.rot[r];
+        }
+    }
 }
 
 void compute_mass_matrix(const RobotModel&, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
@@ -51,14 +64,22 @@ void compute_bias_torque(const RobotModel&, Data& data, const Eigen::Ref<const E
     data.bias_torque = data.kdl_torque.data;
 }
 
-void compute_jacobian_dot_qdot(const RobotModel&, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
-                               const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
-    load(data.kdl_qvel.q, q);
-    load(data.kdl_qvel.qdot, qd);
-    data.jacobian_dot_solver.JntToJacDot(data.kdl_qvel, data.kdl_twist);
+void compute_jacobian_dot_qdot(const RobotModel&, Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+    // Spatial velocity v and bias acceleration a (qdd = 0) of the last body, base frame, base origin.
+    KDL::Twist v = KDL::Twist::Zero();
+    KDL::Twist a = KDL::Twist::Zero();
+    for (int i = 0; i < data.n; ++i) {
+        const KDL::Twist joint_velocity = data.joint_axes[i] * qd[i];
+        a = a + v * joint_velocity;  // d/dt S_i = v_{i-1} x S_i
+        v = v + joint_velocity;
+    }
+    // Classical acceleration of the tool point p: a_O + alpha x p + w x (v_O + w x p).
+    const KDL::Vector p = data.tool_pose.p;
+    const KDL::Vector point_velocity = v.vel + v.rot * p;
+    const KDL::Vector point_acceleration = a.vel + a.rot * p + v.rot * point_velocity;
     for (int r = 0; r < 3; ++r) {
-        data.jdot_qdot[r] = data.kdl_twist.vel[r];
-        data.jdot_qdot[r + 3] = data.kdl_twist.rot[r];
+        data.jdot_qdot[r] = point_acceleration[r];
+        data.jdot_qdot[r + 3] = a.rot[r];
     }
 }
 

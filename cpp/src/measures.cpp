@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "natmotion/derivatives.hpp"
+#include "natmotion/dynamics.hpp"
 #include "natmotion/operational_space.hpp"
 
 namespace natmotion {
@@ -227,7 +228,9 @@ Measure::Measure(const RobotModel& model, std::vector<MeasureTerm> terms, std::s
 
 double Measure::evaluate(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                          Eigen::VectorXd* gradient, double* term_values) const noexcept {
-    compute_operational_space(model, data, q);
+    compute_kinematics(model, data, q);
+    compute_mass_matrix(model, data, q);
+    compute_operational_blocks(data, needs_linear_, needs_angular_, false);
     if (gradient) {
         gradient->setZero();
         compute_derivatives(model, data, q);

@@ -236,8 +236,9 @@ std::shared_ptr<const RobotModel> load_urdf_string(const std::string& xml, const
         const Lumping::Placement parent = lump.placement.at(j.parent_link_name);
         const KDL::Frame joint_frame = parent.pose_in_body * to_kdl(j.parent_to_joint_origin_transform);
         KDL::Vector axis = to_kdl(j.axis);
-        if (axis.Norm() < 1e-12) throw ModelError("joint '" + j.name + "' has a zero axis");
-        axis.Normalize();
+        const double axis_length = std::sqrt(KDL::dot(axis, axis));  // not Norm(): it rounds below 1e-6 to 0
+        if (axis_length < 1e-12) throw ModelError("joint '" + j.name + "' has a zero axis");
+        axis = axis / axis_length;
         const KDL::Joint::JointType type =
             j.type == urdf::Joint::PRISMATIC ? KDL::Joint::TransAxis : KDL::Joint::RotAxis;
         const KDL::Joint kdl_joint(j.name, joint_frame.p, joint_frame.M * axis, type);

@@ -5,15 +5,10 @@
 
 #include "natmotion/dynamics.hpp"
 #include "natmotion/operational_space.hpp"
+#include "natmotion/pose.hpp"
 
 namespace natmotion {
 namespace {
-
-Eigen::Matrix<double, 6, 1> to_vector(const KDL::Twist& t) {
-    Eigen::Matrix<double, 6, 1> v;
-    v << t.vel.x(), t.vel.y(), t.vel.z(), t.rot.x(), t.rot.y(), t.rot.z();
-    return v;
-}
 
 KDL::Frame tool_pose(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q) {
     KDL::Frame pose = KDL::Frame::Identity();
@@ -43,6 +38,8 @@ RealtimeStep::RealtimeStep(std::shared_ptr<Simulation> simulation, StepOptions o
       options_(options),
       n_(simulation_ ? simulation_->model()->dof() : 0),
       data_(simulation_ ? simulation_->model() : throw std::invalid_argument("RealtimeStep needs a simulation")),
+      lambda_(6, kFullSingularThreshold),
+      j_bar_(Eigen::MatrixXd::Zero(n_, 6)),
       q_desired_(Eigen::VectorXd::Zero(n_)),
       saved_state_(Eigen::VectorXd::Zero(2 * n_)),
       measured_(Eigen::VectorXd::Zero(n_)),
@@ -73,7 +70,7 @@ void RealtimeStep::start_from(const Eigen::Ref<const Eigen::VectorXd>& q) noexce
     simulation_->state().head(n_) = q;
     simulation_->state().tail(n_).setZero();
     q_desired_ = q;
-    compute_operational_space(*simulation_->model(), data_, q);
+    compute_kinematics(*simulation_->model(), data_, q);
     last_pose_ = data_.tool_pose;
     initialized_ = true;
     last_rejected_ = false;
@@ -96,18 +93,28 @@ bool RealtimeStep::pose_from_input(const Eigen::Vector3d& position, const Eigen:
     return true;
 }
 
+void RealtimeStep::tool_task_space(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+    const RobotModel& model = *simulation_->model();
+    compute_kinematics(model, data_, q);
+    compute_mass_matrix(model, data_, q);
+    data_.minv_jt.noalias() = data_.mass_inverse * data_.jacobian.transpose();
+    data_.lambda_inv.noalias() = data_.jacobian * data_.minv_jt;
+    lambda_.compute(data_.lambda_inv);
+    j_bar_.noalias() = data_.minv_jt * lambda_.inverse();
+}
+
 bool RealtimeStep::project(const KDL::Frame& pose) noexcept {
     const RobotModel& model = *simulation_->model();
     Eigen::VectorXd& state = simulation_->state();
-    for (int iteration = 0; iteration <= options_.projection_iterations; ++iteration) {
-        compute_operational_space(model, data_, state.head(n_));
-        const KDL::Twist error = KDL::diff(data_.tool_pose, pose);
-        position_error_ = error.vel.Norm();
-        rotation_error_ = error.rot.Norm();
+    for (int iteration = 0;; ++iteration) {
+        compute_kinematics(model, data_, state.head(n_));
+        error_ = pose_error(data_.tool_pose, pose);
+        position_error_ = error_.head<3>().norm();
+        rotation_error_ = error_.tail<3>().norm();
         if (position_error_ < options_.projection_tolerance && rotation_error_ < options_.projection_tolerance) return true;
         if (iteration == options_.projection_iterations) break;
-        error_ = to_vector(error);
-        correction_.noalias() = data_.j_bar * error_;
+        tool_task_space(state.head(n_));
+        correction_.noalias() = j_bar_ * error_;
         state.head(n_) += correction_;
     }
     // Not converged to the tolerance: acceptable while still within the resync tolerance.
@@ -134,35 +141,33 @@ StepStatus RealtimeStep::step(const Eigen::Vector3d& position, const Eigen::Vect
         }
         if (!initialized_ || last_rejected_) {
             // Start or resync from the robot when its measured q agrees with the measured pose.
-            const KDL::Twist offset = KDL::diff(tool_pose(model, measured_), pose_);
-            if (offset.vel.Norm() < options_.resync_tolerance && offset.rot.Norm() < options_.resync_tolerance) {
+            const Eigen::Matrix<double, 6, 1> offset = pose_error(tool_pose(model, measured_), pose_);
+            if (offset.head<3>().norm() < options_.resync_tolerance && offset.tail<3>().norm() < options_.resync_tolerance) {
                 start_from(measured_);
             }
         }
     }
     if (!initialized_) return reject(StepStatus::not_initialized);
 
-    const KDL::Twist motion = KDL::diff(last_pose_, pose_);
-    if (motion.vel.Norm() > options_.max_position_jump || motion.rot.Norm() > options_.max_rotation_jump) {
+    const Eigen::Matrix<double, 6, 1> motion = pose_error(last_pose_, pose_);
+    if (motion.head<3>().norm() > options_.max_position_jump || motion.tail<3>().norm() > options_.max_rotation_jump) {
         return reject(StepStatus::pose_jump);
     }
-    const double dt = simulation_->options().dt;
-    tool_twist_ = to_vector(motion) / dt;
+    tool_twist_ = motion / simulation_->options().dt;
 
     Eigen::VectorXd& state = simulation_->state();
     saved_state_ = state;
-    // data_ holds the operational space at the current q (from the last projection or start_from).
+    // Give the simulated tool the hand's velocity, changing nothing in the null space.
+    tool_task_space(state.head(n_));
     error_ = tool_twist_ - data_.jacobian * state.tail(n_);
-    state.tail(n_).noalias() += data_.j_bar * error_;
+    state.tail(n_).noalias() += j_bar_ * error_;
     simulation_->step();
     if (!state.allFinite()) {
         state = saved_state_;
-        compute_operational_space(model, data_, state.head(n_));
         return reject(StepStatus::simulation_diverged);
     }
     if (!project(pose_)) {
         state = saved_state_;
-        compute_operational_space(model, data_, state.head(n_));
         return reject(StepStatus::projection_failed);
     }
     q_desired_ = state.head(n_);

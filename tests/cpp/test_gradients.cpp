@@ -2,6 +2,9 @@
 #include "check.hpp"
 #include "fixtures.hpp"
 
+#include <kdl/chainjnttojacdotsolver.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+
 using namespace natmotion;
 
 namespace {
@@ -36,6 +39,38 @@ TEST_CASE("dA/dq and dJ/dq match central differences of KDL's A and J") {
             CHECK((data.djacobian_dq[k] - fd_j).norm() <= 1e-6 * (1.0 + fd_j.norm()));
         }
     }
+}
+
+TEST_CASE("own kinematics pass: J equals KDL's ChainJntToJacSolver, dJ/dt qd equals KDL's ChainJntToJacDotSolver") {
+    auto model = fixtures::lwr();
+    Data data(model);
+    KDL::ChainJntToJacSolver jacobian_solver(model->chain);
+    KDL::ChainJntToJacDotSolver jacobian_dot_solver(model->chain);
+    KDL::Jacobian reference(model->dof());
+    KDL::JntArrayVel qvel(model->dof());
+    KDL::Twist reference_jdot;
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<double> speed(-2.0, 2.0);
+    double worst_j = 0.0, worst_jdot = 0.0;
+    for (int trial = 0; trial < 50; ++trial) {
+        const Eigen::VectorXd q = fixtures::random_configuration(*model, rng);
+        Eigen::VectorXd qd(model->dof());
+        for (int i = 0; i < model->dof(); ++i) qd[i] = speed(rng);
+        compute_kinematics(*model, data, q);
+        compute_jacobian_dot_qdot(*model, data, qd);
+        qvel.q.data = q;
+        qvel.qdot.data = qd;
+        jacobian_solver.JntToJac(qvel.q, reference);
+        jacobian_dot_solver.JntToJacDot(qvel, reference_jdot);
+        worst_j = std::max(worst_j, (data.jacobian - reference.data).cwiseAbs().maxCoeff());
+        Eigen::Matrix<double, 6, 1> r;
+        r << reference_jdot.vel.x(), reference_jdot.vel.y(), reference_jdot.vel.z(), reference_jdot.rot.x(),
+            reference_jdot.rot.y(), reference_jdot.rot.z();
+        worst_jdot = std::max(worst_jdot, (data.jdot_qdot - r).cwiseAbs().maxCoeff() / (1.0 + r.norm()));
+    }
+    std::printf("  worst |J - J_kdl| %.2e, worst relative |Jdot qd - KDL| %.2e\n", worst_j, worst_jdot);
+    CHECK(worst_j < 1e-12);
+    CHECK(worst_jdot < 1e-10);
 }
 
 TEST_CASE("every measure's gradient matches a sixth-order central difference to 1e-6 relative") {

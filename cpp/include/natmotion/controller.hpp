@@ -99,9 +99,10 @@ private:
 
 class NullSpaceController {
 public:
-    //! singular_threshold: eigenvalue of Lambda^-1 below which Lambda is damped (see spectral_inverse.hpp).
+    //! singular_threshold: eigenvalue of each task's Lambda^-1 below which its Lambda is damped
+    //! (spectral_inverse.hpp); the default is the one of the full 6 x 6 tool Lambda (operational_space.hpp).
     NullSpaceController(std::shared_ptr<const RobotModel> model, std::vector<std::shared_ptr<Task>> tasks,
-                        double singular_threshold = 1e-3);
+                        double singular_threshold = 1e-6);
 
     //! The paper's controller (22): [ToolTask, PostureTask(strategy)].
     static std::shared_ptr<NullSpaceController> two_task(std::shared_ptr<const RobotModel> model,

@@ -36,6 +36,8 @@ struct Data {
     // --- kinematics and dynamics (dynamics.hpp) -------------------------------------------------
     Eigen::VectorXd q;                 //!< configuration the kinematic results belong to, in [rad]
     KDL::Frame tool_pose;              //!< tool frame in the base frame
+    std::vector<KDL::Frame> body_frames;  //!< frame of each body (segment tip) in the base frame
+    std::vector<KDL::Twist> joint_axes;   //!< unit twist S_i of each joint, base frame, at the base origin
     Matrix6Xd jacobian;                //!< J = [Jv; Jw], tool point, base frame (6 x n)
     Eigen::MatrixXd mass_matrix;       //!< A(q), in [kg m^2]
     Eigen::LLT<Eigen::MatrixXd> mass_llt;
@@ -59,7 +61,6 @@ struct Data {
     Eigen::MatrixXd nullspace;         //!< N = I - J_bar J (n x n)
 
     // --- derivatives with respect to q (derivatives.hpp) ----------------------------------------
-    std::vector<KDL::Twist> joint_axes;                 //!< unit twist of each joint, base frame, at the base origin
     std::vector<KDL::RigidBodyInertia> composite;       //!< inertia of bodies k..n, base frame
     std::vector<KDL::Wrench> composite_axis;            //!< composite[m] * joint_axes[j] for m >= j, at m * n + j
     std::vector<Eigen::MatrixXd> dmass_dq;              //!< dA/dq_k (n of n x n)
@@ -74,7 +75,7 @@ struct Data {
     Eigen::VectorXd scratch_qd, scratch_tau, scratch_slope, scratch_dqd;
     Eigen::VectorXd gradient_term, measure_gradient;
 
-    // --- KDL solvers and their buffers ----------------------------------------------------------
+    // --- KDL solvers and their buffers (jacobian_solver: KDL's own J, a reference for tests) -------
     KDL::JntArray kdl_q, kdl_qd, kdl_qdd, kdl_torque;
     KDL::JntArrayVel kdl_qvel;
     KDL::Wrenches kdl_wrenches;

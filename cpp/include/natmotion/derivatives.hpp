@@ -14,8 +14,8 @@
 
 namespace natmotion {
 
-//! dA/dq_k and dJ/dq_k for every k at q -> data.dmass_dq, data.djacobian_dq (and data.joint_axes,
-//! data.composite). Runs its own forward recursion, independent of compute_kinematics.
+//! dA/dq_k and dJ/dq_k for every k at q -> data.dmass_dq, data.djacobian_dq (and data.composite,
+//! data.composite_axis). Runs compute_kinematics at q first.
 void compute_derivatives(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
 
 }  // namespace natmotion

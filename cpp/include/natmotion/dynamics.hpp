@@ -8,7 +8,9 @@
 
 namespace natmotion {
 
-//! Tool pose and J = [Jv; Jw] (tool point, base frame) at q -> data.q, data.tool_pose, data.jacobian.
+//! Forward kinematics at q -> data.q, data.body_frames, data.joint_axes, data.tool_pose and
+//! J = [Jv; Jw] of the tool point in the base frame (column i = [v_i + w_i x p; w_i] from the
+//! joint twist S_i = (v_i, w_i) at the base origin), in one pass over the KDL segments.
 void compute_kinematics(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
 
 //! A(q), its Cholesky factor and its inverse -> data.mass_matrix, data.mass_llt, data.mass_inverse.
@@ -25,8 +27,8 @@ void compute_gravity(const RobotModel& model, Data& data, const Eigen::Ref<const
 void compute_bias_torque(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                          const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
 
-//! dJ/dt qd of the tool point (base frame, linear rows first) -> data.jdot_qdot.
-void compute_jacobian_dot_qdot(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
-                               const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
+//! dJ/dt qd of the tool point (base frame, linear rows first) -> data.jdot_qdot: the tool's
+//! acceleration at qdd = 0, from a = sum_i (v_{i-1} x S_i) qd_i. Needs compute_kinematics at the same q.
+void compute_jacobian_dot_qdot(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
 
 }  // namespace natmotion

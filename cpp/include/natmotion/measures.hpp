@@ -79,7 +79,8 @@ public:
     Measure(const RobotModel& model, std::vector<MeasureTerm> terms,
             std::shared_ptr<const FrictionModel> friction = nullptr);
 
-    //! c(q). Leaves the operational space at q in data. term_values, if given, receives each
+    //! c(q). Leaves in data the kinematics, A and the operational-space blocks the terms use
+    //! (compute_operational_blocks), at q. term_values, if given, receives each
     //! term's raw value (terms().size() entries).
     double value(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                  double* term_values = nullptr) const noexcept;

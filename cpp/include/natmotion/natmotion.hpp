@@ -10,6 +10,7 @@
 #include "natmotion/measures.hpp"
 #include "natmotion/model.hpp"
 #include "natmotion/operational_space.hpp"
+#include "natmotion/pose.hpp"
 #include "natmotion/simulation.hpp"
 #include "natmotion/step.hpp"
 #include "natmotion/strategies.hpp"

@@ -74,12 +74,16 @@ public:
 private:
     bool pose_from_input(const Eigen::Vector3d& position, const Eigen::Vector4d& quaternion, StepStatus& status) noexcept;
     bool project(const KDL::Frame& pose) noexcept;
+    //! J and J_bar = A^-1 J^T Lambda of the tool at q -> data_.jacobian, j_bar_.
+    void tool_task_space(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
     void start_from(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
 
     std::shared_ptr<Simulation> simulation_;
     StepOptions options_;
     int n_;
     Data data_;
+    DampedInverse lambda_;
+    Eigen::MatrixXd j_bar_;
     KDL::Frame pose_;         // input of this step
     KDL::Frame last_pose_;    // last accepted input
     Eigen::VectorXd q_desired_;

@@ -1,0 +1,218 @@
+// The null-space controller (21)-(22), its strategies and the simulation, on the LWR 4+.
+#include "check.hpp"
+#include "fixtures.hpp"
+
+using namespace natmotion;
+
+namespace {
+
+std::shared_ptr<ActiveStrategy> mass_friction_strategy(const std::shared_ptr<const RobotModel>& model,
+                                                       const Eigen::VectorXd& q0,
+                                                       GradientTiming timing = GradientTiming::zero_order_hold) {
+    Data data(model);
+    Measure measure(*model,
+                    {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5), MeasureTerm::joint_limits(0.1, 1.0)},
+                    std::make_shared<AtanFriction>(model->dof()));
+    measure.normalize_at(*model, data, q0);
+    return std::make_shared<ActiveStrategy>(model, measure, SentisGains{}, timing);
+}
+
+Eigen::VectorXd random_velocity(int n, std::mt19937& rng, double scale) {
+    std::uniform_real_distribution<double> u(-scale, scale);
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i) v[i] = u(rng);
+    return v;
+}
+
+//! A third task for the generic recursion: a 1-D joint PD that holds joint `joint` at `target`.
+class JointHoldTask : public Task {
+public:
+    JointHoldTask(int dof, int joint, double target) : dof_(dof), joint_(joint), target_(target) {}
+    int dimension() const override { return 1; }
+    void jacobian(const Data&, const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::MatrixXd> j) noexcept override {
+        j.setZero();
+        j(0, joint_) = 1.0;
+    }
+    void force(const TaskContext& c, Eigen::Ref<Eigen::VectorXd> f) noexcept override {
+        f[0] = c.lambda(0, 0) * (100.0 * (target_ - c.q[joint_]) - 20.0 * c.qd[joint_]);
+    }
+    std::string name() const override { return "joint_hold"; }
+
+private:
+    int dof_, joint_;
+    double target_;
+};
+
+}  // namespace
+
+TEST_CASE("null-space torques produce no tool acceleration: J A^-1 N^T F = 0 and J_bar^T N^T F = 0") {
+    auto model = fixtures::lwr();
+    std::mt19937 rng(11);
+    Data data(model);
+    double worst = 0.0;
+    for (int trial = 0; trial < 50; ++trial) {
+        const Eigen::VectorXd q = fixtures::random_configuration(*model, rng);
+        const Eigen::VectorXd qd = random_velocity(model->dof(), rng, 1.0);
+        auto controller = NullSpaceController::two_task(model, mass_friction_strategy(model, q));
+        controller->begin_step(q, qd);
+        controller->compute(data, q, qd);
+        // Compare with the tool acceleration the same force would give unprojected, J A^-1 F.
+        const auto* posture_task = dynamic_cast<const PostureTask*>(controller->tasks()[1].get());
+        const Eigen::VectorXd force = posture_task->posture_force() + data.bias_torque;
+        const Eigen::VectorXd& posture = controller->task_torque(1);
+        const Eigen::Matrix<double, 6, 1> tool_acceleration = data.jacobian * (data.mass_inverse * posture);
+        const Eigen::Matrix<double, 6, 1> unprojected = data.jacobian * (data.mass_inverse * force);
+        worst = std::max(worst, tool_acceleration.norm() / unprojected.norm());
+        // J_bar^T N^T F = 0 as well.
+        CHECK((controller->nullspace_after(0) * data.mass_inverse * data.jacobian.transpose()).norm() <
+              1e-9 * (data.mass_inverse * data.jacobian.transpose()).norm());
+        CHECK(posture.norm() > 0.0);
+    }
+    std::printf("  worst |J A^-1 N^T F| / |J A^-1 F| = %.2e\n", worst);
+    CHECK(worst < 1e-9);
+}
+
+TEST_CASE("under (22) the tool is a free body: xdd = Lambda^-1 w for a wrench w at the tool") {
+    auto model = fixtures::lwr();
+    std::mt19937 rng(12);
+    Data data(model), reference(model);
+    double worst = 0.0;
+    for (int trial = 0; trial < 50; ++trial) {
+        const Eigen::VectorXd q = fixtures::random_configuration(*model, rng);
+        const Eigen::VectorXd qd = random_velocity(model->dof(), rng, 1.0);
+        Eigen::Matrix<double, 6, 1> wrench;
+        wrench << random_velocity(6, rng, 10.0);
+        auto controller = NullSpaceController::two_task(model, mass_friction_strategy(model, q));
+        controller->begin_step(q, qd);
+        controller->compute(data, q, qd);
+        // Plant: A qdd + b + g = Gamma + J^T w, with b + g from an independent RNE call.
+        compute_bias_torque(*model, reference, q, qd);
+        compute_operational_space(*model, reference, q);
+        const Eigen::VectorXd qdd =
+            reference.mass_llt.solve(controller->torque() - reference.bias_torque + reference.jacobian.transpose() * wrench);
+        compute_jacobian_dot_qdot(*model, reference, qd);
+        const Eigen::Matrix<double, 6, 1> xdd = reference.jacobian * qdd + reference.jdot_qdot;
+        const Eigen::Matrix<double, 6, 1> expected = reference.lambda_inv * wrench;
+        worst = std::max(worst, (xdd - expected).norm() / expected.norm());
+    }
+    std::printf("  worst relative |xdd - Lambda^-1 w| = %.2e\n", worst);
+    CHECK(worst < 1e-8);
+}
+
+TEST_CASE("simulated self-motion: the tool twist stays at numerical zero while the posture moves") {
+    auto model = fixtures::lwr();
+    std::mt19937 rng(13);
+    Data data(model);
+    for (int trial = 0; trial < 3; ++trial) {
+        const Eigen::VectorXd q0 = fixtures::random_configuration(*model, rng, 0.5);
+        auto controller = NullSpaceController::two_task(model, mass_friction_strategy(model, q0));
+        Simulation simulation(model, controller);
+        simulation.reset(q0, Eigen::VectorXd::Zero(model->dof()));
+        compute_kinematics(*model, data, q0);
+        const KDL::Frame start = data.tool_pose;
+        double max_twist = 0.0, max_drift = 0.0, max_rotation = 0.0, moved = 0.0;
+        for (int k = 0; k < 2000; ++k) {  // 2 s, no projection: the controller alone holds the tool
+            simulation.step();
+            compute_kinematics(*model, data, simulation.q());
+            max_twist = std::max(max_twist, (data.jacobian * simulation.qd()).norm());
+            const Eigen::Matrix<double, 6, 1> drift = pose_error(start, data.tool_pose);
+            max_drift = std::max(max_drift, drift.head<3>().norm());
+            max_rotation = std::max(max_rotation, drift.tail<3>().norm());
+            moved = std::max(moved, (simulation.q() - q0).norm());
+        }
+        std::printf("  trial %d: posture moved %.3f rad, max tool twist %.2e, drift %.2e m / %.2e rad over 2 s\n", trial,
+                    moved, max_twist, max_drift, max_rotation);
+        CHECK(moved > 1e-3);
+        CHECK(max_twist < 1e-6);
+        CHECK(max_drift < 1e-6);
+        CHECK(max_rotation < 1e-6);
+    }
+}
+
+TEST_CASE("a third task slots into the recursion (21) without touching the controller") {
+    auto model = fixtures::lwr();
+    std::mt19937 rng(14);
+    Data data(model);
+    const int n = model->dof();
+    const Eigen::VectorXd q = fixtures::random_configuration(*model, rng);
+    const Eigen::VectorXd qd = random_velocity(n, rng, 0.5);
+    {
+        // Three tasks with room for each: hold joint 0, hold joint 2, optimize the rest.
+        NullSpaceController controller(model, {std::make_shared<JointHoldTask>(n, 0, q[0] + 0.1),
+                                               std::make_shared<JointHoldTask>(n, 2, q[2] - 0.1),
+                                               std::make_shared<PostureTask>(n, mass_friction_strategy(model, q))});
+        controller.begin_step(q, qd);
+        controller.compute(data, q, qd);
+        const Eigen::VectorXd a2 = data.mass_inverse * controller.task_torque(1);
+        const Eigen::VectorXd a3 = data.mass_inverse * controller.task_torque(2);
+        const Eigen::RowVectorXd j1 = Eigen::RowVectorXd::Unit(n, 0);
+        const Eigen::RowVectorXd j21 = Eigen::RowVectorXd::Unit(n, 2) * controller.nullspace_after(0);
+        CHECK(a2.norm() > 1e-3 && a3.norm() > 1e-3);
+        CHECK(std::abs(j1.dot(a2)) < 1e-12 * a2.norm());   // task 2 leaves task 1 alone
+        CHECK(std::abs(j1.dot(a3)) < 1e-12 * a3.norm());   // task 3 leaves task 1 alone
+        CHECK(std::abs(j21.dot(a3)) < 1e-12 * a3.norm());  // and task 2
+        CHECK((controller.torque() - controller.task_torque(0) - controller.task_torque(1) - controller.task_torque(2))
+                  .norm() < 1e-12 * controller.torque().norm());
+    }
+    {
+        // Tool (6) + joint hold (1) use all 7 joints: nothing is left for the posture.
+        NullSpaceController controller(model, {std::make_shared<ToolTask>(), std::make_shared<JointHoldTask>(n, 0, q[0] + 0.1),
+                                               std::make_shared<PostureTask>(n, mass_friction_strategy(model, q))});
+        controller.begin_step(q, qd);
+        controller.compute(data, q, qd);
+        const Eigen::VectorXd a2 = data.mass_inverse * controller.task_torque(1);
+        const Eigen::VectorXd a3 = data.mass_inverse * controller.task_torque(2);
+        CHECK(a2.norm() > 1e-3);
+        CHECK((data.jacobian * a2).norm() < 1e-10 * a2.norm());
+        CHECK(a3.norm() < 1e-8 * a2.norm());
+    }
+}
+
+TEST_CASE("strategies: fixed posture pulls towards q*, damped only damps, elbow_up raises the elbow") {
+    auto model = fixtures::lwr();
+    std::mt19937 rng(15);
+    Data data(model);
+    const int n = model->dof();
+    const Eigen::VectorXd q = fixtures::random_configuration(*model, rng);
+    compute_mass_matrix(*model, data, q);
+    Eigen::VectorXd f(n);
+
+    FixedPostureStrategy fixed(q + Eigen::VectorXd::Constant(n, 0.1));
+    fixed.posture_force(data, q, Eigen::VectorXd::Zero(n), f);
+    CHECK((f - Eigen::VectorXd::Constant(n, 10.0)).norm() < 1e-12);  // K (q* - q) with K = 100 Nm/rad
+    const Eigen::VectorXd qd = random_velocity(n, rng, 1.0);
+    fixed.posture_force(data, q + Eigen::VectorXd::Constant(n, 0.1), qd, f);
+    for (int i = 0; i < n; ++i) CHECK_NEAR(f[i], -2.0 * 0.1 * std::sqrt(100.0 * data.mass_matrix(i, i)) * qd[i], 1e-12);
+
+    DampedStrategy damped;
+    damped.posture_force(data, q, qd, f);
+    CHECK(f.dot(qd) < 0.0);  // dissipative
+    damped.posture_force(data, q, Eigen::VectorXd::Zero(n), f);
+    CHECK(f.norm() == 0.0);
+
+    ElbowUpStrategy elbow(model);
+    elbow.posture_force(data, q, Eigen::VectorXd::Zero(n), f);
+    const double height = elbow.elbow_height();
+    // A small step along F_p (a descent direction of -z_elbow at rest) raises the elbow.
+    elbow.posture_force(data, q + 1e-4 * f.normalized(), Eigen::VectorXd::Zero(n), f);
+    CHECK(elbow.elbow_height() > height);
+    // Elbow height equals the z of the link frame after joint A3 (segment 3), computed by hand.
+    KDL::Frame frame = KDL::Frame::Identity();
+    for (int k = 0; k <= 3; ++k) frame = frame * model->chain.getSegment(k).pose(q[k]);
+    elbow.posture_force(data, q, Eigen::VectorXd::Zero(n), f);
+    CHECK_NEAR(elbow.elbow_height(), frame.p.z(), 1e-12);
+}
+
+TEST_CASE("Sentis saturation (20): |w_des| <= w_max and F_p = -kd (qd - v w_des)") {
+    const SentisGains gains;
+    Eigen::VectorXd gradient(3), qd = Eigen::VectorXd::Zero(3), f(3);
+    gradient << 10.0, -20.0, 5.0;  // w_des = -(50/10) grad, |w_des| = 114.6 > 10: saturated
+    sentis_force(gains, gradient, qd, f);
+    CHECK_NEAR((f / gains.kd).norm(), gains.w_max, 1e-12);
+    CHECK(f.dot(gradient) < 0.0);
+    gradient *= 1e-3;  // |w_des| = 0.1146: not saturated
+    sentis_force(gains, gradient, qd, f);
+    CHECK((f + gains.kp * gradient).norm() < 1e-15);
+}
+
+TEST_MAIN()

@@ -11,6 +11,7 @@ endif()
 option(BUILD_SHARED_LIBS "Build natmotion as a shared library" ON)
 option(NATMOTION_BUILD_TESTS "Build the C++ tests" ON)
 option(NATMOTION_BUILD_BENCHMARKS "Build the C++ benchmarks" ON)
+option(NATMOTION_BUILD_EXAMPLES "Build the C++ examples" ON)
 option(NATMOTION_BUILD_PYTHON "Build the Python extension module" OFF)
 # -march=native needs Eigen's alignment pinned to what Debian's KDL was built with, or KDL crashes.
 option(NATMOTION_NATIVE "Compile with -march=native (pins EIGEN_MAX_ALIGN_BYTES=16 for Debian's KDL)" OFF)

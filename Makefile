@@ -46,6 +46,7 @@ downstream: cpp
 	cmake -S tests/downstream -B $(BUILD)/downstream -DCMAKE_PREFIX_PATH=$(INSTALL_PREFIX) > /dev/null
 	cmake --build $(BUILD)/downstream -j$(JOBS)
 	$(BUILD)/downstream/natmotion_downstream
+	$(BUILD)/downstream/examples/natmotion_realtime_loop --seconds 2
 
 $(VENV_PY):
 	$(PYTHON) -m venv $(VENV)

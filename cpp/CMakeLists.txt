@@ -1,6 +1,7 @@
 add_library(natmotion
   src/model.cpp
   src/data.cpp
+  src/damped_inverse.cpp
   src/dynamics.cpp
   src/operational_space.cpp
   src/derivatives.cpp
@@ -42,6 +43,9 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/natmotionConfigVers
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/natmotionConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/natmotionConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/natmotion COMPONENT cpp)
 
+if(NATMOTION_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
 if(NATMOTION_BUILD_PYTHON)
   add_subdirectory(bindings)
 endif()

@@ -76,6 +76,8 @@ std::string index_string(py::ssize_t flat, const py::array& a) {
 //! Any array-like of real numbers -> C-ordered float64 array (no size check yet).
 FloatArray float_array(py::handle obj, const std::string& name) {
     if (obj.is_none()) throw py::type_error(name + " must be an array of real numbers, got None");
+    // Fast path: already a C-contiguous float64 array.
+    if (py::array_t<double, py::array::c_style>::check_(obj)) return py::reinterpret_borrow<FloatArray>(obj);
     py::module_ np = py::module_::import("numpy");
     py::object arr;
     try {
@@ -405,8 +407,9 @@ tip: tip link of the chain; None: the single leaf below the base (ModelError whe
 tool: 4x4 homogeneous transform of the tool centre point in the tip link frame (position in m);
     None: identity. Must be finite with a proper orthonormal rotation block.
 gravity: gravity acceleration in the base frame, 3 entries in m/s^2; None: [0, 0, -9.81].
-locked: positions (rad or m) of movable joints off the chain (fingers, ...), or of chain joints
-    to lock, by joint name; joints not named are locked at 0. Mimic joints are always locked.
+locked: positions (rad or m) by joint name of movable joints off the chain (fingers, ...), which
+    are then lumped at that position, or of chain joints, which are then removed from the chain.
+    Off-chain joints not named are locked at 0; mimic joints on the chain are always locked.
 
 Off-chain bodies are lumped into the chain link that carries them.
 Raises ModelError (a ValueError) for unknown or ambiguous links, a malformed URDF or bad

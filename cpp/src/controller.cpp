@@ -106,6 +106,8 @@ void NullSpaceController::compute(Data& data, const Eigen::Ref<const Eigen::Vect
     compute_bias_torque(model, data, q, qd);
     compute_jacobian_dot_qdot(model, data, qd);
 
+    // Products below are small (n x 6 and n x n): lazyProduct keeps Eigen off its blocked GEMM path,
+    // which costs several times more at these sizes.
     nullspace_.setIdentity();
     torque_.setZero();
     const std::size_t last = tasks_.size() - 1;
@@ -116,20 +118,20 @@ void NullSpaceController::compute(Data& data, const Eigen::Ref<const Eigen::Vect
         if (k == 0) {
             level.jacobian = level.task_jacobian;
         } else {
-            level.jacobian.noalias() = level.task_jacobian * nullspace_;
+            level.jacobian.noalias() = level.task_jacobian.lazyProduct(nullspace_);
         }
         const bool restricted_needed = k < last || task.needs_lambda();
         if (restricted_needed) {
-            level.minv_jt.noalias() = data.mass_inverse * level.jacobian.transpose();
-            level.lambda_inv.noalias() = level.jacobian * level.minv_jt;
+            level.minv_jt.noalias() = data.mass_inverse.lazyProduct(level.jacobian.transpose());
+            level.lambda_inv.noalias() = level.jacobian.lazyProduct(level.minv_jt);
             level.lambda.compute(level.lambda_inv);
-            level.jacobian_bar.noalias() = level.minv_jt * level.lambda.inverse();
+            level.jacobian_bar.noalias() = level.minv_jt.lazyProduct(level.lambda.inverse());
         }
         const TaskContext context{model, data, q_, qd_, level.jacobian, level.lambda.inverse(), level.jacobian_bar};
         task.force(context, level.force);
         level.torque.noalias() = level.jacobian.transpose() * level.force;
         torque_ += level.torque;
-        if (k < last) nullspace_.noalias() -= level.jacobian_bar * level.jacobian;
+        if (k < last) nullspace_.noalias() -= level.jacobian_bar.lazyProduct(level.jacobian);
         level.nullspace_after = nullspace_;
     }
 }

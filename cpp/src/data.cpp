@@ -12,6 +12,7 @@ Data::Data(std::shared_ptr<const RobotModel> model_in)
     : model(std::move(model_in)),
       n(model->dof()),
       q(Eigen::VectorXd::Zero(n)),
+      mass_q(Eigen::VectorXd::Zero(n)),
       body_frames(n),
       joint_axes(n),
       jacobian(Matrix6Xd::Zero(6, n)),

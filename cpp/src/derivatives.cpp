@@ -6,13 +6,8 @@ namespace natmotion {
 
 void compute_derivatives(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
     const int n = data.n;
-    compute_kinematics(model, data, q);
-    for (int k = 0; k < n; ++k) data.composite[k] = data.body_frames[k] * model.chain.getSegment(k).getInertia();
+    if (!data.has_mass_matrix || data.mass_q != q) compute_mass_matrix(model, data, q);
     const KDL::Vector tool = data.tool_pose.p;
-    for (int k = n - 2; k >= 0; --k) data.composite[k] = data.composite[k] + data.composite[k + 1];
-    for (int m = 0; m < n; ++m) {
-        for (int j = 0; j <= m; ++j) data.composite_axis[m * n + j] = data.composite[m] * data.joint_axes[j];
-    }
 
     for (int k = 0; k < n; ++k) {
         const KDL::Twist& sk = data.joint_axes[k];

@@ -28,8 +28,15 @@ std::string list(const Eigen::VectorXd& v) {
 
 }  // namespace
 
+namespace {
+int checked_dof(int dof) {
+    if (dof < 1) throw std::invalid_argument("dof must be >= 1, got " + std::to_string(dof));
+    return dof;
+}
+}  // namespace
+
 AtanFriction::AtanFriction(int dof, double tau_max, double beta)
-    : AtanFriction(Eigen::VectorXd::Constant(dof, tau_max), Eigen::VectorXd::Constant(dof, beta)) {}
+    : AtanFriction(Eigen::VectorXd::Constant(checked_dof(dof), tau_max), Eigen::VectorXd::Constant(dof, beta)) {}
 
 AtanFriction::AtanFriction(const Eigen::VectorXd& tau_max, const Eigen::VectorXd& beta)
     : tau_max_(tau_max), beta_(beta) {

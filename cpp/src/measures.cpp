@@ -31,9 +31,9 @@ void block_derivatives(Data& d, int offset, const SpectralInverse<3>& lambda, st
         const auto djb = d.djacobian_dq[k].middleRows<3>(offset);
         // dX = A^-1 (dJ_b^T - dA X), kept in dj_bar[k] until dJ_bar replaces it.
         d.scratch_n3.noalias() = djb.transpose();
-        d.scratch_n3.noalias() -= d.dmass_dq[k] * x;
+        d.scratch_n3.noalias() -= d.dmass_dq[k].lazyProduct(x);
         MatrixN3& dx = dj_bar[k];
-        dx.noalias() = d.mass_inverse * d.scratch_n3;
+        dx.noalias() = d.mass_inverse.lazyProduct(d.scratch_n3);
         Eigen::Matrix3d dl;
         dl.noalias() = djb * x;
         dl.noalias() += jb * dx;

@@ -1,6 +1,7 @@
 #include "natmotion/model.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <mutex>
@@ -90,6 +91,7 @@ KDL::RigidBodyInertia link_inertia(const urdf::Link& link) {
 }
 
 std::string read_file(const std::string& path) {
+    if (std::filesystem::is_directory(path)) throw FileNotFoundError("URDF path is a directory, not a file: '" + path + "'");
     std::ifstream file(path, std::ios::binary);
     if (!file) throw FileNotFoundError("URDF file not found or not readable: '" + path + "'");
     std::ostringstream text;
@@ -142,6 +144,9 @@ std::shared_ptr<const RobotModel> load_urdf_string(const std::string& xml, const
     if (!std::isfinite(options.gravity.norm())) throw ModelError("gravity has a non-finite component");
     for (int i = 0; i < 3; ++i) {
         if (!std::isfinite(options.tool.p[i])) throw ModelError("tool offset has a non-finite position");
+        for (int j = 0; j < 3; ++j) {
+            if (!std::isfinite(options.tool.M(i, j))) throw ModelError("tool offset has a non-finite rotation");
+        }
     }
     for (const auto& [name, value] : options.locked_positions) {
         if (!urdf->getJoint(name)) throw ModelError("locked joint '" + name + "' is not in the URDF");

@@ -1,5 +1,6 @@
 #include "natmotion/operational_space.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "natmotion/dynamics.hpp"
@@ -14,8 +15,8 @@ void compute_operational_space(const RobotModel& model, Data& data,
 }
 
 void compute_operational_blocks(Data& data, bool linear, bool angular, bool full) noexcept {
-    data.minv_jt.noalias() = data.mass_inverse * data.jacobian.transpose();
-    data.lambda_inv.noalias() = data.jacobian * data.minv_jt;
+    data.minv_jt.noalias() = data.mass_inverse.lazyProduct(data.jacobian.transpose());
+    data.lambda_inv.noalias() = data.jacobian.lazyProduct(data.minv_jt);
     data.lambda_inv = 0.5 * (data.lambda_inv + data.lambda_inv.transpose()).eval();
     if (linear) {
         data.lambda_v_inv = data.lambda_inv.topLeftCorner<3, 3>();
@@ -31,12 +32,14 @@ void compute_operational_blocks(Data& data, bool linear, bool angular, bool full
         data.lambda.compute(data.lambda_inv);
         data.j_bar.noalias() = data.minv_jt * data.lambda.inverse();
         data.nullspace.setIdentity();
-        data.nullspace.noalias() -= data.j_bar * data.jacobian;
+        data.nullspace.noalias() -= data.j_bar.lazyProduct(data.jacobian);
     }
 }
 
 void set_singular_thresholds(Data& data, double block_threshold, double full_threshold) {
-    if (!(block_threshold > 0.0) || !(full_threshold > 0.0)) throw std::invalid_argument("singular thresholds must be > 0");
+    if (!(block_threshold > 0.0 && std::isfinite(block_threshold)) || !(full_threshold > 0.0 && std::isfinite(full_threshold))) {
+        throw std::invalid_argument("singular thresholds must be finite and > 0");
+    }
     data.lambda_v.set_threshold(block_threshold);
     data.lambda_w.set_threshold(block_threshold);
     data.lambda.set_threshold(full_threshold);

@@ -97,10 +97,10 @@ void RealtimeStep::tool_task_space(const Eigen::Ref<const Eigen::VectorXd>& q) n
     const RobotModel& model = *simulation_->model();
     compute_kinematics(model, data_, q);
     compute_mass_matrix(model, data_, q);
-    data_.minv_jt.noalias() = data_.mass_inverse * data_.jacobian.transpose();
-    data_.lambda_inv.noalias() = data_.jacobian * data_.minv_jt;
+    data_.minv_jt.noalias() = data_.mass_inverse.lazyProduct(data_.jacobian.transpose());
+    data_.lambda_inv.noalias() = data_.jacobian.lazyProduct(data_.minv_jt);
     lambda_.compute(data_.lambda_inv);
-    j_bar_.noalias() = data_.minv_jt * lambda_.inverse();
+    j_bar_.noalias() = data_.minv_jt.lazyProduct(lambda_.inverse());
 }
 
 bool RealtimeStep::project(const KDL::Frame& pose) noexcept {

@@ -1,4 +1,16 @@
-foreach(name test_gradients)
+foreach(name test_gradients test_model test_planar test_operational_space test_friction test_allocations)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE natmotion::natmotion)
+  target_compile_definitions(${name} PRIVATE NATMOTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+endforeach()
+# test_allocations interposes malloc/free and operator new/delete: export them from the executable
+# so that the shared libraries (natmotion, KDL, libstdc++) bind to the counting versions.
+set_target_properties(test_allocations PROPERTIES ENABLE_EXPORTS ON)
+target_compile_options(test_allocations PRIVATE -fno-builtin-malloc -fno-builtin-free)
+
+# Controller, simulation and the real-time step.
+foreach(name test_controller test_step)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE natmotion::natmotion)
   target_compile_definitions(${name} PRIVATE NATMOTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

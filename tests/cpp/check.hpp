@@ -2,6 +2,7 @@
 // A minimal test harness: CHECK records failures, main() of each test prints "N passed, N failed".
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <functional>
 #include <string>
 #include <vector>
@@ -78,6 +79,35 @@ inline int run_all() {
             check_thrown_ = true;                                     \
         }                                                             \
         if (!check_thrown_) check::fail(__FILE__, __LINE__, "no exception from " #expr); \
+    } while (0)
+
+// expr throws an exception of type Type (or derived) whose what() contains the string `needle`.
+#define CHECK_THROWS_WITH(expr, Type, needle)                                                       \
+    do {                                                                                            \
+        bool check_ok_ = false;                                                                     \
+        std::string check_what_ = "no exception";                                                   \
+        try {                                                                                       \
+            (void)(expr);                                                                           \
+        } catch (const Type& check_e_) {                                                            \
+            check_what_ = check_e_.what();                                                          \
+            check_ok_ = check_what_.find(needle) != std::string::npos;                              \
+            if (!check_ok_) check_what_ = "message \"" + check_what_ + "\" does not contain \"" +    \
+                                          std::string(needle) + "\"";                               \
+        } catch (const std::exception& check_e_) {                                                  \
+            check_what_ = std::string("wrong exception type, what(): ") + check_e_.what();          \
+        } catch (...) {                                                                             \
+            check_what_ = "exception not derived from std::exception";                              \
+        }                                                                                           \
+        if (!check_ok_) check::fail(__FILE__, __LINE__, std::string(#expr " -> " #Type ": ") + check_what_); \
+    } while (0)
+
+// expr throws an exception of type Type (or derived).
+#define CHECK_THROWS_AS(expr, Type) CHECK_THROWS_WITH(expr, Type, "")
+
+// cond, with a message printed on failure.
+#define CHECK_MSG(cond, msg)                                                              \
+    do {                                                                                  \
+        if (!(cond)) check::fail(__FILE__, __LINE__, std::string(#cond ": ") + (msg));   \
     } while (0)
 
 #define TEST_MAIN() \

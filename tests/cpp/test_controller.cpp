@@ -2,6 +2,8 @@
 #include "check.hpp"
 #include "fixtures.hpp"
 
+#include <Eigen/Eigenvalues>
+
 using namespace natmotion;
 
 namespace {
@@ -49,27 +51,34 @@ TEST_CASE("null-space torques produce no tool acceleration: J A^-1 N^T F = 0 and
     auto model = fixtures::lwr();
     std::mt19937 rng(11);
     Data data(model);
-    double worst = 0.0;
+    double worst = 0.0, worst_condition = 0.0;
     for (int trial = 0; trial < 50; ++trial) {
         const Eigen::VectorXd q = fixtures::random_configuration(*model, rng);
         const Eigen::VectorXd qd = random_velocity(model->dof(), rng, 1.0);
         auto controller = NullSpaceController::two_task(model, mass_friction_strategy(model, q));
         controller->begin_step(q, qd);
         controller->compute(data, q, qd);
-        // Compare with the tool acceleration the same force would give unprojected, J A^-1 F.
+        // Compare with the tool acceleration the same force would give unprojected, J A^-1 F. The
+        // identity is as exact as the inverse of the 6 x 6 Lambda^-1: allow 1e-14 times its condition.
+        const Eigen::MatrixXd lambda_inv = data.jacobian * data.mass_inverse * data.jacobian.transpose();
+        const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(lambda_inv).eigenvalues();
+        const double tolerance = 1e-14 * eig.maxCoeff() / eig.minCoeff() + 1e-12;
         const auto* posture_task = dynamic_cast<const PostureTask*>(controller->tasks()[1].get());
         const Eigen::VectorXd force = posture_task->posture_force() + data.bias_torque;
         const Eigen::VectorXd& posture = controller->task_torque(1);
         const Eigen::Matrix<double, 6, 1> tool_acceleration = data.jacobian * (data.mass_inverse * posture);
         const Eigen::Matrix<double, 6, 1> unprojected = data.jacobian * (data.mass_inverse * force);
-        worst = std::max(worst, tool_acceleration.norm() / unprojected.norm());
-        // J_bar^T N^T F = 0 as well.
+        const double ratio = tool_acceleration.norm() / unprojected.norm();
+        worst = std::max(worst, ratio);
+        worst_condition = std::max(worst_condition, eig.maxCoeff() / eig.minCoeff());
+        CHECK(ratio < tolerance);
+        // J_bar^T N^T F = 0 for every F, i.e. N A^-1 J^T = 0.
         CHECK((controller->nullspace_after(0) * data.mass_inverse * data.jacobian.transpose()).norm() <
-              1e-9 * (data.mass_inverse * data.jacobian.transpose()).norm());
+              tolerance * (data.mass_inverse * data.jacobian.transpose()).norm());
         CHECK(posture.norm() > 0.0);
     }
-    std::printf("  worst |J A^-1 N^T F| / |J A^-1 F| = %.2e\n", worst);
-    CHECK(worst < 1e-9);
+    std::printf("  worst |J A^-1 N^T F| / |J A^-1 F| = %.2e (largest condition of Lambda^-1: %.1e)\n", worst,
+                worst_condition);
 }
 
 TEST_CASE("under (22) the tool is a free body: xdd = Lambda^-1 w for a wrench w at the tool") {

@@ -73,6 +73,25 @@ TEST_CASE("own kinematics pass: J equals KDL's ChainJntToJacSolver, dJ/dt qd equ
     CHECK(worst_jdot < 1e-10);
 }
 
+TEST_CASE("composite-rigid-body A and its hand-made inverse equal KDL's JntToMass and A^-1") {
+    auto model = fixtures::lwr();
+    Data data(model);
+    std::mt19937 rng(5);
+    double worst_a = 0.0, worst_inverse = 0.0;
+    for (int trial = 0; trial < 50; ++trial) {
+        const Eigen::VectorXd q = fixtures::random_configuration(*model, rng);
+        compute_mass_matrix(*model, data, q);
+        data.kdl_q.data = q;
+        data.dynamics_solver.JntToMass(data.kdl_q, data.kdl_mass);
+        worst_a = std::max(worst_a, (data.mass_matrix - data.kdl_mass.data).norm() / data.kdl_mass.data.norm());
+        const Eigen::MatrixXd identity = data.mass_inverse * data.kdl_mass.data;
+        worst_inverse = std::max(worst_inverse, (identity - Eigen::MatrixXd::Identity(7, 7)).norm());
+    }
+    std::printf("  worst relative |A - A_kdl| %.2e, worst |A^-1 A_kdl - I| %.2e\n", worst_a, worst_inverse);
+    CHECK(worst_a < 1e-12);
+    CHECK(worst_inverse < 1e-9);
+}
+
 TEST_CASE("every measure's gradient matches a sixth-order central difference to 1e-6 relative") {
     auto model = fixtures::lwr();
     Data data(model);

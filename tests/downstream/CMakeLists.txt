@@ -8,3 +8,7 @@ endif()
 find_package(natmotion 0.1 CONFIG REQUIRED)
 add_executable(natmotion_downstream main.cpp)
 target_link_libraries(natmotion_downstream PRIVATE natmotion::natmotion)
+
+# The library's examples, built here against the installed package only.
+include(GNUInstallDirs)
+add_subdirectory(${CMAKE_CURRENT_LIST_DIR}/../../cpp/examples examples)

@@ -12,26 +12,16 @@
 
 namespace natmotion {
 
+//! inverse = M^-1 from the Cholesky factor of M (lower triangle of llt.matrixLLT()), by plain loops:
+//! at n <= 12 Eigen's blocked triangular solves cost about ten times more. No allocation.
+void inverse_from_cholesky(const Eigen::LLT<Eigen::MatrixXd>& llt, Eigen::MatrixXd& inverse) noexcept;
+
 class DampedInverse {
 public:
     DampedInverse(int size, double threshold)
         : llt_(size), inverse_(Eigen::MatrixXd::Zero(size, size)), spectral_(threshold, size), threshold_(threshold) {}
 
-    void compute(const Eigen::Ref<const Eigen::MatrixXd>& m) noexcept {
-        llt_.compute(m);
-        if (llt_.info() == Eigen::Success) {
-            inverse_.setIdentity();
-            llt_.solveInPlace(inverse_);
-            const double norm = inverse_.norm();
-            if (std::isfinite(norm) && norm * threshold_ < 1.0) {
-                damped_ = false;
-                return;
-            }
-        }
-        spectral_.compute(m);
-        inverse_ = spectral_.inverse();
-        damped_ = true;
-    }
+    void compute(const Eigen::Ref<const Eigen::MatrixXd>& m) noexcept;
 
     const Eigen::MatrixXd& inverse() const { return inverse_; }
     //! True when the last compute() took the spectral (possibly damped) path.

@@ -35,6 +35,9 @@ struct Data {
 
     // --- kinematics and dynamics (dynamics.hpp) -------------------------------------------------
     Eigen::VectorXd q;                 //!< configuration the kinematic results belong to, in [rad]
+    Eigen::VectorXd mass_q;            //!< configuration the mass matrix (and composites) belong to
+    bool has_kinematics = false;
+    bool has_mass_matrix = false;
     KDL::Frame tool_pose;              //!< tool frame in the base frame
     std::vector<KDL::Frame> body_frames;  //!< frame of each body (segment tip) in the base frame
     std::vector<KDL::Twist> joint_axes;   //!< unit twist S_i of each joint, base frame, at the base origin
@@ -61,8 +64,8 @@ struct Data {
     Eigen::MatrixXd nullspace;         //!< N = I - J_bar J (n x n)
 
     // --- derivatives with respect to q (derivatives.hpp) ----------------------------------------
-    std::vector<KDL::RigidBodyInertia> composite;       //!< inertia of bodies k..n, base frame
-    std::vector<KDL::Wrench> composite_axis;            //!< composite[m] * joint_axes[j] for m >= j, at m * n + j
+    std::vector<KDL::RigidBodyInertia> composite;       //!< C_k: inertia of bodies k..n, base frame (compute_mass_matrix)
+    std::vector<KDL::Wrench> composite_axis;            //!< C_m S_j for m >= j, at m * n + j (compute_mass_matrix)
     std::vector<Eigen::MatrixXd> dmass_dq;              //!< dA/dq_k (n of n x n)
     std::vector<Matrix6Xd> djacobian_dq;                //!< dJ/dq_k (n of 6 x n)
     std::vector<Eigen::Matrix3d> dlambda_v_inv_dq;      //!< d Lambda_v^-1 / dq_k

@@ -14,8 +14,8 @@
 
 namespace natmotion {
 
-//! dA/dq_k and dJ/dq_k for every k at q -> data.dmass_dq, data.djacobian_dq (and data.composite,
-//! data.composite_axis). Runs compute_kinematics at q first.
+//! dA/dq_k and dJ/dq_k for every k at q -> data.dmass_dq, data.djacobian_dq. Uses the composite
+//! inertias of compute_mass_matrix, which it runs first unless data already holds them at this q.
 void compute_derivatives(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
 
 }  // namespace natmotion

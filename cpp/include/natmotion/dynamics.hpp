@@ -13,7 +13,9 @@ namespace natmotion {
 //! joint twist S_i = (v_i, w_i) at the base origin), in one pass over the KDL segments.
 void compute_kinematics(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
 
-//! A(q), its Cholesky factor and its inverse -> data.mass_matrix, data.mass_llt, data.mass_inverse.
+//! A(q) by the composite-rigid-body algorithm, its Cholesky factor and its inverse -> data.mass_matrix,
+//! data.mass_llt, data.mass_inverse (and data.composite, data.composite_axis). Runs
+//! compute_kinematics first unless data already holds the kinematics at this q.
 void compute_mass_matrix(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
 
 //! Coriolis and centrifugal torques b(q, qd) in [Nm] -> data.coriolis.

@@ -1,0 +1,132 @@
+// A 1 kHz control loop around the natmotion step, as a real-time process on the robot PC would run it:
+// absolute-time clock_nanosleep, SCHED_FIFO and mlockall when permitted, nothing allocated in the loop.
+// A simulated hand moves the tool; the loop reports the step latency and missed deadlines.
+//
+//   natmotion_realtime_loop [--seconds S] [--urdf PATH]
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <natmotion/natmotion.hpp>
+
+namespace {
+
+constexpr long kPeriodNs = 1000000;  // 1 ms
+
+long to_ns(const timespec& t) { return t.tv_sec * 1000000000L + t.tv_nsec; }
+
+timespec add_ns(timespec t, long ns) {
+    t.tv_nsec += ns;
+    while (t.tv_nsec >= 1000000000L) {
+        t.tv_nsec -= 1000000000L;
+        ++t.tv_sec;
+    }
+    return t;
+}
+
+void enter_real_time() {
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+        std::fprintf(stderr, "warning: mlockall failed (%s): page faults may delay the loop\n", std::strerror(errno));
+    }
+    sched_param param{};
+    param.sched_priority = 80;
+    if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
+        std::fprintf(stderr, "warning: SCHED_FIFO not permitted (%s): running with normal priority\n", std::strerror(errno));
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    double seconds = 10.0;
+    std::string urdf = natmotion::installed_model_path("kuka_lwr4plus.urdf");
+    for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        if (arg == "--seconds" && i + 1 < argc) {
+            seconds = std::atof(argv[++i]);
+        } else if (arg == "--urdf" && i + 1 < argc) {
+            urdf = argv[++i];
+        } else {
+            std::fprintf(stderr, "usage: %s [--seconds S] [--urdf PATH]\n", argv[0]);
+            return 2;
+        }
+    }
+    if (!(seconds > 0.0)) {
+        std::fprintf(stderr, "error: --seconds must be > 0\n");
+        return 2;
+    }
+
+    // Setup (may allocate and throw): model, active strategy (50/50 mass/friction), simulation, step.
+    std::shared_ptr<const natmotion::RobotModel> model;
+    try {
+        model = natmotion::load_urdf_file(urdf);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+        return 2;
+    }
+    const int n = model->dof();
+    Eigen::VectorXd q0 = Eigen::VectorXd::Zero(n);
+    const double start[] = {0.3, -0.6, 0.2, 1.2, -0.4, 0.8, 0.1};
+    for (int i = 0; i < n && i < 7; ++i) q0[i] = std::clamp(start[i], model->lower_limits[i], model->upper_limits[i]);
+    natmotion::Data data(model);
+    natmotion::Measure measure(*model,
+                               {natmotion::MeasureTerm::mass(0.5), natmotion::MeasureTerm::friction_force(0.05, 0.5),
+                                natmotion::MeasureTerm::joint_limits(0.1, 1.0)},
+                               std::make_shared<natmotion::AtanFriction>(n));
+    measure.normalize_at(*model, data, q0);
+    auto strategy = std::make_shared<natmotion::ActiveStrategy>(model, measure);
+    auto simulation =
+        std::make_shared<natmotion::Simulation>(model, natmotion::NullSpaceController::two_task(model, strategy));
+    natmotion::RealtimeStep step(simulation);
+    step.reset(q0);
+    natmotion::compute_kinematics(*model, data, q0);
+    const KDL::Frame home = data.tool_pose;
+
+    const long steps = static_cast<long>(seconds * 1000.0);
+    std::vector<double> latency_us(static_cast<std::size_t>(steps));
+    long missed = 0, rejected = 0;
+    enter_real_time();
+
+    // The simulated hand: the tool circles 5 cm around its start at 0.2 Hz (peak 6.3 cm/s).
+    timespec next{};
+    clock_gettime(CLOCK_MONOTONIC, &next);
+    for (long k = 0; k < steps; ++k) {
+        next = add_ns(next, kPeriodNs);
+        clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+        const double t = 1e-3 * static_cast<double>(k);
+        const double phase = 2.0 * M_PI * 0.2 * t;
+        const Eigen::Vector3d position(home.p.x() + 0.05 * (std::cos(phase) - 1.0), home.p.y() + 0.05 * std::sin(phase),
+                                       home.p.z());
+        double x, y, z, w;
+        home.M.GetQuaternion(x, y, z, w);
+        const Eigen::Vector4d quaternion(w, x, y, z);
+
+        timespec before{}, after{};
+        clock_gettime(CLOCK_MONOTONIC, &before);
+        const natmotion::StepStatus status = step.step(position, quaternion);
+        clock_gettime(CLOCK_MONOTONIC, &after);
+        // step.q_desired() would now go to the robot's null-space joint impedance.
+        latency_us[static_cast<std::size_t>(k)] = 1e-3 * static_cast<double>(to_ns(after) - to_ns(before));
+        if (status != natmotion::StepStatus::ok) ++rejected;
+        if (to_ns(after) > to_ns(next) + kPeriodNs) ++missed;
+    }
+
+    std::sort(latency_us.begin(), latency_us.end());
+    auto percentile = [&](double p) {
+        return latency_us[std::min(latency_us.size() - 1, static_cast<std::size_t>(p * latency_us.size()))];
+    };
+    std::printf("natmotion real-time loop: %ld steps at 1 kHz (%s, %d joints)\n", steps, model->robot_name.c_str(), n);
+    std::printf("step latency [us]: p50 %.1f  p99 %.1f  p99.9 %.1f  max %.1f\n", percentile(0.5), percentile(0.99),
+                percentile(0.999), latency_us.back());
+    std::printf("missed deadlines: %ld   rejected inputs: %ld   final tool error %.2e m\n", missed, rejected,
+                step.position_error());
+    return rejected == 0 ? 0 : 1;
+}

@@ -219,6 +219,32 @@ TEST_CASE("bad input returns an error status, keeps the last q_D, never emits Na
     (void)n;
 }
 
+TEST_CASE("optimize_posture: local minimum and maximum of the mass measure, the tool held") {
+    std::mt19937 rng(25);
+    auto model = fixtures::lwr();
+    Data data(model);
+    for (int trial = 0; trial < 2; ++trial) {
+        const Eigen::VectorXd q0 = fixtures::random_configuration(*model, rng, 0.4);
+        const Measure minimise(*model, {MeasureTerm::mass(1.0)});
+        const Measure maximise(*model, {MeasureTerm::mass(-1.0)});
+        const PostureOptimizationResult low = optimize_posture(model, minimise, q0);
+        const PostureOptimizationResult high = optimize_posture(model, maximise, q0);
+        std::printf("  trial %d: c_mass start %.4f, min %.4f (%.2f s, converged %d, limit %d), max %.4f (%.2f s, %d, %d)\n",
+                    trial, low.initial_value, low.value, low.time, low.converged, low.at_joint_limit, -high.value,
+                    high.time, high.converged, high.at_joint_limit);
+        CHECK(low.value <= low.initial_value);
+        CHECK(-high.value >= low.initial_value);
+        CHECK(low.tool_position_error < 1e-9 && high.tool_position_error < 1e-9);
+        // Independent check of the pose: forward kinematics of both optima against the start.
+        compute_kinematics(*model, data, q0);
+        const KDL::Frame start = data.tool_pose;
+        compute_kinematics(*model, data, low.q);
+        CHECK(pose_error(start, data.tool_pose).norm() < 1e-9);
+        compute_kinematics(*model, data, high.q);
+        CHECK(pose_error(start, data.tool_pose).norm() < 1e-9);
+    }
+}
+
 TEST_CASE("reset() rejects bad configurations with an exception (setup time)") {
     auto model = fixtures::lwr();
     Rig rig = make_rig(Eigen::VectorXd::Constant(model->dof(), 0.3));

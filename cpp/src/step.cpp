@@ -29,6 +29,7 @@ const char* to_string(StepStatus status) noexcept {
         case StepStatus::configuration_out_of_limits: return "configuration_out_of_limits";
         case StepStatus::projection_failed: return "projection_failed";
         case StepStatus::simulation_diverged: return "simulation_diverged";
+        case StepStatus::joint_limit_reached: return "joint_limit_reached";
     }
     return "unknown";
 }
@@ -75,6 +76,14 @@ void RealtimeStep::start_from(const Eigen::Ref<const Eigen::VectorXd>& q) noexce
     initialized_ = true;
     last_rejected_ = false;
     position_error_ = rotation_error_ = 0.0;
+}
+
+bool RealtimeStep::within_limits(const Eigen::Ref<const Eigen::VectorXd>& q) const noexcept {
+    const RobotModel& model = *simulation_->model();
+    for (int i = 0; i < n_; ++i) {
+        if (q[i] < model.lower_limits[i] || q[i] > model.upper_limits[i]) return false;
+    }
+    return true;
 }
 
 bool RealtimeStep::pose_from_input(const Eigen::Vector3d& position, const Eigen::Vector4d& quaternion,
@@ -169,6 +178,19 @@ StepStatus RealtimeStep::step(const Eigen::Vector3d& position, const Eigen::Vect
     if (!project(pose_)) {
         state = saved_state_;
         return reject(StepStatus::projection_failed);
+    }
+    limited_ = false;
+    if (!within_limits(state.head(n_))) {
+        // Drop this step's self-motion: back to the saved state, keep only the hand's tool velocity.
+        limited_ = true;
+        state = saved_state_;
+        tool_task_space(state.head(n_));
+        state.tail(n_).noalias() = j_bar_ * tool_twist_;
+        if (!project(pose_) || !within_limits(state.head(n_))) {
+            state = saved_state_;
+            state.tail(n_).setZero();
+            return reject(StepStatus::joint_limit_reached);
+        }
     }
     q_desired_ = state.head(n_);
     last_pose_ = pose_;

@@ -245,6 +245,37 @@ TEST_CASE("optimize_posture: local minimum and maximum of the mass measure, the 
     }
 }
 
+TEST_CASE("joint limits: a posture pulled beyond every limit never takes q_D past one") {
+    std::mt19937 rng(26);
+    auto model = fixtures::lwr();
+    Data data(model);
+    int limited_steps = 0;
+    for (int trial = 0; trial < 3; ++trial) {
+        const Eigen::VectorXd q0 = fixtures::random_configuration(*model, rng, 0.4);
+        // A posture target beyond every joint limit: the self-motion is pulled into some limit.
+        Eigen::VectorXd beyond(model->dof());
+        for (int i = 0; i < model->dof(); ++i) beyond[i] = (q0[i] > 0 ? 1.0 : -1.0) * (model->upper_limits[i] + 1.0);
+        auto strategy = std::make_shared<FixedPostureStrategy>(beyond);
+        auto simulation = std::make_shared<Simulation>(model, NullSpaceController::two_task(model, strategy));
+        RealtimeStep step(simulation);
+        step.reset(q0);
+        compute_kinematics(*model, data, q0);
+        const Pose input = pose_of(data.tool_pose);
+        for (int k = 0; k < 10000; ++k) {
+            const StepStatus status = step.step(input.position, input.quaternion);
+            CHECK(status == StepStatus::ok);
+            limited_steps += step.limited() ? 1 : 0;
+            for (int i = 0; i < model->dof(); ++i) {
+                CHECK(step.q_desired()[i] >= model->lower_limits[i] && step.q_desired()[i] <= model->upper_limits[i]);
+            }
+            if (status != StepStatus::ok) break;
+        }
+        CHECK(pose_error(tool_pose(*model, step.q_desired()), data.tool_pose).norm() < 1e-9);
+    }
+    std::printf("  %d of 30000 steps had their self-motion stopped at a joint limit\n", limited_steps);
+    CHECK(limited_steps > 0);  // the scenario does reach limits, so the mechanism was exercised
+}
+
 TEST_CASE("reset() rejects bad configurations with an exception (setup time)") {
     auto model = fixtures::lwr();
     Rig rig = make_rig(Eigen::VectorXd::Constant(model->dof(), 0.3));

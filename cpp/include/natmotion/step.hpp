@@ -11,6 +11,11 @@
 //! which changes nothing in the dynamically consistent null space. The simulated tool therefore
 //! sits on x_EE to the projection tolerance at the end of every step, whatever the hand does.
 //!
+//! Joint limits: q_D never leaves them. When the self-motion of a step would carry a joint past its
+//! limit, that step's self-motion is dropped (the state goes back, keeps only the velocity the hand
+//! gives the tool, and is projected onto x_EE again) and limited() reports it; when even following
+//! the hand would cross a limit, the step is rejected with joint_limit_reached.
+//!
 //! step() is real-time safe: noexcept, no allocation, no lock, no I/O. On bad input it returns an
 //! error status, keeps the last valid q_D, and never outputs NaN; good input afterwards resumes.
 
@@ -43,6 +48,7 @@ enum class StepStatus {
     configuration_out_of_limits,  //!< measured q outside the joint limits
     projection_failed,        //!< the simulated tool could not be brought onto x_EE (singular)
     simulation_diverged,      //!< the simulation produced a non-finite state (it is rolled back)
+    joint_limit_reached,      //!< following x_EE would take a joint past its limit
 };
 
 const char* to_string(StepStatus status) noexcept;
@@ -68,6 +74,8 @@ public:
     double position_error() const { return position_error_; }
     double rotation_error() const { return rotation_error_; }
     bool initialized() const { return initialized_; }
+    //! True when the last step's self-motion was dropped at a joint limit.
+    bool limited() const { return limited_; }
     const std::shared_ptr<Simulation>& simulation() const { return simulation_; }
     const StepOptions& options() const { return options_; }
 
@@ -77,6 +85,7 @@ private:
     //! J and J_bar = A^-1 J^T Lambda of the tool at q -> data_.jacobian, j_bar_.
     void tool_task_space(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
     void start_from(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+    bool within_limits(const Eigen::Ref<const Eigen::VectorXd>& q) const noexcept;
 
     std::shared_ptr<Simulation> simulation_;
     StepOptions options_;
@@ -93,6 +102,7 @@ private:
     Eigen::Matrix<double, 6, 1> error_, tool_twist_;
     bool initialized_ = false;
     bool last_rejected_ = false;
+    bool limited_ = false;
     double position_error_ = 0.0;
     double rotation_error_ = 0.0;
 };

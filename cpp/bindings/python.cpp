@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <memory>
@@ -414,6 +415,787 @@ locked: positions (rad or m) by joint name of movable joints off the chain (fing
 Off-chain bodies are lumped into the chain link that carries them.
 Raises ModelError (a ValueError) for unknown or ambiguous links, a malformed URDF or bad
 options, ValueError for malformed tool/gravity arrays)doc";
+
+// ------------------------------------------------------------------------------------------------
+// Control: redundancy strategies, tasks, the null-space controller, the simulation, the 1 ms step.
+//
+// The C++ objects share ownership through std::shared_ptr (every class below has a shared_ptr
+// holder), so a Python object keeps alive whatever it references, however the Python references
+// are dropped. Sizes that the noexcept core would not check (a posture task's dof against the
+// robot's, a strategy's dof against its task's) are checked here, at setup time.
+
+//! A finite scalar > 0 (>= 0 when zero_ok).
+double positive(double v, const std::string& name, bool zero_ok = false) {
+    if (!std::isfinite(v) || (zero_ok ? v < 0.0 : v <= 0.0)) {
+        throw py::value_error(name + " must be finite and " + (zero_ok ? ">= 0" : "> 0") + ", got " + number(v));
+    }
+    return v;
+}
+
+std::string type_name(py::handle obj) { return py::str(py::type::of(obj).attr("__name__")).cast<std::string>(); }
+
+//! obj as a reference to the bound class T; TypeError naming the argument otherwise.
+template <class T>
+T& object_arg(py::handle obj, const std::string& name, const char* expected) {
+    if (obj.is_none() || !py::isinstance<T>(obj)) {
+        throw py::type_error(name + " must be " + expected + ", got " + type_name(obj));
+    }
+    return obj.cast<T&>();
+}
+
+//! obj as a shared_ptr to the bound class T (None -> nullptr when none_ok); TypeError otherwise.
+template <class T>
+std::shared_ptr<T> shared_arg(py::handle obj, const std::string& name, const char* expected, bool none_ok = false) {
+    if (obj.is_none() && none_ok) return nullptr;
+    if (obj.is_none() || !py::isinstance<T>(obj)) {
+        throw py::type_error(name + " must be " + expected + (none_ok ? " or None" : "") + ", got " + type_name(obj));
+    }
+    return obj.cast<std::shared_ptr<T>>();
+}
+
+//! The joint limits of robot `r` hold for q (checked entry by entry, named).
+void check_limits(const nm::RobotModel& model, const Vector& q, const std::string& name) {
+    for (Eigen::Index i = 0; i < q.size(); ++i) {
+        if (q[i] < model.lower_limits[i] || q[i] > model.upper_limits[i]) {
+            throw py::value_error(name + "[" + std::to_string(i) + "] = " + number(q[i]) +
+                                  " is outside the joint limits [" + number(model.lower_limits[i]) + ", " +
+                                  number(model.upper_limits[i]) + "]");
+        }
+    }
+}
+
+//! ActiveStrategy that remembers the Python Robot and friction model it was made with, so that its
+//! measure can be handed back to Python as a Measure.
+struct PyActiveStrategy : nm::ActiveStrategy {
+    PyActiveStrategy(py::object robot_object, const Robot& r, const PyMeasure& m, nm::SentisGains gains,
+                     nm::GradientTiming timing)
+        : nm::ActiveStrategy(r.model, m.measure, gains, timing), robot(std::move(robot_object)), friction(m.friction) {}
+    py::object robot;  // keeps the Robot (and so the Robot* of measure copies) alive
+    std::shared_ptr<nm::FrictionModel> friction;
+};
+
+//! ElbowUpStrategy that knows its dof (the core class does not expose it).
+struct PyElbowUpStrategy : nm::ElbowUpStrategy {
+    PyElbowUpStrategy(const Robot& r, nm::SentisGains gains, int elbow_joint)
+        : nm::ElbowUpStrategy(r.model, gains, elbow_joint), dof(r.dof()) {}
+    int dof;
+};
+
+//! Joints of a strategy, or -1 when it works with any number (DampedStrategy).
+int strategy_dof(const nm::RedundancyStrategy& s) {
+    if (auto* a = dynamic_cast<const nm::ActiveStrategy*>(&s)) return static_cast<int>(a->last_gradient().size());
+    if (auto* f = dynamic_cast<const nm::FixedPostureStrategy*>(&s)) return static_cast<int>(f->target().size());
+    if (auto* e = dynamic_cast<const PyElbowUpStrategy*>(&s)) return e->dof;
+    return -1;
+}
+
+std::shared_ptr<nm::RedundancyStrategy> strategy_arg(py::handle obj, int dof, const std::string& name = "strategy") {
+    auto s = shared_arg<nm::RedundancyStrategy>(obj, name, "a RedundancyStrategy");
+    const int n = strategy_dof(*s);
+    if (n >= 0 && n != dof) {
+        throw py::value_error(name + " (" + s->name() + ") is for " + std::to_string(n) + " joints, expected " +
+                              std::to_string(dof));
+    }
+    return s;
+}
+
+//! The controller as Python sees it: the core controller plus the Robot it was made for and the
+//! workspace compute() evaluates into (the Simulation has its own).
+struct PyController : nm::NullSpaceController {
+    PyController(py::object robot_object, const Robot& r, std::vector<std::shared_ptr<nm::Task>> tasks, double threshold)
+        : nm::NullSpaceController(r.model, std::move(tasks), threshold), robot(std::move(robot_object)), data(r.model) {}
+    py::object robot;
+    nm::Data data;
+};
+
+std::vector<std::shared_ptr<nm::Task>> task_list(py::handle tasks, int dof) {
+    if (!py::isinstance<py::iterable>(tasks) || py::isinstance<py::str>(tasks) || py::isinstance<nm::Task>(tasks)) {
+        throw py::type_error("tasks must be a sequence of Task (highest priority first), got " + type_name(tasks));
+    }
+    std::vector<std::shared_ptr<nm::Task>> out;
+    for (py::handle t : tasks) {
+        const std::string name = "tasks[" + std::to_string(out.size()) + "]";
+        auto task = shared_arg<nm::Task>(t, name, "a Task");
+        if (auto* p = dynamic_cast<const nm::PostureTask*>(task.get()); p && p->dimension() != dof) {
+            throw py::value_error(name + " (PostureTask) has dof " + std::to_string(p->dimension()) +
+                                  ", but the robot has " + std::to_string(dof) + " joints");
+        }
+        out.push_back(std::move(task));
+    }
+    if (out.empty()) throw py::value_error("tasks must hold at least one Task");
+    return out;
+}
+
+int task_index(const nm::NullSpaceController& c, int k) {
+    const int count = static_cast<int>(c.tasks().size());
+    if (k < 0 || k >= count) {
+        throw py::value_error("k must be in [0, " + std::to_string(count) + "), got " + std::to_string(k));
+    }
+    return k;
+}
+
+//! An array of exactly n entries for the real-time step: sizes and types are checked, values are
+//! not (non-finite entries are the step's to report). Zero-copy for a C-contiguous float64 array.
+FloatArray step_array(py::handle obj, const char* name, py::ssize_t n) {
+    FloatArray a = float_array(obj, name);
+    if (a.ndim() != 1 || a.shape(0) != n) {
+        throw py::value_error(std::string(name) + " must be a 1-D array with " + std::to_string(n) + " entries, got " +
+                              (a.ndim() == 0 ? std::string("a scalar") : "shape " + shape_string(a)));
+    }
+    return a;
+}
+
+//! The StepStatus members as Python objects, built once (step() returns them without allocating).
+std::vector<PyObject*>& status_objects() {
+    static auto* objects = new std::vector<PyObject*>();  // never freed: outlives the interpreter's teardown
+    return *objects;
+}
+
+template <class S>
+void checked_field(py::class_<S>& c, const char* name, double S::*field, bool zero_ok, const char* doc) {
+    c.def_property(
+        name, [field](const S& s) { return s.*field; },
+        [field, name, zero_ok](S& s, double v) { s.*field = positive(v, name, zero_ok); }, doc);
+}
+
+std::string timing_string(nm::GradientTiming t) {
+    return t == nm::GradientTiming::zero_order_hold ? "zero_order_hold" : "every_stage";
+}
+
+nm::GradientTiming timing_arg(py::handle obj) {
+    if (!py::isinstance<nm::GradientTiming>(obj)) {
+        throw py::type_error("timing must be a GradientTiming, got " + type_name(obj));
+    }
+    return obj.cast<nm::GradientTiming>();
+}
+
+nm::SentisGains gains_arg(py::handle obj) {
+    return object_arg<nm::SentisGains>(obj, "gains", "a SentisGains");
+}
+
+std::string gains_repr(const nm::SentisGains& g) {
+    return "SentisGains(kp=" + number(g.kp) + ", kd=" + number(g.kd) + ", w_max=" + number(g.w_max) + ")";
+}
+
+void bind_control(py::module_& m) {
+    // --- SentisGains, GradientTiming ------------------------------------------------------------
+    const nm::SentisGains default_gains;
+    py::class_<nm::SentisGains> gains(m, "SentisGains", R"doc(
+Gains of Sentis' velocity-saturated gradient descent, method.md eq. (20):
+    w_des = -(kp / kd) grad c,   v = min(1, w_max / |w_des|),   F_p = -kd (qd - v w_des).
+
+kp: spring gain, multiplies the measure gradient (finite, > 0; default 50, Petersen 2015).
+kd: damping gain, in [Nm s/rad] (finite, > 0; default 10).
+w_max: largest desired joint speed |w_des|, in [rad/s] (finite, > 0; default 10).
+Every field is validated on construction and assignment (ValueError naming the field).
+)doc");
+    gains.def(py::init([](double kp, double kd, double w_max) {
+                  nm::SentisGains g;
+                  g.kp = positive(kp, "kp");
+                  g.kd = positive(kd, "kd");
+                  g.w_max = positive(w_max, "w_max");
+                  return g;
+              }),
+              "kp"_a = default_gains.kp, "kd"_a = default_gains.kd, "w_max"_a = default_gains.w_max,
+              "SentisGains(kp=50, kd=10 [Nm s/rad], w_max=10 [rad/s]).");
+    checked_field(gains, "kp", &nm::SentisGains::kp, false, "Spring gain on the measure gradient (> 0).");
+    checked_field(gains, "kd", &nm::SentisGains::kd, false, "Damping gain, in [Nm s/rad] (> 0).");
+    checked_field(gains, "w_max", &nm::SentisGains::w_max, false, "Largest desired joint speed, in [rad/s] (> 0).");
+    gains.def("__repr__", &gains_repr);
+
+    py::enum_<nm::GradientTiming>(m, "GradientTiming", R"doc(
+When the active strategy evaluates the measure gradient within one control period.
+
+zero_order_hold: once at the start of the period, held for every integrator stage (as a 1 kHz
+    controller does; the default).
+every_stage: at every integrator stage (the paper's continuous-time controller).
+)doc")
+        .value("zero_order_hold", nm::GradientTiming::zero_order_hold,
+               "Once per control period, held for every integrator stage.")
+        .value("every_stage", nm::GradientTiming::every_stage, "At every integrator stage.");
+
+    // --- redundancy strategies ------------------------------------------------------------------
+    py::class_<nm::RedundancyStrategy, std::shared_ptr<nm::RedundancyStrategy>> strategy(m, "RedundancyStrategy", R"doc(
+Base class of the redundancy strategies: the joint torque F_p, in [Nm], of the posture task
+before the controller projects it into the null space of the tool (method.md eqs. 20-22).
+Use ActiveStrategy, FixedPostureStrategy, ElbowUpStrategy or DampedStrategy; a strategy may be
+shared by several controllers.
+)doc");
+    strategy.def_property_readonly("name", &nm::RedundancyStrategy::name,
+                                   "'active', 'fixed_posture', 'elbow_up' or 'damped'.");
+    strategy.def("__repr__", [](const nm::RedundancyStrategy& s) { return "<natmotion." + s.name() + " strategy>"; });
+
+    py::class_<PyActiveStrategy, nm::RedundancyStrategy, std::shared_ptr<PyActiveStrategy>> active(
+        m, "ActiveStrategy", R"doc(
+The 'active' strategy: gradient descent (20) on a posture measure c(q) (any weighted
+combination, eq. 18), F_p = -kd (qd - v w_des), w_des = -(kp/kd) grad c, v = min(1, w_max/|w_des|).
+
+ActiveStrategy(robot, measure, gains=SentisGains(), timing=GradientTiming.zero_order_hold)
+robot: the Robot the strategy evaluates on (it has its own workspace; the robot's is not used).
+measure: a Measure for a robot with the same number of joints. The strategy keeps a copy: later
+    changes to the Measure (normalize_at) do not reach it.
+gains: SentisGains. timing: GradientTiming.
+)doc");
+    active.def(py::init([](py::object robot, py::object measure, py::object g, py::object timing) {
+                   const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
+                   const PyMeasure& pm = object_arg<PyMeasure>(measure, "measure", "a Measure");
+                   if (pm.robot->dof() != r.dof()) {
+                       throw py::value_error("measure is for a robot with " + std::to_string(pm.robot->dof()) +
+                                             " joints, robot has " + std::to_string(r.dof()));
+                   }
+                   return std::make_shared<PyActiveStrategy>(robot, r, pm, gains_arg(g), timing_arg(timing));
+               }),
+               "robot"_a, "measure"_a, "gains"_a = nm::SentisGains{},
+               "timing"_a = nm::GradientTiming::zero_order_hold,
+               "ActiveStrategy(robot, measure, gains=SentisGains(), timing=GradientTiming.zero_order_hold).");
+    active.def_property_readonly(
+        "measure",
+        [](const PyActiveStrategy& s) {
+            Robot* r = s.robot.cast<Robot*>();
+            py::object out = py::cast(new PyMeasure{r, s.friction, s.measure()}, py::return_value_policy::take_ownership);
+            py::detail::keep_alive_impl(out, s.robot);
+            return out;
+        },
+        "A copy of the measure the strategy descends (evaluated on the robot's workspace).");
+    active.def_property_readonly("robot", [](const PyActiveStrategy& s) { return s.robot; },
+                                 "The Robot the strategy was made for.");
+    active.def_property_readonly(
+        "gains", [](const PyActiveStrategy& s) { return nm::SentisGains(s.gains()); }, "The SentisGains (a copy).");
+    active.def_property_readonly("timing", &nm::ActiveStrategy::timing, "The GradientTiming.");
+    active.def_property_readonly("last_value", &nm::ActiveStrategy::last_value,
+                                 "Measure value c(q) at the last gradient evaluation (0 before any).");
+    active.def_property_readonly("last_gradient", [](const PyActiveStrategy& s) { return vector_out(s.last_gradient()); },
+                                 "Measure gradient dc/dq (n,) at the last evaluation, per [rad] (zeros before any).");
+
+    py::class_<nm::FixedPostureStrategy, nm::RedundancyStrategy, std::shared_ptr<nm::FixedPostureStrategy>> fixed(
+        m, "FixedPostureStrategy", R"doc(
+The 'fixed_posture' strategy: a null-space joint PD towards q*,
+F_p = K (q* - q) - D qd with D_i = 2 zeta sqrt(K A_ii(q)).
+
+FixedPostureStrategy(target, stiffness=100, damping_ratio=0.1)
+target: q*, one entry per joint, in [rad] (finite); its length is the strategy's dof.
+stiffness: K in [Nm/rad] (finite, > 0; default 100, the paper's null-space joint impedance).
+damping_ratio: zeta (finite, >= 0; default 0.1).
+)doc");
+    fixed.def(py::init([](py::handle target, double stiffness, double damping_ratio) {
+                  const FloatArray a = float_array(target, "target");
+                  if (a.ndim() != 1 || a.shape(0) < 1) {
+                      throw py::value_error("target must be a 1-D array with one entry per joint, got " +
+                                            (a.ndim() == 0 ? std::string("a scalar") : "shape " + shape_string(a)));
+                  }
+                  const Vector t = to_vector(target, "target", a.shape(0));
+                  return std::make_shared<nm::FixedPostureStrategy>(t, positive(stiffness, "stiffness"),
+                                                                    positive(damping_ratio, "damping_ratio", true));
+              }),
+              "target"_a, "stiffness"_a = 100.0, "damping_ratio"_a = 0.1,
+              "FixedPostureStrategy(target [rad], stiffness=100 [Nm/rad], damping_ratio=0.1).");
+    fixed.def_property_readonly("target", [](const nm::FixedPostureStrategy& s) { return vector_out(s.target()); },
+                                "The posture q* (n,), in [rad].");
+
+    py::class_<PyElbowUpStrategy, nm::RedundancyStrategy, std::shared_ptr<PyElbowUpStrategy>> elbow(
+        m, "ElbowUpStrategy", R"doc(
+The 'elbow_up' strategy: keeps the elbow away from a work area below it by gradient descent (20)
+on c = -z_elbow(q), the negated height in [m] of the origin of the link frame after joint
+elbow_joint.
+
+ElbowUpStrategy(robot, gains=SentisGains(), elbow_joint=-1)
+elbow_joint: index of the elbow joint in [0, dof), or -1 for the middle joint (dof // 2: A3 on
+    the LWR 4+).
+)doc");
+    elbow.def(py::init([](py::object robot, py::object g, int elbow_joint) {
+                  const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
+                  if (elbow_joint < -1 || elbow_joint >= r.dof()) {
+                      throw py::value_error("elbow_joint must be -1 (the middle joint) or in [0, " +
+                                            std::to_string(r.dof()) + "), got " + std::to_string(elbow_joint));
+                  }
+                  return std::make_shared<PyElbowUpStrategy>(r, gains_arg(g), elbow_joint);
+              }),
+              "robot"_a, "gains"_a = nm::SentisGains{}, "elbow_joint"_a = -1,
+              "ElbowUpStrategy(robot, gains=SentisGains(), elbow_joint=-1).");
+    elbow.def_property_readonly("elbow_joint", &nm::ElbowUpStrategy::elbow_joint, "Index of the elbow joint.");
+    elbow.def_property_readonly("elbow_height", &nm::ElbowUpStrategy::elbow_height,
+                                "Height of the elbow above the base origin at the last evaluation, in [m].");
+
+    py::class_<nm::DampedStrategy, nm::RedundancyStrategy, std::shared_ptr<nm::DampedStrategy>> damped(
+        m, "DampedStrategy", R"doc(
+The 'damped' strategy: gravity compensation plus damping of the redundancy (KUKA's default
+hand-guiding behaviour), F_p = -D qd with D_i = 2 zeta sqrt(K A_ii(q)).
+
+DampedStrategy(reference_stiffness=100, damping_ratio=0.7)
+reference_stiffness: K in [Nm/rad] (finite, > 0). damping_ratio: zeta (finite, > 0).
+)doc");
+    damped.def(py::init([](double k, double zeta) {
+                   return std::make_shared<nm::DampedStrategy>(positive(k, "reference_stiffness"),
+                                                               positive(zeta, "damping_ratio"));
+               }),
+               "reference_stiffness"_a = 100.0, "damping_ratio"_a = 0.7,
+               "DampedStrategy(reference_stiffness=100 [Nm/rad], damping_ratio=0.7).");
+
+    // --- tasks ----------------------------------------------------------------------------------
+    py::class_<nm::Task, std::shared_ptr<nm::Task>> task(m, "Task", R"doc(
+Base class of the tasks of a NullSpaceController (method.md eqs. 21-22): ToolTask or PostureTask.
+)doc");
+    task.def_property_readonly("dimension", &nm::Task::dimension, "Rows of the task Jacobian.");
+    task.def_property_readonly("name", &nm::Task::name, "'tool' or 'posture:<strategy name>'.");
+    task.def("__repr__", [](const nm::Task& t) {
+        return "<natmotion.Task '" + t.name() + "' dimension " + std::to_string(t.dimension()) + ">";
+    });
+
+    py::class_<nm::ToolTask, nm::Task, std::shared_ptr<nm::ToolTask>> tool(m, "ToolTask", R"doc(
+Task 1 of the controller (22): dynamic compensation at the tool point, F = u_t + p_t with
+u_t = J_bar^T b - Lambda dJ/dt qd and p_t = J_bar^T g, so the tool moves as a free body of mass
+Lambda under the user's wrench. An optional impedance (off by default, as in the paper) adds
+Lambda (Kp e + Kd (xd_target - xd)) towards a target pose and twist.
+)doc");
+    tool.def(py::init([] { return std::make_shared<nm::ToolTask>(); }), "ToolTask(): no impedance.");
+    tool.def(
+        "set_impedance",
+        [](nm::ToolTask& t, double stiffness, double damping) {
+            t.set_impedance(positive(stiffness, "stiffness", true), positive(damping, "damping", true));
+        },
+        "stiffness"_a, "damping"_a,
+        "Impedance gains Kp in [1/s^2] and Kd in [1/s] (they multiply Lambda; finite, >= 0; 0 and 0 turn it off).");
+    tool.def(
+        "set_target",
+        [](nm::ToolTask& t, py::handle pose, py::handle twist) {
+            const KDL::Frame f = to_frame(pose, "pose");
+            Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
+            if (!twist.is_none()) w = to_vector(twist, "twist", 6);
+            t.set_target(f, w);
+        },
+        "pose"_a, "twist"_a = py::none(),
+        "Impedance target: pose, a 4x4 homogeneous transform in the base frame (position in [m]), and twist "
+        "[v; w] in [m/s; rad/s] (6 entries; None: zero).");
+
+    py::class_<nm::PostureTask, nm::Task, std::shared_ptr<nm::PostureTask>> posture(m, "PostureTask", R"doc(
+Task 2 of the controller (22): a joint-space posture (J_p = I), F = F_p + b + g with F_p from a
+redundancy strategy.
+
+PostureTask(dof, strategy): dof joints (the robot's); strategy: a RedundancyStrategy for dof joints.
+)doc");
+    posture.def(py::init([](int dof, py::object s) {
+                    check_dof(dof);
+                    return std::make_shared<nm::PostureTask>(dof, strategy_arg(s, dof));
+                }),
+                "dof"_a, "strategy"_a, "PostureTask(dof, strategy).");
+    posture.def_property_readonly("strategy", &nm::PostureTask::strategy, "The RedundancyStrategy.");
+    posture.def_property_readonly("posture_force", [](const nm::PostureTask& t) { return vector_out(t.posture_force()); },
+                                  "F_p of the last evaluation, before projection (n,), in [Nm].");
+
+    // --- NullSpaceController --------------------------------------------------------------------
+    py::class_<PyController, std::shared_ptr<PyController>> controller(m, "NullSpaceController", R"doc(
+Recursive dynamically consistent null-space control (Sentis), method.md eqs. (21)-(22):
+    Gamma = sum_k J_{k|prec(k)}^T F_{k|prec(k)},  J_{k|prec(k)} = J_k N_prec(k),
+for an ordered list of tasks, highest priority first. The paper's controller (22) is
+NullSpaceController.two_task(robot, strategy) = [ToolTask(), PostureTask(dof, strategy)]:
+    Gamma = J_t^T (u_t + p_t) + N_t^T (F_p + b + g).
+
+NullSpaceController(robot, tasks, singular_threshold=1e-6)
+robot: the Robot. tasks: a sequence of Task (at least one; a PostureTask must have robot.dof).
+singular_threshold: eigenvalue of each task's Lambda^-1 below which its Lambda is damped (> 0).
+compute() evaluates into the controller's own workspace; the quantities of the last evaluation
+(torque, task_torque, nullspace_after) are shared with any Simulation that runs the controller.
+)doc");
+    controller.def(py::init([](py::object robot, py::object tasks, double threshold) {
+                       const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
+                       auto list = task_list(tasks, r.dof());
+                       return std::make_shared<PyController>(robot, r, std::move(list),
+                                                             positive(threshold, "singular_threshold"));
+                   }),
+                   "robot"_a, "tasks"_a, "singular_threshold"_a = nm::kFullSingularThreshold,
+                   "NullSpaceController(robot, tasks, singular_threshold=1e-6).");
+    controller.def_static(
+        "two_task",
+        [](py::object robot, py::object s) {
+            const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
+            // The task list of the core's two_task, in a controller with its own workspace.
+            const auto core = nm::NullSpaceController::two_task(r.model, strategy_arg(s, r.dof()));
+            return std::make_shared<PyController>(robot, r, core->tasks(), nm::kFullSingularThreshold);
+        },
+        "robot"_a, "strategy"_a,
+        "The paper's controller (22): [ToolTask(), PostureTask(robot.dof, strategy)], singular_threshold 1e-6.");
+    controller.def(
+        "compute",
+        [](PyController& c, py::handle q, py::handle qd, bool begin_step) {
+            const int n = c.model()->dof();
+            const Vector qv = to_vector(q, "q", n);
+            const Vector qdv = to_vector(qd, "qd", n);
+            if (begin_step) c.begin_step(qv, qdv);
+            c.compute(c.data, qv, qdv);
+            return vector_out(c.torque());
+        },
+        "q"_a, "qd"_a, "begin_step"_a = true,
+        "Joint torque Gamma(q, qd) (n,), in [Nm]; q in [rad], qd in [rad/s]. begin_step=True first starts a "
+        "control period at (q, qd) (a zero-order-hold gradient is taken at q); False reuses the held one.");
+    controller.def(
+        "begin_step",
+        [](PyController& c, py::handle q, py::handle qd) {
+            const int n = c.model()->dof();
+            c.begin_step(to_vector(q, "q", n), to_vector(qd, "qd", n));
+        },
+        "q"_a, "qd"_a, "Start a control period at (q, qd): forwards to the tasks (zero-order-hold gradients).");
+    controller.def_property_readonly("torque", [](const PyController& c) { return vector_out(c.torque()); },
+                                     "Gamma of the last evaluation (n,), in [Nm].");
+    controller.def(
+        "task_torque",
+        [](const PyController& c, int k) { return vector_out(c.task_torque(task_index(c, k))); }, "k"_a,
+        "Projected torque of task k alone, J_{k|prec}^T F_{k|prec} (n,), in [Nm], from the last evaluation.");
+    controller.def(
+        "nullspace_after",
+        [](const PyController& c, int k) { return matrix_out(c.nullspace_after(task_index(c, k))); }, "k"_a,
+        "N_prec after task k (n, n): the null space left to the tasks below it, from the last evaluation.");
+    controller.def_property_readonly(
+        "tasks", [](const PyController& c) { return c.tasks(); }, "The tasks, highest priority first.");
+    controller.def_property_readonly("robot", [](const PyController& c) { return c.robot; },
+                                     "The Robot the controller was made for.");
+    controller.def_property_readonly("dof", [](const PyController& c) { return c.model()->dof(); },
+                                     "Number of joints (n).");
+    controller.def("__repr__", [](const PyController& c) {
+        std::string s = "<natmotion.NullSpaceController";
+        for (std::size_t k = 0; k < c.tasks().size(); ++k) s += (k ? ", " : " [") + c.tasks()[k]->name();
+        return s + "]>";
+    });
+
+    // --- Simulation -----------------------------------------------------------------------------
+    const nm::SimulationOptions default_simulation;
+    py::class_<nm::Simulation, std::shared_ptr<nm::Simulation>> simulation(m, "Simulation", R"doc(
+Forward simulation of the arm under a null-space controller (method.md "Simulation (IV)"):
+    A(q) qdd + b(q, qd) + g(q) + tau_f(qd) = Gamma(q, qd) + J^T w_tool,
+integrated with the six stages of Dormand-Prince 5 at a fixed step. One step() is one control
+period of dt seconds (substeps integrator steps).
+
+Simulation(robot, controller, friction=None, dt=1e-3, substeps=1)
+robot: the Robot. controller: a NullSpaceController for robot.dof joints.
+friction: joint friction of the simulated arm (a FrictionModel with robot.dof joints), or None.
+dt: control period in [s] (finite, > 0). substeps: integrator steps per period (>= 1).
+The state starts at q = 0, qd = 0, time 0; use reset().
+)doc");
+    simulation.def(py::init([](py::object robot, py::object c, py::object friction, double dt, int substeps) {
+                       const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
+                       auto ctrl = shared_arg<PyController>(c, "controller", "a NullSpaceController");
+                       if (ctrl->model()->dof() != r.dof()) {
+                           throw py::value_error("controller is for " + std::to_string(ctrl->model()->dof()) +
+                                                 " joints, robot has " + std::to_string(r.dof()));
+                       }
+                       auto f = shared_arg<nm::FrictionModel>(friction, "friction", "a FrictionModel", true);
+                       if (f && f->dof() != r.dof()) {
+                           throw py::value_error("friction has " + std::to_string(f->dof()) + " joints, robot has " +
+                                                 std::to_string(r.dof()));
+                       }
+                       nm::SimulationOptions options;
+                       options.dt = positive(dt, "dt");
+                       if (substeps < 1) throw py::value_error("substeps must be >= 1, got " + std::to_string(substeps));
+                       options.substeps = substeps;
+                       return std::make_shared<nm::Simulation>(r.model, std::move(ctrl), std::move(f), options);
+                   }),
+                   "robot"_a, "controller"_a, "friction"_a = py::none(), "dt"_a = default_simulation.dt,
+                   "substeps"_a = default_simulation.substeps,
+                   "Simulation(robot, controller, friction=None, dt=1e-3 [s], substeps=1).");
+    simulation.def(
+        "reset",
+        [](nm::Simulation& s, py::handle q, py::handle qd) {
+            const int n = s.model()->dof();
+            const Vector qv = to_vector(q, "q", n);
+            const Vector qdv = qd.is_none() ? Vector::Zero(n) : to_vector(qd, "qd", n);
+            s.reset(qv, qdv);
+        },
+        "q"_a, "qd"_a = py::none(),
+        "Set the state: q in [rad], qd in [rad/s] (None: at rest); time restarts at 0.");
+    simulation.def("step", &nm::Simulation::step, "Advance one control period (dt seconds).");
+    simulation.def(
+        "run",
+        [](nm::Simulation& s, long long steps) {
+            if (steps < 0) throw py::value_error("steps must be >= 0, got " + std::to_string(steps));
+            for (long long k = 0; k < steps; ++k) s.step();
+        },
+        "steps"_a, "Advance `steps` control periods in one C++ loop (returns nothing; read q, qd, time after).");
+    simulation.def(
+        "set_tool_wrench",
+        [](nm::Simulation& s, py::handle w) { s.set_tool_wrench(to_vector(w, "wrench", 6)); }, "wrench"_a,
+        "External wrench on the tool point in the base frame, [N; Nm] (6 entries), held until changed.");
+    simulation.def_property_readonly("q", [](const nm::Simulation& s) { return vector_out(s.q()); },
+                                     "Joint angles (n,), in [rad].");
+    simulation.def_property_readonly("qd", [](const nm::Simulation& s) { return vector_out(s.qd()); },
+                                     "Joint speeds (n,), in [rad/s].");
+    simulation.def_property_readonly("time", &nm::Simulation::time, "Simulated time since reset(), in [s].");
+    simulation.def_property_readonly("evaluations", &nm::Simulation::evaluations,
+                                     "Number of right-hand-side (controller) evaluations so far.");
+    simulation.def_property_readonly("dt", [](const nm::Simulation& s) { return s.options().dt; },
+                                     "Control period, in [s].");
+    simulation.def_property_readonly("substeps", [](const nm::Simulation& s) { return s.options().substeps; },
+                                     "Integrator steps per control period.");
+    simulation.def_property_readonly(
+        "controller", [](const nm::Simulation& s) { return std::static_pointer_cast<PyController>(s.controller()); },
+        "The NullSpaceController.");
+
+    // --- StepOptions, StepStatus, RealtimeStep --------------------------------------------------
+    const nm::StepOptions default_step;
+    py::class_<nm::StepOptions> step_options(m, "StepOptions", R"doc(
+Options of the real-time step (RealtimeStep); every field is validated on construction and
+assignment (ValueError naming the field).
+
+max_position_jump: largest accepted tool displacement in one step, in [m] (> 0; default 0.005).
+max_rotation_jump: largest accepted tool rotation in one step, in [rad] (> 0; default 0.05).
+quaternion_tolerance: accepted | |quaternion| - 1 |, inside which it is renormalised (in (0, 1);
+    default 1e-3).
+limit_tolerance: a measured q may exceed a joint limit by this much, in [rad] (>= 0; default 1e-6).
+projection_iterations: Newton steps onto the measured pose at most (>= 1; default 4).
+projection_tolerance: stop when the pose error is below this, in [m] and [rad] (> 0; default 1e-10).
+resync_tolerance: a measured q whose tool pose is within this of the measured pose may resync
+    the simulation, in [m] and [rad] (> 0; default 1e-3).
+)doc");
+    step_options.def(
+        py::init([](double max_position_jump, double max_rotation_jump, double quaternion_tolerance,
+                    double limit_tolerance, int projection_iterations, double projection_tolerance,
+                    double resync_tolerance) {
+            nm::StepOptions o;
+            o.max_position_jump = positive(max_position_jump, "max_position_jump");
+            o.max_rotation_jump = positive(max_rotation_jump, "max_rotation_jump");
+            o.quaternion_tolerance = positive(quaternion_tolerance, "quaternion_tolerance");
+            if (!(quaternion_tolerance < 1.0)) {
+                throw py::value_error("quaternion_tolerance must be < 1, got " + number(quaternion_tolerance));
+            }
+            o.limit_tolerance = positive(limit_tolerance, "limit_tolerance", true);
+            if (projection_iterations < 1) {
+                throw py::value_error("projection_iterations must be >= 1, got " + std::to_string(projection_iterations));
+            }
+            o.projection_iterations = projection_iterations;
+            o.projection_tolerance = positive(projection_tolerance, "projection_tolerance");
+            o.resync_tolerance = positive(resync_tolerance, "resync_tolerance");
+            return o;
+        }),
+        py::kw_only(), "max_position_jump"_a = default_step.max_position_jump,
+        "max_rotation_jump"_a = default_step.max_rotation_jump,
+        "quaternion_tolerance"_a = default_step.quaternion_tolerance, "limit_tolerance"_a = default_step.limit_tolerance,
+        "projection_iterations"_a = default_step.projection_iterations,
+        "projection_tolerance"_a = default_step.projection_tolerance, "resync_tolerance"_a = default_step.resync_tolerance,
+        "StepOptions(*, max_position_jump=0.005 [m], max_rotation_jump=0.05 [rad], quaternion_tolerance=1e-3, "
+        "limit_tolerance=1e-6 [rad], projection_iterations=4, projection_tolerance=1e-10, resync_tolerance=1e-3).");
+    checked_field(step_options, "max_position_jump", &nm::StepOptions::max_position_jump, false,
+                  "Largest accepted tool displacement in one step, in [m] (> 0).");
+    checked_field(step_options, "max_rotation_jump", &nm::StepOptions::max_rotation_jump, false,
+                  "Largest accepted tool rotation in one step, in [rad] (> 0).");
+    step_options.def_property(
+        "quaternion_tolerance", [](const nm::StepOptions& o) { return o.quaternion_tolerance; },
+        [](nm::StepOptions& o, double v) {
+            positive(v, "quaternion_tolerance");
+            if (!(v < 1.0)) throw py::value_error("quaternion_tolerance must be < 1, got " + number(v));
+            o.quaternion_tolerance = v;
+        },
+        "Accepted | |quaternion| - 1 |, in (0, 1); inside it the quaternion is renormalised.");
+    checked_field(step_options, "limit_tolerance", &nm::StepOptions::limit_tolerance, true,
+                  "A measured q may exceed a joint limit by this much, in [rad] (>= 0).");
+    step_options.def_property(
+        "projection_iterations", [](const nm::StepOptions& o) { return o.projection_iterations; },
+        [](nm::StepOptions& o, int v) {
+            if (v < 1) throw py::value_error("projection_iterations must be >= 1, got " + std::to_string(v));
+            o.projection_iterations = v;
+        },
+        "Newton steps onto the measured pose at most (>= 1).");
+    checked_field(step_options, "projection_tolerance", &nm::StepOptions::projection_tolerance, false,
+                  "Projection stops when the pose error is below this, in [m] and [rad] (> 0).");
+    checked_field(step_options, "resync_tolerance", &nm::StepOptions::resync_tolerance, false,
+                  "A measured q whose tool pose is within this of the measured pose may resync the simulation, in "
+                  "[m] and [rad] (> 0).");
+    step_options.def("__repr__", [](const nm::StepOptions& o) {
+        return "StepOptions(max_position_jump=" + number(o.max_position_jump) +
+               ", max_rotation_jump=" + number(o.max_rotation_jump) +
+               ", quaternion_tolerance=" + number(o.quaternion_tolerance) +
+               ", limit_tolerance=" + number(o.limit_tolerance) +
+               ", projection_iterations=" + std::to_string(o.projection_iterations) +
+               ", projection_tolerance=" + number(o.projection_tolerance) +
+               ", resync_tolerance=" + number(o.resync_tolerance) + ")";
+    });
+
+    using S = nm::StepStatus;
+    py::enum_<S> status(m, "StepStatus", R"doc(
+Result of RealtimeStep.step(). Every value but ok means the input was rejected: q_desired keeps
+its last valid value (never NaN), and good input afterwards resumes. str(status) is its name.
+)doc");
+    const std::pair<S, const char*> statuses[] = {
+        {S::ok, "The step was taken; q_desired is new."},
+        {S::not_initialized, "No reset() yet and no usable measured q."},
+        {S::invalid_pose, "NaN or inf in the position or quaternion."},
+        {S::non_unit_quaternion, "Quaternion norm off 1 by more than quaternion_tolerance."},
+        {S::pose_jump, "The pose moved more than max_position_jump / max_rotation_jump since the last accepted one."},
+        {S::invalid_configuration, "NaN or inf in the measured q."},
+        {S::configuration_out_of_limits, "Measured q outside the joint limits (by more than limit_tolerance)."},
+        {S::projection_failed, "The simulated tool could not be brought onto the pose (singular)."},
+        {S::simulation_diverged, "The simulation produced a non-finite state (rolled back)."},
+        {S::joint_limit_reached, "Following the pose would take a joint past its limit."},
+    };
+    for (const auto& [value, doc] : statuses) status.value(nm::to_string(value), value, doc);
+    status.attr("__str__") = py::cpp_function([](S s) { return std::string(nm::to_string(s)); }, py::is_method(status),
+                                              py::name("__str__"));
+    auto& objects = status_objects();
+    objects.assign(std::size(statuses), nullptr);
+    for (const auto& [value, doc] : statuses) {
+        (void)doc;
+        py::object member = status.attr(nm::to_string(value));
+        objects[static_cast<std::size_t>(value)] = member.release().ptr();  // a reference kept for good
+    }
+
+    py::class_<nm::RealtimeStep, std::shared_ptr<nm::RealtimeStep>> realtime(m, "RealtimeStep", R"doc(
+The 1 ms step of Fig. 7 (method.md "Real-time implementation on the robot"): each control
+period the measured tool pose x_EE becomes the tool pose of the simulated arm, the simulation
+advances one period under the null-space controller (22), and its joint angles q_desired are the
+target of the robot's null-space joint impedance. q_desired never leaves the joint limits.
+
+RealtimeStep(simulation, options=StepOptions()); then reset(q0).
+step() never raises on bad values (NaN or inf, a non-unit quaternion, a pose jump, a bad
+measured q): it returns a StepStatus and keeps the last valid q_desired. Only wrong array sizes
+or types raise (ValueError / TypeError).
+)doc");
+    realtime.def(py::init([](py::object sim, py::object options) {
+                     auto s = shared_arg<nm::Simulation>(sim, "simulation", "a Simulation");
+                     const nm::StepOptions& o = object_arg<nm::StepOptions>(options, "options", "a StepOptions");
+                     return std::make_shared<nm::RealtimeStep>(std::move(s), o);
+                 }),
+                 "simulation"_a, "options"_a = nm::StepOptions{}, "RealtimeStep(simulation, options=StepOptions()).");
+    realtime.def(
+        "reset",
+        [](nm::RealtimeStep& r, py::handle q) {
+            const nm::RobotModel& model = *r.simulation()->model();
+            const Vector qv = to_vector(q, "q", model.dof());
+            check_limits(model, qv, "q");
+            r.reset(qv);
+        },
+        "q"_a, "Start (or restart) at q in [rad], at rest: q_desired = q. ValueError for a bad q (size, NaN, limits).");
+    realtime.def(
+        "step",
+        [](nm::RealtimeStep& r, py::handle position, py::handle quaternion, py::handle measured_q) {
+            const FloatArray p = step_array(position, "position", 3);
+            const FloatArray w = step_array(quaternion, "quaternion_wxyz", 4);
+            const Eigen::Vector3d pv(p.data()[0], p.data()[1], p.data()[2]);
+            const Eigen::Vector4d wv(w.data()[0], w.data()[1], w.data()[2], w.data()[3]);
+            S result;
+            if (measured_q.is_none()) {
+                result = r.step(pv, wv);
+            } else {
+                const FloatArray q = step_array(measured_q, "measured_q", r.simulation()->model()->dof());
+                result = r.step(pv, wv, q.data());
+            }
+            return py::reinterpret_borrow<py::object>(status_objects()[static_cast<std::size_t>(result)]);
+        },
+        "position"_a, "quaternion_wxyz"_a, "measured_q"_a = py::none(),
+        "One control period. position: measured tool position in the base frame, in [m] (3 entries); "
+        "quaternion_wxyz: its orientation (w, x, y, z) (4 entries); measured_q: optional measured joint angles "
+        "in [rad] (dof entries), validated, and used to start or resync the simulation when none is running or "
+        "the last input was rejected. Returns a StepStatus; never raises on bad values, only on wrong sizes.");
+    realtime.def_property_readonly("q_desired", [](const nm::RealtimeStep& r) { return vector_out(r.q_desired()); },
+                                   "Joint target for the robot's null-space impedance: the last valid simulated q "
+                                   "(n,), in [rad].");
+    realtime.def_property_readonly("q", [](const nm::RealtimeStep& r) { return vector_out(r.q()); },
+                                   "Simulated joint angles (n,), in [rad].");
+    realtime.def_property_readonly("qd", [](const nm::RealtimeStep& r) { return vector_out(r.qd()); },
+                                   "Simulated joint speeds (n,), in [rad/s].");
+    realtime.def_property_readonly("position_error", &nm::RealtimeStep::position_error,
+                                   "Distance of the simulated tool from the pose after the last accepted step, in [m].");
+    realtime.def_property_readonly("rotation_error", &nm::RealtimeStep::rotation_error,
+                                   "Rotation of the simulated tool from the pose after the last accepted step, in [rad].");
+    realtime.def_property_readonly("limited", &nm::RealtimeStep::limited,
+                                   "True when the last step's self-motion was dropped at a joint limit.");
+    realtime.def_property_readonly("initialized", &nm::RealtimeStep::initialized,
+                                   "True once reset() or a usable measured q has started the simulation.");
+    realtime.def_property_readonly("simulation", &nm::RealtimeStep::simulation, "The Simulation.");
+    realtime.def_property_readonly(
+        "options", [](const nm::RealtimeStep& r) { return nm::StepOptions(r.options()); }, "The StepOptions (a copy).");
+    realtime.def_property_readonly("dof", [](const nm::RealtimeStep& r) { return r.simulation()->model()->dof(); },
+                                   "Number of joints (n).");
+
+    // --- posture optimization -------------------------------------------------------------------
+    const nm::PostureOptimizationOptions default_po;
+    py::class_<nm::PostureOptimizationOptions> po_options(m, "PostureOptimizationOptions", R"doc(
+Options of optimize_posture(); every field is validated on construction and assignment.
+
+gains: SentisGains of the active strategy (paper: kp 50, kd 10, w_max 10 rad/s).
+timing: GradientTiming (default zero_order_hold).
+dt: control period, in [s] (> 0; default 1e-3).
+max_time: give up after this much simulated time, in [s] (> 0; default 30).
+speed_tolerance: converged when |qd| stays below this, in [rad/s] (> 0; default 1e-6) ...
+settle_time: ... for this long, in [s] (>= 0; default 0.05).
+limit_margin: a joint this close to a limit counts as stopped at the limit, in [rad] (>= 0; default 1e-3).
+)doc");
+    po_options.def(py::init([](py::object g, py::object timing, double dt, double max_time, double speed_tolerance,
+                               double settle_time, double limit_margin) {
+                       nm::PostureOptimizationOptions o;
+                       o.gains = gains_arg(g);
+                       o.timing = timing_arg(timing);
+                       o.dt = positive(dt, "dt");
+                       o.max_time = positive(max_time, "max_time");
+                       if (max_time / dt > 1e9) {
+                           throw py::value_error("max_time / dt must be at most 1e9 steps, got " + number(max_time / dt));
+                       }
+                       o.speed_tolerance = positive(speed_tolerance, "speed_tolerance");
+                       o.settle_time = positive(settle_time, "settle_time", true);
+                       o.limit_margin = positive(limit_margin, "limit_margin", true);
+                       return o;
+                   }),
+                   py::kw_only(), "gains"_a = nm::SentisGains{}, "timing"_a = default_po.timing, "dt"_a = default_po.dt,
+                   "max_time"_a = default_po.max_time, "speed_tolerance"_a = default_po.speed_tolerance,
+                   "settle_time"_a = default_po.settle_time, "limit_margin"_a = default_po.limit_margin,
+                   "PostureOptimizationOptions(*, gains=SentisGains(), timing=zero_order_hold, dt=1e-3 [s], "
+                   "max_time=30 [s], speed_tolerance=1e-6 [rad/s], settle_time=0.05 [s], limit_margin=1e-3 [rad]).");
+    po_options.def_readwrite("gains", &nm::PostureOptimizationOptions::gains,
+                             "SentisGains of the active strategy (edited in place).");
+    po_options.def_readwrite("timing", &nm::PostureOptimizationOptions::timing, "GradientTiming.");
+    checked_field(po_options, "dt", &nm::PostureOptimizationOptions::dt, false, "Control period, in [s] (> 0).");
+    checked_field(po_options, "max_time", &nm::PostureOptimizationOptions::max_time, false,
+                  "Give up after this much simulated time, in [s] (> 0).");
+    checked_field(po_options, "speed_tolerance", &nm::PostureOptimizationOptions::speed_tolerance, false,
+                  "Converged when |qd| stays below this, in [rad/s] (> 0) ...");
+    checked_field(po_options, "settle_time", &nm::PostureOptimizationOptions::settle_time, true,
+                  "... for this long, in [s] (>= 0).");
+    checked_field(po_options, "limit_margin", &nm::PostureOptimizationOptions::limit_margin, true,
+                  "A joint this close to a limit counts as stopped at it, in [rad] (>= 0).");
+    po_options.def("__repr__", [](const nm::PostureOptimizationOptions& o) {
+        return "PostureOptimizationOptions(gains=" + gains_repr(o.gains) + ", timing=" + timing_string(o.timing) +
+               ", dt=" + number(o.dt) + ", max_time=" + number(o.max_time) +
+               ", speed_tolerance=" + number(o.speed_tolerance) + ", settle_time=" + number(o.settle_time) +
+               ", limit_margin=" + number(o.limit_margin) + ")";
+    });
+
+    py::class_<nm::PostureOptimizationResult> po_result(m, "PostureOptimizationResult", R"doc(
+Result of optimize_posture(): the local optimum of the measure for the tool pose of q0.
+)doc");
+    po_result.def_property_readonly("q", [](const nm::PostureOptimizationResult& r) { return vector_out(r.q); },
+                                    "Final configuration (n,), in [rad].");
+    po_result.def_readonly("value", &nm::PostureOptimizationResult::value, "Measure at q.");
+    po_result.def_readonly("initial_value", &nm::PostureOptimizationResult::initial_value, "Measure at q0.");
+    po_result.def_readonly("time", &nm::PostureOptimizationResult::time, "Simulated time used, in [s].");
+    po_result.def_readonly("converged", &nm::PostureOptimizationResult::converged, "Came to rest within max_time.");
+    po_result.def_readonly("at_joint_limit", &nm::PostureOptimizationResult::at_joint_limit,
+                           "Some joint ended within limit_margin of a limit.");
+    po_result.def_readonly("tool_position_error", &nm::PostureOptimizationResult::tool_position_error,
+                           "Final distance of the tool from the pose of q0, in [m].");
+    po_result.def_readonly("tool_rotation_error", &nm::PostureOptimizationResult::tool_rotation_error,
+                           "Final rotation of the tool from the pose of q0, in [rad].");
+    po_result.def("__repr__", [](const nm::PostureOptimizationResult& r) {
+        return "<natmotion.PostureOptimizationResult value " + number(r.value) + " (from " + number(r.initial_value) +
+               "), " + number(r.time) + " s, converged " + (r.converged ? "True" : "False") + ", at_joint_limit " +
+               (r.at_joint_limit ? "True" : "False") + ">";
+    });
+
+    m.def(
+        "optimize_posture",
+        [](py::object robot, py::object measure, py::handle q0, py::object options) {
+            const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
+            const PyMeasure& pm = object_arg<PyMeasure>(measure, "measure", "a Measure");
+            if (pm.robot->dof() != r.dof()) {
+                throw py::value_error("measure is for a robot with " + std::to_string(pm.robot->dof()) +
+                                      " joints, robot has " + std::to_string(r.dof()));
+            }
+            const Vector q = to_vector(q0, "q0", r.dof());
+            check_limits(*r.model, q, "q0");
+            const auto& o = object_arg<nm::PostureOptimizationOptions>(options, "options", "a PostureOptimizationOptions");
+            return nm::optimize_posture(r.model, pm.measure, q, o);
+        },
+        "robot"_a, "measure"_a, "q0"_a, "options"_a = nm::PostureOptimizationOptions{},
+        "Local optimum of the measure for the tool pose of q0 (method.md eqs. 19-20): the arm is simulated under "
+        "the controller (22) with the active strategy while the real-time step holds the tool at the pose of q0, "
+        "until it comes to rest (or max_time). q0 in [rad], within the joint limits. Returns a "
+        "PostureOptimizationResult.");
+}
 
 }  // namespace
 
@@ -965,4 +1747,6 @@ Raises ValueError for an empty or invalid term list or a missing or mis-sized fr
         }
         return s + ">";
     });
+
+    bind_control(m);
 }

@@ -160,9 +160,17 @@ std::shared_ptr<const RobotModel> load_urdf_string(const std::string& xml, const
         path.insert(path.begin(), link->parent_joint);
         link = link->getParent();
     }
-    auto locked_position = [&](const urdf::Joint& j) {
-        auto it = options.locked_positions.find(j.name);
+    auto named_position = [&](const std::string& name) {
+        auto it = options.locked_positions.find(name);
         return it == options.locked_positions.end() ? 0.0 : it->second;
+    };
+    // A locked joint sits at its named position (default 0); an unnamed mimic joint follows its
+    // leader's locked position: multiplier * leader + offset.
+    auto locked_position = [&](const urdf::Joint& j) {
+        if (j.mimic && !options.locked_positions.count(j.name)) {
+            return j.mimic->multiplier * named_position(j.mimic->joint_name) + j.mimic->offset;
+        }
+        return named_position(j.name);
     };
     // Chain joints: movable path joints that are not mimic joints (those are locked).
     std::map<std::string, int> chain_index;

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstddef>
 #include <cstdlib>
+#include <limits>
 #include <new>
 
 #include "check.hpp"
@@ -329,6 +330,104 @@ TEST_CASE("Measure::value and value_and_gradient allocate nothing, every term ki
                     both.releases + plain.releases, kRepetitions);
         CHECK_MSG(value.total() == 0, name + ": value");
         CHECK_MSG(both.total() + plain.total() == 0, name + ": value_and_gradient");
+    }
+    CHECK(std::isfinite(sink));
+}
+
+TEST_CASE("DampedInverse allocates nothing on either path (Cholesky, and spectral at a singular matrix)") {
+    DampedInverse inverse(6, 1e-6);
+    Eigen::MatrixXd regular = Eigen::MatrixXd::Identity(6, 6);
+    Eigen::MatrixXd singular = Eigen::MatrixXd::Identity(6, 6);
+    singular(5, 5) = 0.0;
+    bool paths[2] = {false, false};
+    const counter::Counts counts = counter::count([&] {
+        for (int i = 0; i < 100; ++i) {
+            inverse.compute(regular);
+            paths[0] = !inverse.damped();
+            inverse.compute(singular);
+            paths[1] = inverse.damped();
+        }
+    });
+    std::printf("  %ld allocations / %ld releases over 200 inversions\n", counts.allocations, counts.releases);
+    CHECK(paths[0] && paths[1]);
+    CHECK(counts.total() == 0);
+}
+
+TEST_CASE("the controller, every strategy, the simulation and 10,000 real-time steps allocate nothing") {
+    Workload w;
+    const std::shared_ptr<const RobotModel>& model = w.model;
+    const int n = model->dof();
+    Eigen::VectorXd q0(n);
+    q0 << 0.3, -0.6, 0.2, 1.2, -0.4, 0.8, 0.1;  // the tool can circle 5 cm around its pose from here
+    Data d(model);
+    // Setup (allowed to allocate): the default active strategy as the step uses it, and the others.
+    Measure measure(*model,
+                    {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5), MeasureTerm::joint_limits(0.1, 1.0)},
+                    std::make_shared<AtanFriction>(n));
+    measure.normalize_at(*model, d, q0);
+    const std::vector<std::shared_ptr<RedundancyStrategy>> strategies = {
+        std::make_shared<ActiveStrategy>(model, measure, SentisGains{}, GradientTiming::zero_order_hold),
+        std::make_shared<ActiveStrategy>(model, measure, SentisGains{}, GradientTiming::every_stage),
+        std::make_shared<FixedPostureStrategy>(q0),
+        std::make_shared<ElbowUpStrategy>(model),
+        std::make_shared<DampedStrategy>(),
+    };
+    compute_kinematics(*model, d, q0);
+    const KDL::Frame start = d.tool_pose;
+    double sink = 0.0;
+    for (const auto& strategy : strategies) {
+        auto controller = NullSpaceController::two_task(model, strategy);
+        auto simulation = std::make_shared<Simulation>(model, controller, std::make_shared<AtanFriction>(n, 1.5, 1.0));
+        RealtimeStep step(simulation);
+        step.reset(q0);
+        // Inputs drawn before counting: the tool circles 5 cm at 0.2 Hz, with bad input mixed in.
+        const int steps = 10000;
+        std::vector<Eigen::Vector3d> positions(steps);
+        std::vector<Eigen::Vector4d> quaternions(steps);
+        double x, y, z, qw;
+        start.M.GetQuaternion(x, y, z, qw);
+        for (int k = 0; k < steps; ++k) {
+            const double phase = 2.0 * M_PI * 0.2 * 1e-3 * k;
+            positions[k] = Eigen::Vector3d(start.p.x() + 0.05 * (std::cos(phase) - 1.0), start.p.y() + 0.05 * std::sin(phase),
+                                           start.p.z());
+            quaternions[k] = Eigen::Vector4d(qw, x, y, z);
+        }
+        positions[5000].x() = std::numeric_limits<double>::quiet_NaN();  // rejected: invalid_pose
+        quaternions[6000] *= 1.5;                                        // rejected: non_unit_quaternion
+        const Eigen::VectorXd qd = Eigen::VectorXd::Constant(n, 0.1);
+        int ok = 0, first_failure = -1;
+        StepStatus first_status = StepStatus::ok;
+        const counter::Counts counts = counter::count([&] {
+            for (int i = 0; i < 100; ++i) {
+                controller->begin_step(w.q[i], qd);
+                controller->compute(d, w.q[i], qd);
+                sink += controller->torque()[0];
+            }
+            for (int k = 0; k < 100; ++k) simulation->step();
+        });
+        step.reset(q0);  // setup-time API, outside the counted region
+        const counter::Counts step_counts = counter::count([&] {
+            for (int k = 0; k < steps; ++k) {
+                const StepStatus status = step.step(positions[k], quaternions[k]);
+                ok += status == StepStatus::ok ? 1 : 0;
+                if (status != StepStatus::ok && k != 5000 && k != 6000 && first_failure < 0) {
+                    first_failure = k;
+                    first_status = status;
+                }
+            }
+        });
+        if (first_failure >= 0) std::printf("  first unexpected status at step %d: %s\n", first_failure, to_string(first_status));
+        std::printf("  %-14s %s: %d of %d steps ok, %ld allocations / %ld releases\n", strategy->name().c_str(),
+                    strategy->name() == "active" ? (std::dynamic_pointer_cast<ActiveStrategy>(strategy)->timing() ==
+                                                            GradientTiming::zero_order_hold
+                                                        ? "(zoh)        "
+                                                        : "(every stage)")
+                                                 : "             ",
+                    ok, steps, step_counts.allocations, step_counts.releases);
+        std::printf("    controller + simulation: %ld allocations\n", counts.allocations);
+        CHECK(ok == steps - 2);
+        CHECK_MSG(counts.total() == 0, strategy->name() + ": controller or simulation allocated");
+        CHECK_MSG(step_counts.total() == 0, strategy->name() + ": the step allocated");
     }
     CHECK(std::isfinite(sink));
 }

@@ -379,6 +379,12 @@ TEST_CASE("errors: missing file, malformed XML, unknown links, bad tip, no joint
     CHECK_THROWS_WITH(load_urdf_string(lwr, o), ModelError, "gravity");
     o.gravity = Eigen::Vector3d(0, 0, std::numeric_limits<double>::infinity());
     CHECK_THROWS_WITH(load_urdf_string(lwr, o), ModelError, "gravity");
+    o = {};
+    o.tool.p = KDL::Vector(0, std::nan(""), 0.1);
+    CHECK_THROWS_WITH(load_urdf_string(lwr, o), ModelError, "tool");
+    o = {};
+    o.tool.M = KDL::Rotation(1, 0, 0, 0, std::nan(""), 0, 0, 0, 1);
+    CHECK_THROWS_WITH(load_urdf_string(lwr, o), ModelError, "tool");
 
     // Two leaves and no tip given: the message names both.
     const Arm arm;

@@ -514,21 +514,21 @@ TEST_CASE("LWR 4+ singularities: every measure and its gradient finite, derivati
     CHECK(bad == 0);
 }
 
-TEST_CASE("DOCUMENTED BOUND: spectral_inverse.hpp says max f is about 0.65/e0; Lambda_v <= 1/threshold") {
-    // spectral_inverse.hpp: "below it f stays finite (f(0) = 0, max f about 0.65/e0)". The closed form
-    // f(l) = l / (l^2 + e0^2 (1 - (l/e0)^2)^2) peaks at l = 0.876 e0 with f = 1.0664/e0, and f > 1/e0 on
-    // (0.755 e0, e0): the damped Lambda exceeds both the stated bound and the undamped value 1/e0.
+TEST_CASE("documented bound: the damped inverse never exceeds 1.0664/e0, on its own and on the LWR 4+") {
+    // spectral_inverse.hpp and operational_space.hpp state: largest value 1.0664/e0 at l = 0.876 e0.
+    // The closed form f(l) = l / (l^2 + e0^2 (1 - (l/e0)^2)^2) has that supremum (sup_f, found numerically).
     const double e0 = 1e-3;
     const double peak = sup_f(e0) * e0;
     SpectralInverse<3> s(e0);
     s.compute(Eigen::Vector3d(0.876 * e0, 0.5, 1.0).asDiagonal().toDenseMatrix());
     const double at_peak = s.inverse()(0, 0) * e0;
     std::printf("  sup f = %.4f / e0 (closed form); SpectralInverse at l = 0.876 e0: %.4f / e0\n", peak, at_peak);
-    CHECK_MSG(at_peak <= 0.65 * 1.05, "max f is " + std::to_string(at_peak) + "/e0, the header states about 0.65/e0");
-    CHECK_MSG(at_peak <= 1.0, "damped inverse " + std::to_string(at_peak) + "/e0 exceeds 1/e0");
+    CHECK_NEAR(peak, 1.0664, 1e-4);
+    CHECK(at_peak <= peak * (1.0 + 1e-12));
+    CHECK_NEAR(at_peak, peak, 1e-4);
 
     // On the LWR 4+: approach q = 0 along t q_r and find, by bisection on t, the configuration where the
-    // smallest eigenvalue of Lambda_v^-1 is 0.876 e0; there Lambda_v's largest eigenvalue exceeds 1/threshold.
+    // smallest eigenvalue of Lambda_v^-1 is 0.876 e0; there Lambda_v's largest eigenvalue is at the bound.
     auto model = fixtures::lwr();
     Data d(model);
     std::mt19937 rng(400);
@@ -538,17 +538,17 @@ TEST_CASE("DOCUMENTED BOUND: spectral_inverse.hpp says max f is about 0.65/e0; L
         return d.lambda_v.eigenvalues().minCoeff();
     };
     double lo = 0.0, hi = 1.0;
-    if (smallest(hi) > 0.876 * e0) {
-        for (int i = 0; i < 80; ++i) {
-            const double mid = 0.5 * (lo + hi);
-            (smallest(mid) > 0.876 * e0 ? hi : lo) = mid;
-        }
-        smallest(hi);
-        const double lambda_max = d.lambda_v.inverse().eigenvalues().real().maxCoeff() * e0;
-        std::printf("  LWR at t = %.6g: min eig Lambda_v^-1 = %.4f e0, max eig Lambda_v = %.4f / threshold\n", hi,
-                    d.lambda_v.eigenvalues().minCoeff() / e0, lambda_max);
-        CHECK_MSG(lambda_max <= 1.0, "max eigenvalue of Lambda_v is " + std::to_string(lambda_max) + " / threshold");
+    CHECK(smallest(hi) > 0.876 * e0);
+    for (int i = 0; i < 80; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (smallest(mid) > 0.876 * e0 ? hi : lo) = mid;
     }
+    smallest(hi);
+    const double lambda_max = d.lambda_v.inverse().eigenvalues().real().maxCoeff() * e0;
+    std::printf("  LWR at t = %.6g: min eig Lambda_v^-1 = %.4f e0, max eig Lambda_v = %.4f / threshold\n", hi,
+                d.lambda_v.eigenvalues().minCoeff() / e0, lambda_max);
+    CHECK(lambda_max <= peak * (1.0 + 1e-9));
+    CHECK(lambda_max > 1.0);  // the damped range does go above the undamped 1/e0, as documented
 }
 
 TEST_MAIN()

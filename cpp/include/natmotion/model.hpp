@@ -36,7 +36,9 @@ struct ModelOptions {
     KDL::Frame tool = KDL::Frame::Identity();
     //! Gravity acceleration in the base frame, in [m/s^2].
     Eigen::Vector3d gravity{0.0, 0.0, -9.81};
-    //! Positions of movable off-chain joints (fingers, ...) in [rad] or [m]; unnamed ones are locked at 0.
+    //! Positions of movable off-chain joints (fingers, ...) in [rad] or [m]; unnamed ones are locked at 0,
+    //! unnamed mimic joints at multiplier * (their leader's position) + offset. A chain joint named here
+    //! is locked too (it leaves the chain).
     std::map<std::string, double> locked_positions;
 };
 

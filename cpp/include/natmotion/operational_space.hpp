@@ -5,7 +5,7 @@
 //!
 //! Singularities: Lambda^-1 is always exact. Lambda is its SpectralInverse, exact while every
 //! eigenvalue of Lambda^-1 is above a threshold and bounded below it (largest eigenvalue of Lambda
-//! about 0.65 / threshold), so Lambda, J_bar and N stay finite (no NaN, no blow-up) at and near
+//! at most 1.0664 / threshold), so Lambda, J_bar and N stay finite (no NaN, no blow-up) at and near
 //! singular configurations; there the identities J J_bar = I and J N = 0 hold only on the
 //! non-singular directions. Thresholds (SI): 1e-3 for Lambda_v^-1 [1/kg] and Lambda_w^-1
 //! [1/(kg m^2)], i.e. damping starts at an effective mass of 1000 kg or inertia of 1000 kg m^2;

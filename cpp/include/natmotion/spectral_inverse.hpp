@@ -3,32 +3,41 @@
 //!
 //! M = V diag(l) V^T is inverted eigenvalue by eigenvalue with f(l) = l / (l^2 + e(l)^2), where
 //! e(l) = e0 (1 - (l/e0)^2) for l < e0 and 0 above. Above the threshold e0 the inverse is exact;
-//! below it f stays finite (f(0) = 0, max f about 0.65/e0) and is continuously differentiable, so
+//! below it f stays finite (f(0) = 0, largest value 1.0664/e0 at l = 0.876 e0, i.e. at most 6.6 % above
+//! 1/e0) and is continuously differentiable, so
 //! gradients stay consistent with values. The derivative of f(M) along dM is the Daleckii-Krein
 //! formula V (F o (V^T dM V)) V^T with F_ij the divided differences of f.
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 
 namespace natmotion {
 
+//! Largest size of a SpectralInverse<Eigen::Dynamic>: its storage is inline (fixed capacity) so that
+//! the eigen-decomposition allocates nothing, which Eigen cannot promise for heap matrices.
+constexpr int kMaxSpectralSize = 16;
+
 template <int N>
 class SpectralInverse {
+    static constexpr int kCapacity = N == Eigen::Dynamic ? kMaxSpectralSize : N;
+
 public:
-    using Matrix = Eigen::Matrix<double, N, N>;
-    using Vector = Eigen::Matrix<double, N, 1>;
+    using Matrix = Eigen::Matrix<double, N, N, 0, kCapacity, kCapacity>;
+    using Vector = Eigen::Matrix<double, N, 1, 0, kCapacity, 1>;
 
     //! threshold: eigenvalue below which damping starts, in the units of M; size: rows of M
-    //! (only for N = Eigen::Dynamic, where everything is sized here once).
+    //! (only for N = Eigen::Dynamic, at most kMaxSpectralSize; throws std::invalid_argument above).
     explicit SpectralInverse(double threshold = 1e-3, int size = N)
         : threshold_(threshold),
-          solver_(size),
+          solver_(checked_size(size)),
           eigenvalues_(Vector::Zero(size)),
           f_(Vector::Zero(size)),
           df_(Vector::Zero(size)),
-          inverse_(Matrix::Zero(size, size)) {}
+          inverse_(Matrix::Zero(size, size)),
+          scaled_(Matrix::Zero(size, size)) {}
 
     void set_threshold(double threshold) { threshold_ = threshold; }
     double threshold() const { return threshold_; }
@@ -40,7 +49,10 @@ public:
             f_[i] = f(eigenvalues_[i]);
             df_[i] = df(eigenvalues_[i]);
         }
-        inverse_.noalias() = solver_.eigenvectors() * f_.asDiagonal() * solver_.eigenvectors().transpose();
+        // Two products through a preallocated buffer: a triple product would allocate a temporary
+        // for N = Eigen::Dynamic.
+        scaled_.noalias() = solver_.eigenvectors() * f_.asDiagonal();
+        inverse_.noalias() = scaled_.lazyProduct(solver_.eigenvectors().transpose());
     }
 
     //! The (damped) inverse.
@@ -73,6 +85,10 @@ public:
     }
 
 private:
+    static int checked_size(int size) {
+        if (size < 1 || size > kCapacity) throw std::invalid_argument("SpectralInverse: size out of range");
+        return size;
+    }
     double e2(double l) const {
         if (l >= threshold_) return 0.0;
         const double r = l / threshold_;
@@ -92,6 +108,7 @@ private:
     Vector f_;
     Vector df_;
     Matrix inverse_;
+    Matrix scaled_;
 };
 
 }  // namespace natmotion

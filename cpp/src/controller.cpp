@@ -39,6 +39,11 @@ void ToolTask::set_target(const KDL::Frame& pose, const Eigen::Matrix<double, 6,
 PostureTask::PostureTask(int dof, std::shared_ptr<RedundancyStrategy> strategy)
     : dof_(dof), strategy_(std::move(strategy)), posture_force_(Eigen::VectorXd::Zero(dof)) {
     if (!strategy_) throw std::invalid_argument("PostureTask needs a strategy");
+    if (dof < 1) throw std::invalid_argument("PostureTask needs dof >= 1");
+    if (strategy_->dof() >= 0 && strategy_->dof() != dof) {
+        throw std::invalid_argument("strategy " + strategy_->name() + " is sized for " + std::to_string(strategy_->dof()) +
+                                    " joints, the posture task for " + std::to_string(dof));
+    }
 }
 
 void PostureTask::begin_step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
@@ -75,6 +80,10 @@ NullSpaceController::NullSpaceController(std::shared_ptr<const RobotModel> model
     for (const auto& task : tasks_) {
         if (!task) throw std::invalid_argument("a task is null");
         if (task->dimension() < 1) throw std::invalid_argument("task " + task->name() + " has no rows");
+        if (dynamic_cast<const PostureTask*>(task.get()) && task->dimension() != n) {
+            throw std::invalid_argument("posture task has " + std::to_string(task->dimension()) + " joints, the robot " +
+                                        std::to_string(n));
+        }
         levels_.emplace_back(task->dimension(), n, singular_threshold);
     }
     nullspace_ = Eigen::MatrixXd::Identity(n, n);

@@ -47,11 +47,17 @@ RealtimeStep::RealtimeStep(std::shared_ptr<Simulation> simulation, StepOptions o
       correction_(Eigen::VectorXd::Zero(n_)),
       error_(Eigen::Matrix<double, 6, 1>::Zero()),
       tool_twist_(Eigen::Matrix<double, 6, 1>::Zero()) {
-    if (!(options_.max_position_jump > 0.0 && options_.max_rotation_jump > 0.0 && options_.quaternion_tolerance > 0.0 &&
-          options_.projection_iterations >= 1 && options_.projection_tolerance > 0.0 && options_.resync_tolerance > 0.0 &&
-          options_.limit_tolerance >= 0.0)) {
-        throw std::invalid_argument("StepOptions: thresholds must be > 0 and projection_iterations >= 1");
+    const StepOptions& o = options_;
+    const double positive[] = {o.max_position_jump, o.max_rotation_jump, o.quaternion_tolerance, o.projection_tolerance,
+                               o.resync_tolerance};
+    for (double v : positive) {
+        if (!(v > 0.0 && std::isfinite(v))) throw std::invalid_argument("StepOptions: thresholds must be finite and > 0");
     }
+    if (!(o.quaternion_tolerance < 1.0)) throw std::invalid_argument("StepOptions: quaternion_tolerance must be < 1");
+    if (!(o.limit_tolerance >= 0.0 && std::isfinite(o.limit_tolerance))) {
+        throw std::invalid_argument("StepOptions: limit_tolerance must be finite and >= 0");
+    }
+    if (o.projection_iterations < 1) throw std::invalid_argument("StepOptions: projection_iterations must be >= 1");
 }
 
 void RealtimeStep::reset(const Eigen::VectorXd& q) {

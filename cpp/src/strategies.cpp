@@ -75,7 +75,10 @@ ElbowUpStrategy::ElbowUpStrategy(std::shared_ptr<const RobotModel> model, Sentis
       jacobian_(model_->dof()),
       gradient_(Eigen::VectorXd::Zero(model_->dof())) {
     check_gains(gains_);
-    if (elbow_joint_ >= model_->dof()) throw std::invalid_argument("elbow_joint is beyond the last joint");
+    if (elbow_joint < -1 || elbow_joint_ >= model_->dof()) {
+        throw std::invalid_argument("elbow_joint must be -1 (the middle joint) or a joint index below " +
+                                    std::to_string(model_->dof()));
+    }
 }
 
 void ElbowUpStrategy::posture_force(const Data&, const Eigen::Ref<const Eigen::VectorXd>& q,

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from typing import Dict, List, Mapping, Optional, Sequence, Tuple, Union, overload
+from typing import ClassVar, Dict, List, Mapping, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -307,3 +307,342 @@ class Measure:
     @property
     def robot(self) -> Robot:
         """The Robot the measure evaluates on."""
+
+# --- control: strategies, tasks, controller, simulation, the 1 ms step ---------------------------
+
+class SentisGains:
+    """Gains of Sentis' velocity-saturated gradient descent, eq. (20); validated on assignment."""
+
+    def __init__(self, kp: float = 50.0, kd: float = 10.0, w_max: float = 10.0) -> None: ...
+    @property
+    def kp(self) -> float:
+        """Spring gain on the measure gradient (> 0)."""
+    @kp.setter
+    def kp(self, value: float) -> None: ...
+    @property
+    def kd(self) -> float:
+        """Damping gain, in [Nm s/rad] (> 0)."""
+    @kd.setter
+    def kd(self, value: float) -> None: ...
+    @property
+    def w_max(self) -> float:
+        """Largest desired joint speed, in [rad/s] (> 0)."""
+    @w_max.setter
+    def w_max(self, value: float) -> None: ...
+
+class GradientTiming:
+    """When the active strategy evaluates the measure gradient within one control period."""
+
+    zero_order_hold: ClassVar[GradientTiming]
+    every_stage: ClassVar[GradientTiming]
+    __members__: ClassVar[Dict[str, GradientTiming]]
+    def __init__(self, value: int) -> None: ...
+    def __int__(self) -> int: ...
+    def __index__(self) -> int: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def value(self) -> int: ...
+
+class RedundancyStrategy:
+    """Base class of the redundancy strategies (the posture torque F_p, eqs. 20-22)."""
+
+    @property
+    def name(self) -> str:
+        """'active', 'fixed_posture', 'elbow_up' or 'damped'."""
+
+class ActiveStrategy(RedundancyStrategy):
+    """Gradient descent (20) on a posture measure; keeps a copy of the measure."""
+
+    def __init__(
+        self,
+        robot: Robot,
+        measure: Measure,
+        gains: SentisGains = ...,
+        timing: GradientTiming = GradientTiming.zero_order_hold,
+    ) -> None: ...
+    @property
+    def measure(self) -> Measure:
+        """A copy of the measure the strategy descends."""
+    @property
+    def robot(self) -> Robot:
+        """The Robot the strategy was made for."""
+    @property
+    def gains(self) -> SentisGains:
+        """The SentisGains (a copy)."""
+    @property
+    def timing(self) -> GradientTiming: ...
+    @property
+    def last_value(self) -> float:
+        """Measure value at the last gradient evaluation."""
+    @property
+    def last_gradient(self) -> _FloatArray:
+        """Measure gradient (n,) at the last evaluation, per [rad]."""
+
+class FixedPostureStrategy(RedundancyStrategy):
+    """Null-space joint PD towards q*: F_p = K (q* - q) - D qd, D_i = 2 zeta sqrt(K A_ii)."""
+
+    def __init__(self, target: _ArrayLike, stiffness: float = 100.0, damping_ratio: float = 0.1) -> None: ...
+    @property
+    def target(self) -> _FloatArray:
+        """The posture q* (n,), in [rad]."""
+
+class ElbowUpStrategy(RedundancyStrategy):
+    """Gradient descent (20) on c = -z_elbow(q): keeps the elbow high."""
+
+    def __init__(self, robot: Robot, gains: SentisGains = ..., elbow_joint: int = -1) -> None: ...
+    @property
+    def elbow_joint(self) -> int:
+        """Index of the elbow joint."""
+    @property
+    def elbow_height(self) -> float:
+        """Height of the elbow above the base origin at the last evaluation, in [m]."""
+
+class DampedStrategy(RedundancyStrategy):
+    """Damping of the redundancy: F_p = -D qd, D_i = 2 zeta sqrt(K A_ii)."""
+
+    def __init__(self, reference_stiffness: float = 100.0, damping_ratio: float = 0.7) -> None: ...
+
+class Task:
+    """Base class of the tasks of a NullSpaceController."""
+
+    @property
+    def dimension(self) -> int:
+        """Rows of the task Jacobian."""
+    @property
+    def name(self) -> str:
+        """'tool' or 'posture:<strategy name>'."""
+
+class ToolTask(Task):
+    """Task 1 of (22): dynamic compensation at the tool point, optional impedance (off by default)."""
+
+    def __init__(self) -> None: ...
+    def set_impedance(self, stiffness: float, damping: float) -> None:
+        """Gains Kp in [1/s^2] and Kd in [1/s] (>= 0; they multiply Lambda)."""
+    def set_target(self, pose: _ArrayLike, twist: Optional[_ArrayLike] = None) -> None:
+        """Impedance target: 4x4 pose in the base frame, twist [v; w] in [m/s; rad/s] (None: zero)."""
+
+class PostureTask(Task):
+    """Task 2 of (22): joint-space posture, F = F_p + b + g with F_p from a strategy."""
+
+    def __init__(self, dof: int, strategy: RedundancyStrategy) -> None: ...
+    @property
+    def strategy(self) -> RedundancyStrategy: ...
+    @property
+    def posture_force(self) -> _FloatArray:
+        """F_p of the last evaluation, before projection (n,), in [Nm]."""
+
+class NullSpaceController:
+    """Recursive dynamically consistent null-space control, eqs. (21)-(22)."""
+
+    def __init__(self, robot: Robot, tasks: Sequence[Task], singular_threshold: float = 1e-6) -> None: ...
+    @staticmethod
+    def two_task(robot: Robot, strategy: RedundancyStrategy) -> NullSpaceController:
+        """The paper's controller (22): [ToolTask(), PostureTask(robot.dof, strategy)]."""
+    def compute(self, q: _ArrayLike, qd: _ArrayLike, begin_step: bool = True) -> _FloatArray:
+        """Joint torque Gamma(q, qd) (n,), in [Nm]."""
+    def begin_step(self, q: _ArrayLike, qd: _ArrayLike) -> None:
+        """Start a control period at (q, qd) (zero-order-hold gradients)."""
+    @property
+    def torque(self) -> _FloatArray:
+        """Gamma of the last evaluation (n,), in [Nm]."""
+    def task_torque(self, k: int) -> _FloatArray:
+        """Projected torque of task k alone (n,), in [Nm]."""
+    def nullspace_after(self, k: int) -> _FloatArray:
+        """N_prec after task k (n, n)."""
+    @property
+    def tasks(self) -> List[Task]:
+        """The tasks, highest priority first."""
+    @property
+    def robot(self) -> Robot: ...
+    @property
+    def dof(self) -> int: ...
+
+class Simulation:
+    """Forward simulation of the arm under a null-space controller (Dormand-Prince 5, fixed step)."""
+
+    def __init__(
+        self,
+        robot: Robot,
+        controller: NullSpaceController,
+        friction: Optional[FrictionModel] = None,
+        dt: float = 1e-3,
+        substeps: int = 1,
+    ) -> None: ...
+    def reset(self, q: _ArrayLike, qd: Optional[_ArrayLike] = None) -> None:
+        """Set the state (qd None: at rest); time restarts at 0."""
+    def step(self) -> None:
+        """Advance one control period."""
+    def run(self, steps: int) -> None:
+        """Advance `steps` control periods in one C++ loop."""
+    def set_tool_wrench(self, wrench: _ArrayLike) -> None:
+        """External wrench on the tool point, base frame, [N; Nm] (6,)."""
+    @property
+    def q(self) -> _FloatArray:
+        """Joint angles (n,), in [rad]."""
+    @property
+    def qd(self) -> _FloatArray:
+        """Joint speeds (n,), in [rad/s]."""
+    @property
+    def time(self) -> float:
+        """Simulated time since reset(), in [s]."""
+    @property
+    def evaluations(self) -> int:
+        """Number of right-hand-side evaluations so far."""
+    @property
+    def dt(self) -> float:
+        """Control period, in [s]."""
+    @property
+    def substeps(self) -> int: ...
+    @property
+    def controller(self) -> NullSpaceController: ...
+
+class StepOptions:
+    """Options of the real-time step; validated on construction and assignment."""
+
+    def __init__(
+        self,
+        *,
+        max_position_jump: float = 0.005,
+        max_rotation_jump: float = 0.05,
+        quaternion_tolerance: float = 1e-3,
+        limit_tolerance: float = 1e-6,
+        projection_iterations: int = 4,
+        projection_tolerance: float = 1e-10,
+        resync_tolerance: float = 1e-3,
+    ) -> None: ...
+    max_position_jump: float
+    """Largest accepted tool displacement in one step, in [m]."""
+    max_rotation_jump: float
+    """Largest accepted tool rotation in one step, in [rad]."""
+    quaternion_tolerance: float
+    """Accepted | |quaternion| - 1 |, in (0, 1)."""
+    limit_tolerance: float
+    """A measured q may exceed a joint limit by this much, in [rad]."""
+    projection_iterations: int
+    """Newton steps onto the measured pose at most."""
+    projection_tolerance: float
+    """Projection stops below this pose error, in [m] and [rad]."""
+    resync_tolerance: float
+    """Pose agreement needed for a measured q to resync, in [m] and [rad]."""
+
+class StepStatus:
+    """Result of RealtimeStep.step(); str(status) is its name."""
+
+    ok: ClassVar[StepStatus]
+    not_initialized: ClassVar[StepStatus]
+    invalid_pose: ClassVar[StepStatus]
+    non_unit_quaternion: ClassVar[StepStatus]
+    pose_jump: ClassVar[StepStatus]
+    invalid_configuration: ClassVar[StepStatus]
+    configuration_out_of_limits: ClassVar[StepStatus]
+    projection_failed: ClassVar[StepStatus]
+    simulation_diverged: ClassVar[StepStatus]
+    joint_limit_reached: ClassVar[StepStatus]
+    __members__: ClassVar[Dict[str, StepStatus]]
+    def __init__(self, value: int) -> None: ...
+    def __int__(self) -> int: ...
+    def __index__(self) -> int: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def value(self) -> int: ...
+
+class RealtimeStep:
+    """The 1 ms step of Fig. 7; step() reports bad input by its StepStatus and never raises on values."""
+
+    def __init__(self, simulation: Simulation, options: StepOptions = ...) -> None: ...
+    def reset(self, q: _ArrayLike) -> None:
+        """Start (or restart) at q in [rad], at rest."""
+    def step(
+        self, position: _ArrayLike, quaternion_wxyz: _ArrayLike, measured_q: Optional[_ArrayLike] = None
+    ) -> StepStatus:
+        """One control period: measured tool position [m] (3,), quaternion (w, x, y, z) (4,),
+        optional measured q [rad] (n,)."""
+    @property
+    def q_desired(self) -> _FloatArray:
+        """Joint target (n,), in [rad]: the last valid simulated q."""
+    @property
+    def q(self) -> _FloatArray:
+        """Simulated joint angles (n,), in [rad]."""
+    @property
+    def qd(self) -> _FloatArray:
+        """Simulated joint speeds (n,), in [rad/s]."""
+    @property
+    def position_error(self) -> float:
+        """Simulated tool distance from the pose after the last accepted step, in [m]."""
+    @property
+    def rotation_error(self) -> float:
+        """Simulated tool rotation from the pose after the last accepted step, in [rad]."""
+    @property
+    def limited(self) -> bool:
+        """True when the last step's self-motion was dropped at a joint limit."""
+    @property
+    def initialized(self) -> bool: ...
+    @property
+    def simulation(self) -> Simulation: ...
+    @property
+    def options(self) -> StepOptions:
+        """The StepOptions (a copy)."""
+    @property
+    def dof(self) -> int: ...
+
+class PostureOptimizationOptions:
+    """Options of optimize_posture(); validated on construction and assignment."""
+
+    def __init__(
+        self,
+        *,
+        gains: SentisGains = ...,
+        timing: GradientTiming = GradientTiming.zero_order_hold,
+        dt: float = 1e-3,
+        max_time: float = 30.0,
+        speed_tolerance: float = 1e-6,
+        settle_time: float = 0.05,
+        limit_margin: float = 1e-3,
+    ) -> None: ...
+    gains: SentisGains
+    timing: GradientTiming
+    dt: float
+    """Control period, in [s]."""
+    max_time: float
+    """Give up after this much simulated time, in [s]."""
+    speed_tolerance: float
+    """Converged when |qd| stays below this, in [rad/s] ..."""
+    settle_time: float
+    """... for this long, in [s]."""
+    limit_margin: float
+    """A joint this close to a limit counts as stopped at it, in [rad]."""
+
+class PostureOptimizationResult:
+    """Result of optimize_posture()."""
+
+    @property
+    def q(self) -> _FloatArray:
+        """Final configuration (n,), in [rad]."""
+    @property
+    def value(self) -> float: ...
+    @property
+    def initial_value(self) -> float: ...
+    @property
+    def time(self) -> float:
+        """Simulated time used, in [s]."""
+    @property
+    def converged(self) -> bool: ...
+    @property
+    def at_joint_limit(self) -> bool: ...
+    @property
+    def tool_position_error(self) -> float:
+        """In [m]."""
+    @property
+    def tool_rotation_error(self) -> float:
+        """In [rad]."""
+
+def optimize_posture(
+    robot: Robot, measure: Measure, q0: _ArrayLike, options: PostureOptimizationOptions = ...
+) -> PostureOptimizationResult:
+    """Local optimum of the measure for the tool pose of q0 (eqs. 19-20)."""

@@ -42,6 +42,8 @@ public:
     virtual void posture_force(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
                                const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> force) noexcept = 0;
     virtual std::string name() const = 0;
+    //! Joints the strategy is sized for; -1 when it adapts to any robot.
+    virtual int dof() const { return -1; }
 };
 
 //! `active`: gradient descent (20) on a measure (any weighted combination, eq. 18).
@@ -53,6 +55,7 @@ public:
     void posture_force(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
                        const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> force) noexcept override;
     std::string name() const override { return "active"; }
+    int dof() const override { return model_->dof(); }
 
     const Measure& measure() const { return measure_; }
     const SentisGains& gains() const { return gains_; }
@@ -79,6 +82,7 @@ public:
     void posture_force(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
                        const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> force) noexcept override;
     std::string name() const override { return "fixed_posture"; }
+    int dof() const override { return static_cast<int>(target_.size()); }
     const Eigen::VectorXd& target() const { return target_; }
 
 private:
@@ -89,13 +93,14 @@ private:
 
 //! `elbow_up`: keeps the elbow away from a work area below it by maximising the elbow's height,
 //! i.e. gradient descent (20) on c = -z_elbow(q), where the elbow is the origin of the link frame
-//! after joint `elbow_joint` (default: the middle joint, A3 on the LWR 4+).
+//! after joint `elbow_joint` (-1, the default: the middle joint, A3 on the LWR 4+).
 class ElbowUpStrategy : public RedundancyStrategy {
 public:
     ElbowUpStrategy(std::shared_ptr<const RobotModel> model, SentisGains gains = {}, int elbow_joint = -1);
     void posture_force(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
                        const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> force) noexcept override;
     std::string name() const override { return "elbow_up"; }
+    int dof() const override { return model_->dof(); }
     //! Height of the elbow above the base origin at the last evaluation, in [m].
     double elbow_height() const { return height_; }
     int elbow_joint() const { return elbow_joint_; }

@@ -1,0 +1,222 @@
+"""Ready-made real-time steps (Fig. 7 of Petersen et al. 2015): make_step() builds the measure,
+the redundancy strategy, the paper's two-task null-space controller (22), the simulation and the
+1 ms RealtimeStep for a robot, as the C++ tests do. pose_to_step_input() turns a 4x4 tool pose
+into the (position, quaternion_wxyz) pair that RealtimeStep.step() takes. Units are SI.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+from ._core import (
+    ActiveStrategy,
+    AtanFriction,
+    DampedStrategy,
+    ElbowUpStrategy,
+    FixedPostureStrategy,
+    GradientTiming,
+    Measure,
+    MeasureTerm,
+    NullSpaceController,
+    PostureOptimizationOptions,
+    RealtimeStep,
+    RedundancyStrategy,
+    Robot,
+    SentisGains,
+    Simulation,
+    StepOptions,
+    optimize_posture,
+)
+
+#: Names accepted by make_step(strategy=...).
+STRATEGIES = ("active", "fixed_posture", "elbow_up", "damped")
+
+_TIMINGS = {
+    "zoh": GradientTiming.zero_order_hold,
+    "zero_order_hold": GradientTiming.zero_order_hold,
+    "every_stage": GradientTiming.every_stage,
+}
+
+
+def gradient_timing(timing: Union[str, GradientTiming]) -> GradientTiming:
+    """GradientTiming from "zoh" (or "zero_order_hold"), "every_stage", or a GradientTiming."""
+    if isinstance(timing, GradientTiming):
+        return timing
+    if isinstance(timing, str) and timing in _TIMINGS:
+        return _TIMINGS[timing]
+    raise ValueError(f"timing must be 'zoh', 'zero_order_hold' or 'every_stage', got {timing!r}")
+
+
+def default_active_measure(
+    robot: Robot,
+    q0: npt.ArrayLike,
+    weights: Sequence[float] = (0.5, 0.5),
+    beta: float = AtanFriction.DEFAULT_BETA,
+    tau_max: float = AtanFriction.DEFAULT_TAU_MAX,
+    speed: float = MeasureTerm.DEFAULT_LINEAR_SPEED,
+) -> Measure:
+    """The default measure of the active strategy (as in the C++ tests):
+    weights[0] * mass + weights[1] * friction_force(speed), each normalised at q0
+    (Measure.normalize_at), plus the joint-limit barrier joint_limits(margin 0.1, weight 1).
+
+    The friction is the smoothed Coulomb law of eq. (23) on every joint, tau_max in [Nm] and beta
+    in [s/rad]; speed is the potential tool speed in [m/s].
+    """
+    w = _weights(weights)
+    q0 = _configuration(robot, q0, "q0")
+    friction = AtanFriction(robot.dof, tau_max=tau_max, beta=beta)
+    measure = Measure(
+        robot,
+        [MeasureTerm.mass(w[0]), MeasureTerm.friction_force(speed=speed, weight=w[1]), MeasureTerm.joint_limits(0.1, 1.0)],
+        friction,
+    )
+    measure.normalize_at(q0)
+    return measure
+
+
+def make_strategy(
+    robot: Robot,
+    strategy: str,
+    q0: npt.ArrayLike,
+    weights: Sequence[float] = (0.5, 0.5),
+    beta: float = AtanFriction.DEFAULT_BETA,
+    tau_max: float = AtanFriction.DEFAULT_TAU_MAX,
+    speed: float = MeasureTerm.DEFAULT_LINEAR_SPEED,
+    target: Optional[npt.ArrayLike] = None,
+    timing: Union[str, GradientTiming] = "zoh",
+    gains: Optional[SentisGains] = None,
+) -> RedundancyStrategy:
+    """The redundancy strategy `strategy` (one of STRATEGIES) for make_step(); see there."""
+    q0 = _configuration(robot, q0, "q0")
+    if not isinstance(strategy, str) or strategy not in STRATEGIES:
+        raise ValueError(f"strategy must be one of {', '.join(STRATEGIES)} (or a RedundancyStrategy), got {strategy!r}")
+    if target is not None and strategy != "fixed_posture":
+        raise ValueError(f"target is only used by the fixed_posture strategy, not by {strategy}")
+    gains = SentisGains() if gains is None else gains
+    how = gradient_timing(timing)
+    if strategy == "damped":
+        return DampedStrategy()
+    if strategy == "elbow_up":
+        return ElbowUpStrategy(robot, gains)
+    if strategy == "active":
+        measure = default_active_measure(robot, q0, weights, beta, tau_max, speed)
+        return ActiveStrategy(robot, measure, gains, how)
+    # fixed_posture: q* given, or the local optimum of the active measure for the tool pose of q0.
+    if target is None:
+        measure = default_active_measure(robot, q0, weights, beta, tau_max, speed)
+        target = optimize_posture(robot, measure, q0, PostureOptimizationOptions(gains=gains, timing=how)).q
+    return FixedPostureStrategy(target)
+
+
+def make_step(
+    robot: Robot,
+    strategy: Union[str, RedundancyStrategy] = "active",
+    q0: Optional[npt.ArrayLike] = None,
+    weights: Sequence[float] = (0.5, 0.5),
+    beta: float = AtanFriction.DEFAULT_BETA,
+    tau_max: float = AtanFriction.DEFAULT_TAU_MAX,
+    speed: float = MeasureTerm.DEFAULT_LINEAR_SPEED,
+    target: Optional[npt.ArrayLike] = None,
+    timing: Union[str, GradientTiming] = "zoh",
+    *,
+    gains: Optional[SentisGains] = None,
+    options: Optional[StepOptions] = None,
+) -> RealtimeStep:
+    """A RealtimeStep for `robot`, reset at q0 (required, in [rad], within the joint limits).
+
+    strategy:
+      - "active": gradient descent (20) on the default measure: weights[0] * mass +
+        weights[1] * friction_force(speed), normalised at q0, plus joint_limits(0.1, 1.0), with the
+        friction tau = tau_max (2/pi) atan(beta qd) (tau_max [Nm], beta [s/rad], speed [m/s]);
+      - "fixed_posture": joint PD towards `target` (q*, in [rad]); target None: q* is the local
+        optimum of the default active measure for the tool pose of q0 (optimize_posture);
+      - "elbow_up": keeps the elbow high (ElbowUpStrategy);
+      - "damped": damping of the redundancy (DampedStrategy);
+      - or any RedundancyStrategy.
+    timing: "zoh" (zero-order-hold gradient, default) or "every_stage" (or a GradientTiming).
+    gains: SentisGains of the gradient strategies (default SentisGains()).
+    options: StepOptions of the step (default StepOptions()).
+
+    The controller is NullSpaceController.two_task(robot, strategy), simulated without friction
+    at dt = 1 ms. The objects are reachable from the result: step.simulation,
+    step.simulation.controller, step.simulation.controller.tasks[1].strategy (and its .measure).
+    """
+    if q0 is None:
+        raise TypeError("make_step() needs q0, the start configuration in [rad]")
+    q0 = _configuration(robot, q0, "q0")
+    if isinstance(strategy, RedundancyStrategy):
+        if target is not None:
+            raise ValueError("target is only used by the fixed_posture strategy name, not with a RedundancyStrategy")
+        chosen = strategy
+    else:
+        chosen = make_strategy(robot, strategy, q0, weights, beta, tau_max, speed, target, timing, gains)
+    controller = NullSpaceController.two_task(robot, chosen)
+    step = RealtimeStep(Simulation(robot, controller), StepOptions() if options is None else options)
+    step.reset(q0)
+    return step
+
+
+def pose_to_step_input(pose: npt.ArrayLike) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """(position (3,) in [m], unit quaternion (w, x, y, z) (4,)) of a 4x4 homogeneous transform,
+    as RealtimeStep.step() takes them. The quaternion has w >= 0."""
+    t = np.asarray(pose, dtype=float)
+    if t.shape != (4, 4):
+        raise ValueError(f"pose must be a 4x4 homogeneous transform, got shape {t.shape}")
+    if not np.all(np.isfinite(t)):
+        raise ValueError("pose must be finite")
+    r = t[:3, :3]
+    # Shepperd's method: divide by the largest of the four candidate diagonals.
+    trace = r[0, 0] + r[1, 1] + r[2, 2]
+    candidates = (trace, r[0, 0], r[1, 1], r[2, 2])
+    k = int(np.argmax(candidates))
+    if k == 0:
+        s = 2.0 * math.sqrt(max(1.0 + trace, 0.0))
+        q = [0.25 * s, (r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s]
+    elif k == 1:
+        s = 2.0 * math.sqrt(max(1.0 + r[0, 0] - r[1, 1] - r[2, 2], 0.0))
+        q = [(r[2, 1] - r[1, 2]) / s, 0.25 * s, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s]
+    elif k == 2:
+        s = 2.0 * math.sqrt(max(1.0 - r[0, 0] + r[1, 1] - r[2, 2], 0.0))
+        q = [(r[0, 2] - r[2, 0]) / s, (r[0, 1] + r[1, 0]) / s, 0.25 * s, (r[1, 2] + r[2, 1]) / s]
+    else:
+        s = 2.0 * math.sqrt(max(1.0 - r[0, 0] - r[1, 1] + r[2, 2], 0.0))
+        q = [(r[1, 0] - r[0, 1]) / s, (r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, 0.25 * s]
+    quaternion = np.array(q, dtype=float)
+    quaternion /= np.linalg.norm(quaternion)
+    if quaternion[0] < 0.0:
+        quaternion = -quaternion
+    return t[:3, 3].copy(), quaternion
+
+
+def _weights(weights: Sequence[float]) -> Tuple[float, float]:
+    try:
+        w = [float(x) for x in weights]
+    except (TypeError, ValueError):
+        raise TypeError(f"weights must be a pair of numbers (mass, friction), got {weights!r}") from None
+    if len(w) != 2:
+        raise ValueError(f"weights must have 2 entries (mass, friction), got {len(w)}")
+    for name, x in zip(("weights[0]", "weights[1]"), w):
+        if not math.isfinite(x):
+            raise ValueError(f"{name} must be finite, got {x}")
+    return w[0], w[1]
+
+
+def _configuration(robot: Robot, q: npt.ArrayLike, name: str) -> npt.NDArray[np.float64]:
+    """q as a float array of robot.dof finite entries within the joint limits (ValueError naming `name`)."""
+    try:
+        a = np.asarray(q, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be an array of real numbers, got {type(q).__name__}") from None
+    if a.shape != (robot.dof,):
+        raise ValueError(f"{name} must have {robot.dof} entries, got shape {a.shape}")
+    lower, upper = robot.lower_limits, robot.upper_limits
+    for i, x in enumerate(a):
+        if not math.isfinite(x):
+            raise ValueError(f"{name}[{i}] must be finite, got {x}")
+        if x < lower[i] or x > upper[i]:
+            raise ValueError(f"{name}[{i}] = {x:.6g} is outside the joint limits [{lower[i]:.6g}, {upper[i]:.6g}]")
+    return a

@@ -1,12 +1,14 @@
-#!/usr/bin/env python3
 """Run every natmotion benchmark and merge the figures into bench/results/latest.json.
 
 1. the C++ micro-benchmarks: <build-dir>/bench/natmotion_bench --json <tmp>
-2. the Python ones (only when `import natmotion` works): pytest bench/test_bench_python.py --benchmark-json <tmp>
+2. the C++ real-time step benchmark: <build-dir>/bench/natmotion_bench_step --json <tmp>
+   (step_* entries, and step_split_* for the cost split of the default step)
+3. the Python ones (only when `import natmotion` works): pytest bench/test_bench_python.py --benchmark-json <tmp>,
+   and pytest bench/test_bench_step_python.py, which writes bench/results/step_python.json (merged too)
 
 latest.json is one flat object: every key but "machine" is an entry
 {"p50_us", "p99_us", "p999_us", "max_us", "calls", "source", ...}. Entries already in the file that
-this run does not produce (for instance step_* entries written by other executables) are kept.
+this run does not produce are kept (and marked in the table).
 """
 
 from __future__ import annotations
@@ -25,6 +27,8 @@ from pathlib import Path
 BENCH_DIR = Path(__file__).resolve().parent
 ROOT = BENCH_DIR.parent
 DEFAULT_OUTPUT = BENCH_DIR / "results" / "latest.json"
+STEP_PYTHON_RESULT = BENCH_DIR / "results" / "step_python.json"
+STEP_PYTHON_TEST = BENCH_DIR / "test_bench_step_python.py"
 FIGURES = ("p50_us", "p99_us", "p999_us", "max_us")
 
 # Guide figures (plain KDL on this machine class) and goals, p50 in us, shown next to the results.
@@ -37,6 +41,14 @@ REFERENCE = {
     "grad_c_mass_analytic": ("goal", 10.0),
     "grad_combined_analytic": ("goal", 20.0),
 }
+
+# Goals of the real-time step (default strategy, step_active_zoh), in us, and the paper's budget.
+STEP_GOAL_P50 = 40.0
+STEP_GOAL_P999 = 80.0
+STEP_GOAL_RATIO = 2.0  # p50 within 2x of step_dynamics_only of the same run
+STEP_BUDGET_P99 = 800.0  # Petersen 2015: worst case 0.8 ms of the 1 ms period
+# Python entries and the C++ entry each is compared with.
+PYTHON_COUNTERPART = {"step_python": "step_active_zoh_hold"}
 
 
 def percentile(sorted_values: list, p: float) -> float:
@@ -68,8 +80,8 @@ def machine_block() -> dict:
     }
 
 
-def run_cpp(build_dir: Path, extra_args: list[str]) -> dict:
-    exe = build_dir / "bench" / "natmotion_bench"
+def run_cpp(build_dir: Path, extra_args: list[str], executable: str = "natmotion_bench") -> dict:
+    exe = build_dir / "bench" / executable
     if not exe.exists():
         print(f"run_all: {exe} not found (build with `make cpp`)", file=sys.stderr)
         return {}
@@ -79,7 +91,7 @@ def run_cpp(build_dir: Path, extra_args: list[str]) -> dict:
         print("$", " ".join(cmd), flush=True)
         result = subprocess.run(cmd)
         if result.returncode != 0 or not out.exists():
-            print(f"run_all: natmotion_bench failed (exit {result.returncode})", file=sys.stderr)
+            print(f"run_all: {executable} failed (exit {result.returncode})", file=sys.stderr)
             return {}
         raw = json.loads(out.read_text())
     entries = {}
@@ -130,9 +142,49 @@ def run_python(rounds: int | None) -> dict:
             entry["max_us"] = stats["max"] * 1e6
         entry["mean_us"] = stats.get("mean", 0.0) * 1e6
         entry["calls"] = extra.get("calls", stats.get("rounds"))
+        entry = {k: round(v, 4) if isinstance(v, float) else v for k, v in entry.items()}
         entry["source"] = "python"
         if "description" in extra:
             entry["description"] = extra["description"]
+        entries[name] = entry
+    return entries
+
+
+def run_step_python(rounds: int | None) -> dict:
+    """Run bench/test_bench_step_python.py (it writes step_python.json) and read that file."""
+    if STEP_PYTHON_TEST.exists():
+        before = STEP_PYTHON_RESULT.stat().st_mtime if STEP_PYTHON_RESULT.exists() else None
+        cmd = [sys.executable, "-m", "pytest", str(STEP_PYTHON_TEST), "-q", "-p", "no:cacheprovider"]
+        env = dict(os.environ)
+        if rounds:
+            env["NATMOTION_BENCH_STEP_ROUNDS"] = str(rounds)
+        print("$", " ".join(cmd), flush=True)
+        result = subprocess.run(cmd, cwd=ROOT, env=env)
+        if result.returncode != 0:
+            print(f"run_all: {STEP_PYTHON_TEST.name}: pytest exit {result.returncode}", file=sys.stderr)
+        after = STEP_PYTHON_RESULT.stat().st_mtime if STEP_PYTHON_RESULT.exists() else None
+        if after is not None and after == before:
+            print(f"run_all: {STEP_PYTHON_RESULT.name} was not rewritten; merging the earlier figures", file=sys.stderr)
+    return read_step_python()
+
+
+def read_step_python() -> dict:
+    if not STEP_PYTHON_RESULT.exists():
+        return {}
+    try:
+        raw = json.loads(STEP_PYTHON_RESULT.read_text())
+    except json.JSONDecodeError:
+        print(f"run_all: {STEP_PYTHON_RESULT} is not valid JSON", file=sys.stderr)
+        return {}
+    mtime = STEP_PYTHON_RESULT.stat().st_mtime
+    written = datetime.datetime.fromtimestamp(mtime).astimezone().isoformat(timespec="seconds")
+    entries = {}
+    for name, entry in raw.items() if isinstance(raw, dict) else ():
+        if name == "machine" or not isinstance(entry, dict) or "p50_us" not in entry:
+            continue
+        entry = {k: round(v, 4) if isinstance(v, float) else v for k, v in entry.items()}
+        entry.setdefault("source", "python")
+        entry.setdefault("date", written)
         entries[name] = entry
     return entries
 
@@ -148,7 +200,7 @@ def merge(output: Path, entries: dict, machine: dict) -> dict:
             print(f"run_all: {output} is not valid JSON, starting afresh", file=sys.stderr)
             merged = {}
     for entry in entries.values():
-        entry["date"] = machine["date"]
+        entry.setdefault("date", machine["date"])
     merged.update(entries)
     merged["machine"] = machine
     ordered = {"machine": merged.pop("machine")}
@@ -160,24 +212,100 @@ def merge(output: Path, entries: dict, machine: dict) -> dict:
     return ordered
 
 
-def fmt(value) -> str:
-    return f"{value:10.3f}" if isinstance(value, (int, float)) else f"{'-':>10}"
+def fmt(value, width: int = 10, digits: int = 2) -> str:
+    return f"{value:{width}.{digits}f}" if isinstance(value, (int, float)) else f"{'-':>{width}}"
 
 
-def print_table(entries: dict, title: str) -> None:
-    print(f"\n{title}")
-    print(f"{'name':<48}{'p50 us':>10}{'p99 us':>10}{'p99.9 us':>10}{'max us':>10}  note")
-    for name, e in entries.items():
+def is_step(name: str) -> bool:
+    return name.startswith("step_") or name.startswith("py_step") or name in PYTHON_COUNTERPART
+
+
+def core_note(name: str, e: dict) -> str:
+    if name not in REFERENCE:
+        return ""
+    kind, value = REFERENCE[name]
+    p50 = e.get("p50_us", 0.0)
+    if kind == "goal":
+        return f"goal < {value:g}: {'met' if p50 < value else 'MISSED'}"
+    return f"guide {value:g} (x{p50 / value:.2f})"
+
+
+def print_core(entries: dict, fresh: set) -> None:
+    """One row per algorithm: the C++ entry and its py_ counterpart side by side."""
+    names = sorted({n.removeprefix("py_") for n in entries if not is_step(n)})
+    if not names:
+        return
+    print(f"\ncore algorithms, per call in us  (* = kept from an earlier run)")
+    print(f"{'name':<44}{'C++ p50':>9}{'p99':>9}{'p99.9':>9}{'max':>10}{'Py p50':>9}{'Py p99':>9}  note")
+    for name in names:
+        c, py = entries.get(name, {}), entries.get("py_" + name, {})
+        kept = [key for key in (name, "py_" + name) if key in entries and key not in fresh]
+        mark = "*" if kept else ""
+        print(f"{name + mark:<44}{fmt(c.get('p50_us'), 9)}{fmt(c.get('p99_us'), 9)}{fmt(c.get('p999_us'), 9)}"
+              f"{fmt(c.get('max_us'), 10)}{fmt(py.get('p50_us'), 9)}{fmt(py.get('p99_us'), 9)}  {core_note(name, c)}")
+
+
+def print_step(entries: dict, fresh: set) -> None:
+    rows = [n for n in entries if is_step(n) and not n.startswith("step_split_")]
+    if not rows:
+        return
+    order = ["step_active_zoh", "step_active_every_stage", "step_active_zoh_hold", "step_dynamics_only",
+             "step_dynamics_only_kdl"]
+    rows.sort(key=lambda n: (order.index(n) if n in order else len(order), n))
+    print(f"\nreal-time step (one 1 ms control period), per call in us  (* = kept from an earlier run)")
+    print(f"{'name':<44}{'p50':>9}{'p99':>9}{'p99.9':>9}{'max':>10}  note")
+    dynamics = entries.get("step_dynamics_only", {}).get("p50_us")
+    for name in rows:
+        e = entries[name]
         note = ""
-        base = name.removeprefix("py_")
-        if base in REFERENCE and e.get("source") == "cpp":
-            kind, value = REFERENCE[base]
-            p50 = e.get("p50_us", 0.0)
-            if kind == "goal":
-                note = f"goal < {value:g}: {'met' if p50 < value else 'MISSED'}"
-            else:
-                note = f"guide {value:g} (x{p50 / value:.2f})"
-        print(f"{name:<48}{fmt(e.get('p50_us'))}{fmt(e.get('p99_us'))}{fmt(e.get('p999_us'))}{fmt(e.get('max_us'))}  {note}")
+        if name in PYTHON_COUNTERPART and PYTHON_COUNTERPART[name] in entries:
+            base = entries[PYTHON_COUNTERPART[name]].get("p50_us")
+            if base:
+                note = f"Python; x{e.get('p50_us', 0.0) / base:.2f} of {PYTHON_COUNTERPART[name]}"
+        elif name.startswith("step_active") and dynamics and name != "step_active_zoh":
+            note = f"x{e.get('p50_us', 0.0) / dynamics:.2f} of step_dynamics_only"
+        elif name == "step_active_zoh":
+            note = "the default step; goals below"
+        elif name == "step_dynamics_only_kdl":
+            note = "issue's plain-KDL reference: 24 us p50, 50 us p99"
+        mark = "*" if name not in fresh else ""
+        print(f"{name + mark:<44}{fmt(e.get('p50_us'), 9)}{fmt(e.get('p99_us'), 9)}{fmt(e.get('p999_us'), 9)}"
+              f"{fmt(e.get('max_us'), 10)}  {note}")
+    default = entries.get("step_active_zoh")
+    if default:
+        def verdict(ok: bool) -> str:
+            return "met" if ok else "MISSED"
+        p50, p99, p999 = default.get("p50_us"), default.get("p99_us"), default.get("p999_us")
+        goals = [f"p50 {p50:.1f} < {STEP_GOAL_P50:g} {verdict(p50 < STEP_GOAL_P50)}",
+                 f"p99.9 {p999:.1f} < {STEP_GOAL_P999:g} {verdict(p999 < STEP_GOAL_P999)}"]
+        if dynamics:
+            ratio = p50 / dynamics
+            goals.append(f"x{ratio:.2f} of dynamics-only < x{STEP_GOAL_RATIO:g} {verdict(ratio < STEP_GOAL_RATIO)}")
+        goals.append(f"paper p99 {p99:.1f} < {STEP_BUDGET_P99:g} {verdict(p99 < STEP_BUDGET_P99)}")
+        print("goals (step_active_zoh): " + " | ".join(goals))
+
+
+def print_split(entries: dict) -> None:
+    reference = entries.get("step_split_step")
+    if not reference:
+        return
+    parts = [("measure gradient (ZOH, once)", "step_split_measure_gradient"),
+             ("controller dynamics (6 stages)", "step_split_controller_dynamics"),
+             ("controller recursion + rhs glue (6 stages)", "step_split_controller_recursion"),
+             ("odeint DP5 stepper", "step_split_odeint_overhead"),
+             ("RealtimeStep velocity setting + projection", "step_split_realtime_projection"),
+             ("unattributed", "step_split_unattributed")]
+    print(f"\ncost split of the default step (step_split_step p50 {reference.get('p50_us', 0.0):.2f} us, same run)")
+    print(f"{'part':<44}{'x/step':>9}{'p50':>9}{'us/step':>9}{'share':>10}")
+    for label, name in parts:
+        e = entries.get(name)
+        if not e:
+            continue
+        per_step = e.get("per_step", 1.0)
+        p50 = e.get("p50_us")
+        total = per_step * p50 if isinstance(p50, (int, float)) else None
+        share = e.get("share_pct")
+        print(f"{label:<44}{fmt(per_step, 9)}{fmt(p50, 9)}{fmt(total, 9)}{fmt(share, 9, 1)}%")
 
 
 def main() -> int:
@@ -186,8 +314,10 @@ def main() -> int:
     parser.add_argument("--output", type=Path, default=DEFAULT_OUTPUT, help="merged results file")
     parser.add_argument("--calls", type=int, help="calls per C++ entry (natmotion_bench --calls)")
     parser.add_argument("--rounds", type=int, help="timed calls per Python benchmark (default 20000)")
-    parser.add_argument("--cpu", type=int, help="pin natmotion_bench to this CPU")
-    parser.add_argument("--skip-cpp", action="store_true")
+    parser.add_argument("--steps", type=int, help="steps per step entry (natmotion_bench_step --steps, default 100000)")
+    parser.add_argument("--cpu", type=int, help="pin natmotion_bench and natmotion_bench_step to this CPU")
+    parser.add_argument("--skip-cpp", action="store_true", help="skip natmotion_bench")
+    parser.add_argument("--skip-step", action="store_true", help="skip natmotion_bench_step")
     parser.add_argument("--skip-python", action="store_true")
     args = parser.parse_args()
 
@@ -204,17 +334,33 @@ def main() -> int:
         cpp = run_cpp(build_dir, extra)
         ok = ok and bool(cpp)
         entries.update(cpp)
+    if not args.skip_step:
+        extra = []
+        if args.steps:
+            extra += ["--steps", str(args.steps)]
+        if args.cpu is not None:
+            extra += ["--cpu", str(args.cpu)]
+        step = run_cpp(build_dir, extra, "natmotion_bench_step")
+        ok = ok and bool(step)
+        entries.update(step)
     if not args.skip_python and python_available():
         py = run_python(args.rounds)
         ok = ok and bool(py)
         entries.update(py)
+        entries.update(run_step_python(args.rounds))
+    carried = {}
+    if args.skip_python or "step_python" not in entries:
+        carried = read_step_python()  # written by an earlier (or standalone) run of test_bench_step_python.py
 
-    merged = merge(args.output, entries, machine)
-    print_table({k: v for k, v in entries.items()}, "this run (per call):")
-    others = {k: v for k, v in merged.items() if k != "machine" and k not in entries}
-    if others:
-        print_table(others, f"kept from earlier runs in {args.output.name}:")
-    print(f"\nmachine: {machine['cpu_model']}, {machine['nproc']} CPUs, {machine['date']}")
+    merged = merge(args.output, {**carried, **entries}, machine)
+    shown = {k: v for k, v in merged.items() if k != "machine"}
+    fresh = set(entries)
+    print_core(shown, fresh)
+    print_step(shown, fresh)
+    print_split({k: v for k, v in shown.items() if k in fresh})
+    load = machine.get("load_average")
+    load_text = f", load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}" if load else ""
+    print(f"\nmachine: {machine['cpu_model']}, {machine['nproc']} CPUs, {machine['date']}{load_text}")
     print(f"wrote {args.output}")
     return 0 if ok else 1
 

@@ -28,9 +28,15 @@
 
 #include "natmotion/natmotion.hpp"
 
+#include "bench_common.hpp"
+
 using namespace natmotion;
 
 namespace {
+
+using bench::json_escape;
+using bench::keep;
+using bench::percentile;
 
 struct Options {
     int calls = 20000;
@@ -50,17 +56,6 @@ struct Result {
     int calls = 0;
     double p50 = 0, p99 = 0, p999 = 0, max = 0, mean = 0;
 };
-
-//! Keeps a value alive without letting the compiler see what is done with it.
-volatile double g_sink = 0.0;
-inline void keep(double x) { g_sink = g_sink + x; }
-
-//! Nearest-rank percentile of sorted samples.
-double percentile(const std::vector<double>& sorted, double p) {
-    if (sorted.empty()) return 0.0;
-    const auto rank = static_cast<std::size_t>(std::ceil(p * static_cast<double>(sorted.size())));
-    return sorted[std::min(sorted.size() - 1, rank == 0 ? 0 : rank - 1)];
-}
 
 class Runner {
 public:
@@ -120,21 +115,6 @@ private:
     std::vector<Result> results_;
 };
 
-std::string json_escape(const std::string& s) {
-    std::string out;
-    for (char c : s) {
-        if (c == '"' || c == '\\') {
-            out += '\\';
-            out += c;
-        } else if (static_cast<unsigned char>(c) < 0x20) {
-            out += ' ';
-        } else {
-            out += c;
-        }
-    }
-    return out;
-}
-
 bool write_json(const std::string& path, const std::vector<Result>& results, const Options& options,
                 const RobotModel& model) {
     std::ofstream out(path);
@@ -154,14 +134,8 @@ bool write_json(const std::string& path, const std::vector<Result>& results, con
     return static_cast<bool>(out);
 }
 
-int parse_int(const char* flag, const char* value) {
-    char* end = nullptr;
-    const long v = std::strtol(value, &end, 10);
-    if (!end || *end != '\0') {
-        std::fprintf(stderr, "natmotion_bench: %s needs an integer, got '%s'\n", flag, value);
-        std::exit(2);
-    }
-    return static_cast<int>(v);
+int parse_int_option(const char* flag, const char* value) {
+    return static_cast<int>(bench::parse_long("natmotion_bench", flag, value));
 }
 
 Options parse(int argc, char** argv) {
@@ -175,11 +149,11 @@ Options parse(int argc, char** argv) {
             }
             return argv[++i];
         };
-        if (arg == "--calls") o.calls = parse_int("--calls", value());
-        else if (arg == "--warmup") o.warmup = parse_int("--warmup", value());
-        else if (arg == "--configs") o.configs = parse_int("--configs", value());
-        else if (arg == "--seed") o.seed = static_cast<unsigned>(parse_int("--seed", value()));
-        else if (arg == "--cpu") o.cpu = parse_int("--cpu", value());
+        if (arg == "--calls") o.calls = parse_int_option("--calls", value());
+        else if (arg == "--warmup") o.warmup = parse_int_option("--warmup", value());
+        else if (arg == "--configs") o.configs = parse_int_option("--configs", value());
+        else if (arg == "--seed") o.seed = static_cast<unsigned>(parse_int_option("--seed", value()));
+        else if (arg == "--cpu") o.cpu = parse_int_option("--cpu", value());
         else if (arg == "--filter") o.filter = value();
         else if (arg == "--urdf") o.urdf = value();
         else if (arg == "--json") o.json = value();
@@ -242,20 +216,9 @@ double adjoint_c_mass(const RobotModel& m, Data& d, const Eigen::VectorXd& q, Ad
 
 int main(int argc, char** argv) {
     const Options options = parse(argc, argv);
-    if (options.cpu >= 0) {
-        cpu_set_t set;
-        CPU_ZERO(&set);
-        CPU_SET(options.cpu, &set);
-        if (sched_setaffinity(0, sizeof(set), &set) != 0) std::perror("natmotion_bench: sched_setaffinity");
-    }
-
-    std::shared_ptr<const RobotModel> model;
-    try {
-        model = load_urdf_file(options.urdf);
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "natmotion_bench: cannot load %s: %s\n", options.urdf.c_str(), e.what());
-        return 1;
-    }
+    bench::pin_to_cpu("natmotion_bench", options.cpu);
+    const std::shared_ptr<const RobotModel> model = bench::load_model("natmotion_bench", options.urdf);
+    if (!model) return 1;
     const RobotModel& m = *model;
     const int n = m.dof();
     Data data(model);

@@ -51,10 +51,16 @@
 
 #include "natmotion/natmotion.hpp"
 
+#include "bench_common.hpp"
+
 using namespace natmotion;
 namespace odeint = boost::numeric::odeint;
 
 namespace {
+
+using bench::json_escape;
+using bench::keep;
+using bench::percentile;
 
 constexpr double kDt = 1e-3;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -87,15 +93,6 @@ struct Result {
     double share = kNaN;      // split entries: per_step * p50 / p50 of step_split_step, in %
     long rejected = -1;       // step entries: steps that did not return StepStatus::ok
 };
-
-volatile double g_sink = 0.0;
-inline void keep(double x) { g_sink = g_sink + x; }
-
-double percentile(const std::vector<double>& sorted, double p) {
-    if (sorted.empty()) return kNaN;
-    const auto rank = static_cast<std::size_t>(std::ceil(p * static_cast<double>(sorted.size())));
-    return sorted[std::min(sorted.size() - 1, rank == 0 ? 0 : rank - 1)];
-}
 
 void summarize(std::vector<double>& samples, Result& r) {
     double sum = 0.0;
@@ -321,21 +318,6 @@ struct StepReplica {
 
 // --- output ---------------------------------------------------------------------------------------
 
-std::string json_escape(const std::string& s) {
-    std::string out;
-    for (char c : s) {
-        if (c == '"' || c == '\\') {
-            out += '\\';
-            out += c;
-        } else if (static_cast<unsigned char>(c) < 0x20) {
-            out += ' ';
-        } else {
-            out += c;
-        }
-    }
-    return out;
-}
-
 std::string json_number(double x) {
     if (!std::isfinite(x)) return "null";
     char buffer[64];
@@ -376,16 +358,6 @@ void print_row(const Result& r) {
     std::fflush(stdout);
 }
 
-long parse_long(const char* flag, const char* value) {
-    char* end = nullptr;
-    const long v = std::strtol(value, &end, 10);
-    if (!end || *end != '\0') {
-        std::fprintf(stderr, "natmotion_bench_step: %s needs an integer, got '%s'\n", flag, value);
-        std::exit(2);
-    }
-    return v;
-}
-
 Options parse(int argc, char** argv) {
     Options o;
     for (int i = 1; i < argc; ++i) {
@@ -397,10 +369,10 @@ Options parse(int argc, char** argv) {
             }
             return argv[++i];
         };
-        if (arg == "--steps") o.steps = parse_long("--steps", value());
-        else if (arg == "--warmup") o.warmup = parse_long("--warmup", value());
-        else if (arg == "--calls") o.calls = parse_long("--calls", value());
-        else if (arg == "--cpu") o.cpu = static_cast<int>(parse_long("--cpu", value()));
+        if (arg == "--steps") o.steps = bench::parse_long("natmotion_bench_step", "--steps", value());
+        else if (arg == "--warmup") o.warmup = bench::parse_long("natmotion_bench_step", "--warmup", value());
+        else if (arg == "--calls") o.calls = bench::parse_long("natmotion_bench_step", "--calls", value());
+        else if (arg == "--cpu") o.cpu = static_cast<int>(bench::parse_long("natmotion_bench_step", "--cpu", value()));
         else if (arg == "--urdf") o.urdf = value();
         else if (arg == "--json") o.json = value();
         else if (arg == "--filter") o.filter = value();
@@ -431,19 +403,9 @@ Options parse(int argc, char** argv) {
 
 int main(int argc, char** argv) {
     const Options options = parse(argc, argv);
-    if (options.cpu >= 0) {
-        cpu_set_t set;
-        CPU_ZERO(&set);
-        CPU_SET(options.cpu, &set);
-        if (sched_setaffinity(0, sizeof(set), &set) != 0) std::perror("natmotion_bench_step: sched_setaffinity");
-    }
-    std::shared_ptr<const RobotModel> model;
-    try {
-        model = load_urdf_file(options.urdf);
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "natmotion_bench_step: cannot load %s: %s\n", options.urdf.c_str(), e.what());
-        return 1;
-    }
+    bench::pin_to_cpu("natmotion_bench_step", options.cpu);
+    const std::shared_ptr<const RobotModel> model = bench::load_model("natmotion_bench_step", options.urdf);
+    if (!model) return 1;
     const RobotModel& m = *model;
     const int n = m.dof();
     Eigen::VectorXd q0 = Eigen::VectorXd::Zero(n);

@@ -14,11 +14,22 @@ DEB_PACKAGES := build-essential cmake pkg-config libeigen3-dev liborocos-kdl-dev
                 liburdfdom-headers-dev libconsole-bridge-dev libboost-dev python3-venv python3-dev
 PY_SOURCES := $(shell find cpp python models cmake -type f -not -path '*/__pycache__/*') CMakeLists.txt pyproject.toml
 
-.PHONY: demo test deps cpp cpp-test python python-test downstream bench clean
+.PHONY: demo results test deps cpp cpp-test python python-test downstream bench clean
 
-## demo: install, build, run the main job
+## demo: install, build, run the main job: a reduced workspace study (100 poses, about a minute)
 demo: python
-	$(VENV)/bin/natmotion inspect --robot lwr4plus --q "0.3,-0.6,0.2,1.2,-0.4,0.8,0.1"
+	$(VENV)/bin/natmotion study workspace --trials 100 --out results/demo
+
+## results: every study and the simulated trials at full size, then docs/results.md
+results: python
+	$(VENV)/bin/natmotion study workspace --compare-methods --out results/workspace
+	$(VENV)/bin/natmotion study workspace --method kinematic --out results/workspace_kinematic
+	$(VENV)/bin/natmotion study workspace --method kinematic --joint-limits ignore --out results/workspace_ignore_limits
+	$(VENV)/bin/natmotion study workspace --method kinematic --beta 0.01 --out results/workspace_beta_small
+	$(VENV)/bin/natmotion study tradeoff --method kinematic --out results/tradeoff
+	$(VENV)/bin/natmotion study uncertainty --out results/uncertainty
+	$(VENV)/bin/natmotion trials run --out results/trials
+	$(VENV)/bin/natmotion report
 
 ## test: install, build, run every test (C++ unit tests, downstream consumer, Python tests)
 test: cpp-test downstream python-test

@@ -12,6 +12,7 @@ add_library(natmotion
   src/simulation.cpp
   src/step.cpp
   src/posture_optimization.cpp
+  src/hands_on.cpp
 )
 add_library(natmotion::natmotion ALIAS natmotion)
 set_target_properties(natmotion PROPERTIES POSITION_INDEPENDENT_CODE ON VERSION ${PROJECT_VERSION}

@@ -1104,41 +1104,90 @@ or types raise (ValueError / TypeError).
                                    "Number of joints (n).");
 
     // --- posture optimization -------------------------------------------------------------------
-    const nm::PostureOptimizationOptions default_po;
-    py::class_<nm::PostureOptimizationOptions> po_options(m, "PostureOptimizationOptions", R"doc(
-Options of optimize_posture(); every field is validated on construction and assignment.
+    py::enum_<nm::PostureOptimizationMethod>(m, "PostureOptimizationMethod", R"doc(
+How optimize_posture() reaches the local optimum: simulation (the paper's controller (22) with
+Sentis' descent (20), held on the pose by the real-time step) or kinematic (steepest descent along
+the self-motion with pose correction; fast).
+)doc")
+        .value("simulation", nm::PostureOptimizationMethod::simulation)
+        .value("kinematic", nm::PostureOptimizationMethod::kinematic);
 
-gains: SentisGains of the active strategy (paper: kp 50, kd 10, w_max 10 rad/s).
-timing: GradientTiming (default zero_order_hold).
-dt: control period, in [s] (> 0; default 1e-3).
-max_time: give up after this much simulated time, in [s] (> 0; default 30).
-speed_tolerance: converged when |qd| stays below this, in [rad/s] (> 0; default 1e-6) ...
-settle_time: ... for this long, in [s] (>= 0; default 0.05).
-limit_margin: a joint this close to a limit counts as stopped at the limit, in [rad] (>= 0; default 1e-3).
+    py::class_<nm::PostureOptimizationOptions> po_options(m, "PostureOptimizationOptions", R"doc(
+Options of optimize_posture(), given as keywords; every field is validated on assignment, the
+relations between them (min_step <= initial_step <= max_step) by optimize_posture().
+
+method: PostureOptimizationMethod (default simulation).
+respect_joint_limits: stop at a joint limit (default True) or ignore the limits after q0.
+limit_margin: a joint this close to a limit counts as stopped at the limit, in [rad] (default 1e-3).
+Simulation method:
+  gains: SentisGains of the active strategy (paper: kp 50, kd 10, w_max 10 rad/s).
+  timing: GradientTiming (default zero_order_hold).
+  dt: control period, in [s] (default 1e-3).
+  max_time: give up after this much simulated time, in [s] (default 30).
+  speed_tolerance: converged when |qd| stays below this, in [rad/s] (default 1e-6) ...
+  settle_time: ... for this long, in [s] (default 0.05).
+Kinematic method:
+  initial_step, max_step, min_step: step lengths along the projected gradient, in [rad]
+    (defaults 0.05, 0.2, 1e-9; no decrease at min_step counts as converged).
+  gradient_tolerance: converged when |N grad c| is below this, in [units of c per rad] (default 1e-9).
+  max_iterations: descent steps tried before giving up (default 10000).
 )doc");
-    po_options.def(py::init([](py::object g, py::object timing, double dt, double max_time, double speed_tolerance,
-                               double settle_time, double limit_margin) {
-                       nm::PostureOptimizationOptions o;
-                       o.gains = gains_arg(g);
-                       o.timing = timing_arg(timing);
-                       o.dt = positive(dt, "dt");
-                       o.max_time = positive(max_time, "max_time");
-                       if (max_time / dt > 1e9) {
-                           throw py::value_error("max_time / dt must be at most 1e9 steps, got " + number(max_time / dt));
+    po_options.def(py::init([](py::kwargs kwargs) {
+                       py::object self = py::cast(nm::PostureOptimizationOptions{});
+                       for (auto item : kwargs) {
+                           const std::string key = py::str(item.first);
+                           if (key.empty() || key[0] == '_' || !py::hasattr(self, key.c_str())) {
+                               throw py::type_error("PostureOptimizationOptions has no field '" + key + "'");
+                           }
+                           py::setattr(self, key.c_str(), item.second);
                        }
-                       o.speed_tolerance = positive(speed_tolerance, "speed_tolerance");
-                       o.settle_time = positive(settle_time, "settle_time", true);
-                       o.limit_margin = positive(limit_margin, "limit_margin", true);
-                       return o;
+                       return self.cast<nm::PostureOptimizationOptions>();
                    }),
-                   py::kw_only(), "gains"_a = nm::SentisGains{}, "timing"_a = default_po.timing, "dt"_a = default_po.dt,
-                   "max_time"_a = default_po.max_time, "speed_tolerance"_a = default_po.speed_tolerance,
-                   "settle_time"_a = default_po.settle_time, "limit_margin"_a = default_po.limit_margin,
-                   "PostureOptimizationOptions(*, gains=SentisGains(), timing=zero_order_hold, dt=1e-3 [s], "
-                   "max_time=30 [s], speed_tolerance=1e-6 [rad/s], settle_time=0.05 [s], limit_margin=1e-3 [rad]).");
-    po_options.def_readwrite("gains", &nm::PostureOptimizationOptions::gains,
-                             "SentisGains of the active strategy (edited in place).");
-    po_options.def_readwrite("timing", &nm::PostureOptimizationOptions::timing, "GradientTiming.");
+                   "PostureOptimizationOptions(**fields): see the class documentation for the fields and defaults.");
+    po_options.def_property(
+        "method", [](const nm::PostureOptimizationOptions& o) { return o.method; },
+        [](nm::PostureOptimizationOptions& o, py::handle v) {
+            if (!py::isinstance<nm::PostureOptimizationMethod>(v)) {
+                throw py::type_error("method must be a PostureOptimizationMethod, got " + type_name(v));
+            }
+            o.method = v.cast<nm::PostureOptimizationMethod>();
+        },
+        "PostureOptimizationMethod.");
+    po_options.def_property(
+        "respect_joint_limits", [](const nm::PostureOptimizationOptions& o) { return o.respect_joint_limits; },
+        [](nm::PostureOptimizationOptions& o, py::handle v) {
+            if (!py::isinstance<py::bool_>(v)) throw py::type_error("respect_joint_limits must be a bool, got " + type_name(v));
+            o.respect_joint_limits = v.cast<bool>();
+        },
+        "Stop at a joint limit (True) or ignore the limits after q0.");
+    po_options.def_property(
+        "timing", [](const nm::PostureOptimizationOptions& o) { return o.timing; },
+        [](nm::PostureOptimizationOptions& o, py::handle v) { o.timing = timing_arg(v); }, "GradientTiming.");
+    po_options.def_property(
+        "max_iterations", [](const nm::PostureOptimizationOptions& o) { return o.max_iterations; },
+        [](nm::PostureOptimizationOptions& o, py::handle v) {
+            if (!py::isinstance<py::int_>(v) || py::isinstance<py::bool_>(v)) {
+                throw py::type_error("max_iterations must be an int, got " + type_name(v));
+            }
+            const long long k = v.cast<long long>();
+            if (k < 1 || k > 100000000) throw py::value_error("max_iterations must be in [1, 1e8], got " + std::to_string(k));
+            o.max_iterations = static_cast<int>(k);
+        },
+        "Kinematic method: descent steps tried before giving up (>= 1).");
+    checked_field(po_options, "initial_step", &nm::PostureOptimizationOptions::initial_step, false,
+                  "Kinematic method: first step length, in [rad] (> 0).");
+    checked_field(po_options, "max_step", &nm::PostureOptimizationOptions::max_step, false,
+                  "Kinematic method: longest step, in [rad] (> 0).");
+    checked_field(po_options, "min_step", &nm::PostureOptimizationOptions::min_step, false,
+                  "Kinematic method: no decrease at this step length counts as converged, in [rad] (> 0).");
+    checked_field(po_options, "gradient_tolerance", &nm::PostureOptimizationOptions::gradient_tolerance, false,
+                  "Kinematic method: converged when |N grad c| is below this (> 0).");
+    po_options.def_property(
+        "gains",
+        py::cpp_function([](nm::PostureOptimizationOptions& o) -> nm::SentisGains& { return o.gains; },
+                         py::return_value_policy::reference_internal),
+        [](nm::PostureOptimizationOptions& o, py::handle v) { o.gains = gains_arg(v); },
+        "SentisGains of the active strategy (edited in place).");
     checked_field(po_options, "dt", &nm::PostureOptimizationOptions::dt, false, "Control period, in [s] (> 0).");
     checked_field(po_options, "max_time", &nm::PostureOptimizationOptions::max_time, false,
                   "Give up after this much simulated time, in [s] (> 0).");
@@ -1149,10 +1198,15 @@ limit_margin: a joint this close to a limit counts as stopped at the limit, in [
     checked_field(po_options, "limit_margin", &nm::PostureOptimizationOptions::limit_margin, true,
                   "A joint this close to a limit counts as stopped at it, in [rad] (>= 0).");
     po_options.def("__repr__", [](const nm::PostureOptimizationOptions& o) {
-        return "PostureOptimizationOptions(gains=" + gains_repr(o.gains) + ", timing=" + timing_string(o.timing) +
-               ", dt=" + number(o.dt) + ", max_time=" + number(o.max_time) +
+        return std::string("PostureOptimizationOptions(method=") +
+               (o.method == nm::PostureOptimizationMethod::simulation ? "simulation" : "kinematic") +
+               ", respect_joint_limits=" + (o.respect_joint_limits ? "True" : "False") +
+               ", limit_margin=" + number(o.limit_margin) + ", gains=" + gains_repr(o.gains) +
+               ", timing=" + timing_string(o.timing) + ", dt=" + number(o.dt) + ", max_time=" + number(o.max_time) +
                ", speed_tolerance=" + number(o.speed_tolerance) + ", settle_time=" + number(o.settle_time) +
-               ", limit_margin=" + number(o.limit_margin) + ")";
+               ", initial_step=" + number(o.initial_step) + ", max_step=" + number(o.max_step) +
+               ", min_step=" + number(o.min_step) + ", gradient_tolerance=" + number(o.gradient_tolerance) +
+               ", max_iterations=" + std::to_string(o.max_iterations) + ")";
     });
 
     py::class_<nm::PostureOptimizationResult> po_result(m, "PostureOptimizationResult", R"doc(
@@ -1163,7 +1217,10 @@ Result of optimize_posture(): the local optimum of the measure for the tool pose
     po_result.def_readonly("value", &nm::PostureOptimizationResult::value, "Measure at q.");
     po_result.def_readonly("initial_value", &nm::PostureOptimizationResult::initial_value, "Measure at q0.");
     po_result.def_readonly("time", &nm::PostureOptimizationResult::time, "Simulated time used, in [s].");
-    po_result.def_readonly("converged", &nm::PostureOptimizationResult::converged, "Came to rest within max_time.");
+    po_result.def_readonly("iterations", &nm::PostureOptimizationResult::iterations,
+                           "Control steps (simulation) or descent steps tried (kinematic).");
+    po_result.def_readonly("converged", &nm::PostureOptimizationResult::converged,
+                           "Met the method's convergence criterion within max_time / max_iterations.");
     po_result.def_readonly("at_joint_limit", &nm::PostureOptimizationResult::at_joint_limit,
                            "Some joint ended within limit_margin of a limit.");
     po_result.def_readonly("tool_position_error", &nm::PostureOptimizationResult::tool_position_error,
@@ -1176,6 +1233,81 @@ Result of optimize_posture(): the local optimum of the measure for the tool pose
                (r.at_joint_limit ? "True" : "False") + ">";
     });
 
+    // --- hands-on trial simulation ---------------------------------------------------------------
+    py::class_<nm::HandsOnSimulation, std::shared_ptr<nm::HandsOnSimulation>> hands_on(m, "HandsOnSimulation", R"doc(
+A hands-on trial in simulation: the "real" arm (rigid-body dynamics + joint friction), its torque
+controller (b + g compensated, zero Cartesian stiffness and damping, null-space joint impedance
+K (q_D - q) - D qd with D_i = 2 zeta sqrt(K_d A_ii)), a redundancy controller producing q_D (a
+RealtimeStep fed the measured tool pose each period, or a fixed target) and a hand pulling the tool
+through a spring-damper (translational K_h, D_h; tilt K_r, D_r, rotation about the tool axis free).
+
+HandsOnSimulation(robot, *, friction=None, step=None, fixed_target=None, null_stiffness=100 [Nm/rad],
+null_damping_ratio=0.1, null_damping_stiffness=100 [Nm/rad], hand_stiffness=300 [N/m],
+hand_damping=15 [N s/m], hand_tilt_stiffness=2 [Nm/rad], hand_tilt_damping=0.1 [Nm s/rad],
+dt=1e-3 [s], substeps=2, record_every=10, tool_axis=(0, 0, 1)).
+)doc");
+    hands_on.def(py::init([](py::object robot, py::object friction, py::object step, py::object fixed_target,
+                             double null_stiffness, double null_damping_ratio, double null_damping_stiffness,
+                             double hand_stiffness, double hand_damping, double hand_tilt_stiffness,
+                             double hand_tilt_damping, double dt, int substeps, int record_every, py::handle tool_axis) {
+                     const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
+                     auto f = shared_arg<nm::FrictionModel>(friction, "friction", "a FrictionModel or None", true);
+                     auto s = shared_arg<nm::RealtimeStep>(step, "step", "a RealtimeStep or None", true);
+                     Vector target;
+                     if (!fixed_target.is_none()) target = to_vector(fixed_target, "fixed_target", r.dof());
+                     if (!s && fixed_target.is_none()) throw py::value_error("give a step or a fixed_target");
+                     nm::NullSpaceImpedance ns{null_stiffness, null_damping_ratio, null_damping_stiffness};
+                     nm::HandImpedance hand{hand_stiffness, hand_damping, hand_tilt_stiffness, hand_tilt_damping};
+                     nm::HandsOnOptions o;
+                     o.dt = dt;
+                     o.substeps = substeps;
+                     o.record_every = record_every;
+                     o.tool_axis = to_vector(tool_axis, "tool_axis", 3);
+                     return std::make_shared<nm::HandsOnSimulation>(r.model, f, s, target, ns, hand, o);
+                 }),
+                 "robot"_a, py::kw_only(), "friction"_a = py::none(), "step"_a = py::none(), "fixed_target"_a = py::none(),
+                 "null_stiffness"_a = 100.0, "null_damping_ratio"_a = 0.1, "null_damping_stiffness"_a = 100.0,
+                 "hand_stiffness"_a = 300.0, "hand_damping"_a = 15.0, "hand_tilt_stiffness"_a = 2.0,
+                 "hand_tilt_damping"_a = 0.1, "dt"_a = 1e-3, "substeps"_a = 2, "record_every"_a = 10,
+                 "tool_axis"_a = py::make_tuple(0.0, 0.0, 1.0));
+    hands_on.def("reset", [](nm::HandsOnSimulation& h, py::handle q) { h.reset(to_vector(q, "q", h.q().size())); },
+                 "q"_a, "The arm at rest at q [rad] (the step reset there).");
+    hands_on.def(
+        "run",
+        [](nm::HandsOnSimulation& h, py::array_t<double, py::array::c_style | py::array::forcecast> position,
+           py::array_t<double, py::array::c_style | py::array::forcecast> velocity, py::handle normal) {
+            const auto as_matrix = [](const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
+                                      const char* name) {
+                if (a.ndim() != 2 || a.shape(1) != 3) {
+                    throw py::value_error(std::string(name) + " must have shape (N, 3)");
+                }
+                using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+                return Eigen::MatrixXd(Eigen::Map<const RowMajor>(a.data(), a.shape(0), 3));
+            };
+            const Eigen::MatrixXd p = as_matrix(position, "hand_position"), v = as_matrix(velocity, "hand_velocity");
+            const Eigen::Vector3d n = to_vector(normal, "normal", 3);
+            nm::HandsOnRecord record;
+            {
+                py::gil_scoped_release release;
+                record = h.run(p, v, n);
+            }
+            py::dict out;
+            out["samples"] = matrix_out(record.samples);
+            out["rejected_steps"] = record.rejected_steps;
+            out["limited_steps"] = record.limited_steps;
+            out["max_tool_speed"] = record.max_tool_speed;
+            return out;
+        },
+        "hand_position"_a, "hand_velocity"_a, "normal"_a,
+        "Moves the hand along the reference (one row per period, (N, 3) in [m] and [m/s]) keeping the tool axis "
+        "along normal (unit, base frame). Returns {'samples': (M, 14) rows t, p(3), quaternion wxyz, force(3), "
+        "torque(3) of the hand on the tool (base frame, tool point), 'rejected_steps', 'limited_steps', "
+        "'max_tool_speed' [m/s]}.");
+    hands_on.def_property_readonly("q", [](const nm::HandsOnSimulation& h) { return vector_out(h.q()); }, "Arm q [rad].");
+    hands_on.def_property_readonly("qd", [](const nm::HandsOnSimulation& h) { return vector_out(h.qd()); }, "Arm qd [rad/s].");
+    hands_on.def_property_readonly("q_desired", [](const nm::HandsOnSimulation& h) { return vector_out(h.q_desired()); },
+                                   "Last null-space target q_D [rad].");
+
     m.def(
         "optimize_posture",
         [](py::object robot, py::object measure, py::handle q0, py::object options) {
@@ -1187,13 +1319,15 @@ Result of optimize_posture(): the local optimum of the measure for the tool pose
             }
             const Vector q = to_vector(q0, "q0", r.dof());
             check_limits(*r.model, q, "q0");
-            const auto& o = object_arg<nm::PostureOptimizationOptions>(options, "options", "a PostureOptimizationOptions");
+            const auto o = object_arg<nm::PostureOptimizationOptions>(options, "options", "a PostureOptimizationOptions");
+            py::gil_scoped_release release;  // long-running, touches no Python object: threads may run studies
             return nm::optimize_posture(r.model, pm.measure, q, o);
         },
         "robot"_a, "measure"_a, "q0"_a, "options"_a = nm::PostureOptimizationOptions{},
-        "Local optimum of the measure for the tool pose of q0 (method.md eqs. 19-20): the arm is simulated under "
-        "the controller (22) with the active strategy while the real-time step holds the tool at the pose of q0, "
-        "until it comes to rest (or max_time). q0 in [rad], within the joint limits. Returns a "
+        "Local optimum of the measure for the tool pose of q0 (method.md eqs. 19-20). method simulation: the arm is "
+        "simulated under the controller (22) with the active strategy while the real-time step holds the tool at "
+        "the pose of q0, until it comes to rest (or max_time); method kinematic: steepest descent along the "
+        "self-motion with pose correction. q0 in [rad], within the joint limits. Returns a "
         "PostureOptimizationResult.");
 }
 
@@ -1378,6 +1512,23 @@ for it.
             return matrix_out(frame_matrix(r.data->tool_pose));
         },
         "q"_a, "Tool frame in the base frame at q: 4x4 homogeneous transform (position in [m]).");
+    robot.def(
+        "body_positions",
+        [](Robot& r, py::handle q) {
+            nm::compute_kinematics(*r.model, *r.data, r.q(q));
+            const int n = r.model->dof();
+            Eigen::MatrixXd p(n + 2, 3);
+            p.row(0).setZero();
+            for (int i = 0; i < n; ++i) {
+                const KDL::Vector& v = r.data->body_frames[i].p;
+                p.row(i + 1) << v.x(), v.y(), v.z();
+            }
+            p.row(n + 1) << r.data->tool_pose.p.x(), r.data->tool_pose.p.y(), r.data->tool_pose.p.z();
+            return matrix_out(p);
+        },
+        "q"_a,
+        "Base origin, the origin of each moving body's frame and the tool point at q, (n + 2, 3) in [m] "
+        "(for stick drawings).");
     robot.def(
         "jacobian",
         [](Robot& r, py::handle q) {

@@ -105,14 +105,23 @@ void NullSpaceController::begin_step(const Eigen::Ref<const Eigen::VectorXd>& q,
     for (auto& task : tasks_) task->begin_step(q, qd);
 }
 
+bool NullSpaceController::compensates_bias() const {
+    return tasks_.size() == 2 && dynamic_cast<const ToolTask*>(tasks_[0].get()) &&
+           dynamic_cast<const PostureTask*>(tasks_[1].get());
+}
+
 void NullSpaceController::compute(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
-                                  const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+                                  const Eigen::Ref<const Eigen::VectorXd>& qd, bool with_bias) noexcept {
     const RobotModel& model = *model_;
     q_ = q;
     qd_ = qd;
     compute_kinematics(model, data, q);
     compute_mass_matrix(model, data, q);
-    compute_bias_torque(model, data, q, qd);
+    if (with_bias) {
+        compute_bias_torque(model, data, q, qd);
+    } else {
+        data.bias_torque.setZero();
+    }
     compute_jacobian_dot_qdot(model, data, qd);
 
     // Products below are small (n x 6 and n x n): lazyProduct keeps Eigen off its blocked GEMM path,

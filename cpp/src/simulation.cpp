@@ -50,6 +50,9 @@ Simulation::Simulation(std::shared_ptr<const RobotModel> model, std::shared_ptr<
     if (!(options_.dt > 0.0 && std::isfinite(options_.dt))) throw std::invalid_argument("dt must be finite and > 0");
     if (options_.substeps < 1) throw std::invalid_argument("substeps must be >= 1");
     stepper_->rk.adjust_size(state_);  // size the stage buffers now, not in the first step
+    // The controller's model is the plant's: its b + g compensation and the plant's b + g cancel exactly,
+    // so neither is computed (saves one Newton-Euler pass per stage). A different plant model keeps both.
+    cancel_bias_ = controller_->model() == model_ && controller_->compensates_bias();
 }
 
 Simulation::~Simulation() = default;
@@ -67,7 +70,7 @@ void Simulation::operator()(const Eigen::VectorXd& x, Eigen::VectorXd& dxdt, dou
     ++evaluations_;
     const auto q = x.head(n_);
     const auto qd = x.tail(n_);
-    controller_->compute(data_, q, qd);  // fills data_ with A^-1, J, b + g at (q, qd)
+    controller_->compute(data_, q, qd, !cancel_bias_);  // fills data_ with A^-1, J, b + g (or 0) at (q, qd)
     torque_ = controller_->torque() - data_.bias_torque;
     torque_.noalias() += data_.jacobian.transpose() * tool_wrench_;
     if (friction_) {

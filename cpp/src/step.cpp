@@ -85,6 +85,7 @@ void RealtimeStep::start_from(const Eigen::Ref<const Eigen::VectorXd>& q) noexce
 }
 
 bool RealtimeStep::within_limits(const Eigen::Ref<const Eigen::VectorXd>& q) const noexcept {
+    if (!options_.enforce_joint_limits) return true;
     const RobotModel& model = *simulation_->model();
     for (int i = 0; i < n_; ++i) {
         if (q[i] < model.lower_limits[i] || q[i] > model.upper_limits[i]) return false;

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from typing import ClassVar, Dict, List, Mapping, Optional, Sequence, Tuple, Union, overload
+from typing import Any, ClassVar, Dict, List, Mapping, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -156,6 +156,8 @@ class Robot:
     def full_singular_threshold(self, value: float) -> None: ...
     def forward_kinematics(self, q: _ArrayLike) -> _FloatArray:
         """Tool frame in the base frame at q, 4x4."""
+    def body_positions(self, q: _ArrayLike) -> _FloatArray:
+        """Base origin, each moving body's frame origin and the tool point at q, (n + 2, 3) in [m]."""
     def jacobian(self, q: _ArrayLike) -> _FloatArray:
         """J = [Jv; Jw] (6, n), linear rows first, base frame."""
     def mass_matrix(self, q: _ArrayLike) -> _FloatArray:
@@ -591,20 +593,29 @@ class RealtimeStep:
     @property
     def dof(self) -> int: ...
 
-class PostureOptimizationOptions:
-    """Options of optimize_posture(); validated on construction and assignment."""
+class PostureOptimizationMethod:
+    """simulation (controller (22) in simulation) or kinematic (projected gradient with pose correction)."""
 
-    def __init__(
-        self,
-        *,
-        gains: SentisGains = ...,
-        timing: GradientTiming = GradientTiming.zero_order_hold,
-        dt: float = 1e-3,
-        max_time: float = 30.0,
-        speed_tolerance: float = 1e-6,
-        settle_time: float = 0.05,
-        limit_margin: float = 1e-3,
-    ) -> None: ...
+    simulation: ClassVar[PostureOptimizationMethod]
+    kinematic: ClassVar[PostureOptimizationMethod]
+    def __init__(self, value: int) -> None: ...
+    def __int__(self) -> int: ...
+    def __index__(self) -> int: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def value(self) -> int: ...
+
+class PostureOptimizationOptions:
+    """Options of optimize_posture(), as keywords; validated on construction and assignment."""
+
+    def __init__(self, **fields: Any) -> None: ...
+    method: PostureOptimizationMethod
+    respect_joint_limits: bool
+    limit_margin: float
+    """A joint this close to a limit counts as stopped at it, in [rad]."""
     gains: SentisGains
     timing: GradientTiming
     dt: float
@@ -615,8 +626,16 @@ class PostureOptimizationOptions:
     """Converged when |qd| stays below this, in [rad/s] ..."""
     settle_time: float
     """... for this long, in [s]."""
-    limit_margin: float
-    """A joint this close to a limit counts as stopped at it, in [rad]."""
+    initial_step: float
+    """Kinematic method: first step length, in [rad]."""
+    max_step: float
+    """Kinematic method: longest step, in [rad]."""
+    min_step: float
+    """Kinematic method: no decrease at this step length counts as converged, in [rad]."""
+    gradient_tolerance: float
+    """Kinematic method: converged when |N grad c| is below this."""
+    max_iterations: int
+    """Kinematic method: descent steps tried before giving up."""
 
 class PostureOptimizationResult:
     """Result of optimize_posture()."""
@@ -632,6 +651,9 @@ class PostureOptimizationResult:
     def time(self) -> float:
         """Simulated time used, in [s]."""
     @property
+    def iterations(self) -> int:
+        """Control steps (simulation) or descent steps tried (kinematic)."""
+    @property
     def converged(self) -> bool: ...
     @property
     def at_joint_limit(self) -> bool: ...
@@ -646,3 +668,35 @@ def optimize_posture(
     robot: Robot, measure: Measure, q0: _ArrayLike, options: PostureOptimizationOptions = ...
 ) -> PostureOptimizationResult:
     """Local optimum of the measure for the tool pose of q0 (eqs. 19-20)."""
+
+class HandsOnSimulation:
+    """A hands-on trial in simulation: arm, torque controller, redundancy controller, hand."""
+
+    def __init__(
+        self,
+        robot: Robot,
+        *,
+        friction: Optional[FrictionModel] = None,
+        step: Optional[RealtimeStep] = None,
+        fixed_target: Optional[_ArrayLike] = None,
+        null_stiffness: float = 100.0,
+        null_damping_ratio: float = 0.1,
+        null_damping_stiffness: float = 100.0,
+        hand_stiffness: float = 300.0,
+        hand_damping: float = 15.0,
+        hand_tilt_stiffness: float = 2.0,
+        hand_tilt_damping: float = 0.1,
+        dt: float = 1e-3,
+        substeps: int = 2,
+        record_every: int = 10,
+        tool_axis: _ArrayLike = (0.0, 0.0, 1.0),
+    ) -> None: ...
+    def reset(self, q: _ArrayLike) -> None: ...
+    def run(self, hand_position: _ArrayLike, hand_velocity: _ArrayLike, normal: _ArrayLike) -> Dict[str, Any]:
+        """samples (M, 14): t, p(3), quaternion wxyz, force(3), torque(3); rejected_steps; limited_steps; max_tool_speed."""
+    @property
+    def q(self) -> _FloatArray: ...
+    @property
+    def qd(self) -> _FloatArray: ...
+    @property
+    def q_desired(self) -> _FloatArray: ...

@@ -81,9 +81,9 @@ def parse_vector(text: str, option: str) -> List[float]:
     return values
 
 
-def add_robot_arguments(parser: argparse.ArgumentParser) -> None:
-    group = parser.add_argument_group("robot (one of --robot or --urdf)")
-    source = group.add_mutually_exclusive_group(required=True)
+def add_robot_arguments(parser: argparse.ArgumentParser, required: bool = True) -> None:
+    group = parser.add_argument_group("robot (one of --robot or --urdf)" + ("" if required else "; default --robot lwr4plus"))
+    source = group.add_mutually_exclusive_group(required=required)
     source.add_argument("--robot", metavar="NAME", help="a robot shipped with natmotion (lwr4plus)")
     source.add_argument("--urdf", metavar="PATH", help="a URDF file")
     group.add_argument("--base", metavar="LINK", help="base link of the chain (default: the URDF root)")
@@ -285,6 +285,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         print(f"{PROG}: error: {_one_line(str(error))}", file=sys.stderr)
         return EXIT_USAGE
 
+
+# Sub-commands defined in their own modules register themselves on import.
+from .studies import command as _study_command  # noqa: E402,F401
+from . import report as _report_command  # noqa: E402,F401
+from .trials import command as _trials_command  # noqa: E402,F401
 
 if __name__ == "__main__":  # pragma: no cover
     sys.exit(main())

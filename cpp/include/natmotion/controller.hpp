@@ -112,7 +112,15 @@ public:
     void begin_step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
 
     //! Gamma at (q, qd) -> torque(). Fills `data` with A, A^-1, J, b + g and dJ/dt qd at (q, qd).
-    void compute(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
+    //! with_bias = false: data.bias_torque is set to zero instead of computed, so torque() is Gamma - (b + g)
+    //! when the controller compensates b + g exactly (compensates_bias()); a simulation of the same model
+    //! then needs no Newton-Euler pass at all.
+    void compute(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                 bool with_bias = true) noexcept;
+
+    //! True when Gamma = b + g + (terms without b + g): the tasks are [ToolTask, PostureTask], whose b + g
+    //! shares J^T J_bar^T (b + g) + N^T (b + g) add up to b + g exactly.
+    bool compensates_bias() const;
 
     const Eigen::VectorXd& torque() const { return torque_; }
     //! The projected torque of task k alone, J_{k|prec}^T F_{k|prec}, from the last compute().

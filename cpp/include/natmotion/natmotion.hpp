@@ -11,6 +11,7 @@
 #include "natmotion/model.hpp"
 #include "natmotion/operational_space.hpp"
 #include "natmotion/pose.hpp"
+#include "natmotion/hands_on.hpp"
 #include "natmotion/posture_optimization.hpp"
 #include "natmotion/simulation.hpp"
 #include "natmotion/step.hpp"

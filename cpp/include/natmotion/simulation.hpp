@@ -67,6 +67,7 @@ private:
     std::unique_ptr<Stepper> stepper_;
     double time_ = 0.0;
     long evaluations_ = 0;
+    bool cancel_bias_ = false;  // plant and controller share the model and b + g cancel exactly (see constructor)
 };
 
 }  // namespace natmotion

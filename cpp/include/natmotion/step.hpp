@@ -36,6 +36,7 @@ struct StepOptions {
     int projection_iterations = 4;        //!< Newton steps onto x_EE at most
     double projection_tolerance = 1e-10;  //!< stop when the pose error (m, rad) is below this
     double resync_tolerance = 1e-3;       //!< a measured q whose tool pose is within this of x_EE may resync the simulation, in [m] and [rad]
+    bool enforce_joint_limits = true;     //!< keep q_D within the model's joint limits (off only for offline studies that ignore them)
 };
 
 enum class StepStatus {

@@ -1,0 +1,101 @@
+#pragma once
+//! A hands-on trial in simulation (method.md, "Real-time implementation" and "User trials"): the
+//! "real" arm, its torque controller, a redundancy controller producing q_D, and a hand that moves the
+//! tool through a spring-damper. Offline (it allocates only at construction and for the record).
+//!
+//! Plant:   A qdd + b + g + tau_f(qd) = tau_cmd + J^T w_hand, integrated with a linearly implicit
+//!          Euler step (friction slope and hand damping implicit, so beta = 100 s/rad is stable at 0.5 ms).
+//! Robot:   tau_cmd = b + g + N^T (K (q_D - q) - D qd), held for each 1 ms period: Cartesian impedance
+//!          with zero Cartesian stiffness and damping, gravity and Coriolis compensated by the robot's
+//!          model, null-space joint impedance (N^T = I - J^T J_bar^T dynamically consistent),
+//!          D_i = 2 zeta sqrt(K_d A_ii).
+//! q_D:     from a RealtimeStep fed the measured tool pose and q every period (active, elbow_up), or
+//!          a constant (fixed_posture; damped uses K = 0 so q_D is unused).
+//! Hand:    w = [K_h (x_h - x) + D_h (v_h - v);  K_r (a x n) - D_r (w - (w.a) a)], x, v the tool point,
+//!          a the tool axis, n the target normal the hand keeps it along: rotation about the tool
+//!          axis is free. The record holds this wrench, the F/T sensor's reading at the tool point.
+
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "natmotion/data.hpp"
+#include "natmotion/friction.hpp"
+#include "natmotion/step.hpp"
+
+namespace natmotion {
+
+struct HandImpedance {
+    double stiffness = 300.0;       //!< translational, in [N/m]
+    double damping = 15.0;          //!< translational, in [N s/m]
+    double tilt_stiffness = 2.0;    //!< about axes orthogonal to the tool axis, in [Nm/rad]
+    double tilt_damping = 0.1;      //!< in [Nm s/rad]
+};
+
+struct NullSpaceImpedance {
+    double stiffness = 100.0;        //!< K, in [Nm/rad] (paper: 100)
+    double damping_ratio = 0.1;      //!< zeta (paper: 0.1)
+    double damping_stiffness = 100.0;  //!< K_d of the damping law, in [Nm/rad] (= K unless K = 0)
+};
+
+struct HandsOnOptions {
+    double dt = 1e-3;          //!< robot control period, in [s]
+    int substeps = 2;          //!< plant integration steps per period
+    int record_every = 10;     //!< record every k-th period (and the last)
+    Eigen::Vector3d tool_axis = Eigen::Vector3d::UnitZ();  //!< tool axis in the tool frame (unit)
+};
+
+struct HandsOnRecord {
+    //! One row per recorded period: t [s], p (3) [m], quaternion w x y z, force (3) [N], torque (3) [Nm].
+    Eigen::MatrixXd samples;
+    int rejected_steps = 0;       //!< RealtimeStep statuses other than ok
+    int limited_steps = 0;        //!< steps whose self-motion was dropped at a joint limit
+    double max_tool_speed = 0.0;  //!< in [m/s]
+};
+
+class HandsOnSimulation {
+public:
+    //! friction: the plant's joint friction (nullptr: none). step: the redundancy controller's step
+    //! (nullptr: q_D = fixed_target). Throws std::invalid_argument on sizes or bad parameters.
+    HandsOnSimulation(std::shared_ptr<const RobotModel> model, std::shared_ptr<const FrictionModel> friction,
+                      std::shared_ptr<RealtimeStep> step, Eigen::VectorXd fixed_target, NullSpaceImpedance robot,
+                      HandImpedance hand, HandsOnOptions options = {});
+    HandsOnSimulation(const HandsOnSimulation&) = delete;
+    HandsOnSimulation& operator=(const HandsOnSimulation&) = delete;
+
+    //! The arm at rest at q (and the step reset there). Throws on bad q.
+    void reset(const Eigen::VectorXd& q);
+
+    //! Moves the hand along the reference, one row per period: hand_position (N x 3) [m],
+    //! hand_velocity (N x 3) [m/s]; normal: the target normal (unit, base frame). Throws on sizes.
+    HandsOnRecord run(const Eigen::MatrixXd& hand_position, const Eigen::MatrixXd& hand_velocity,
+                      const Eigen::Vector3d& normal);
+
+    const Eigen::VectorXd& q() const { return q_; }
+    const Eigen::VectorXd& qd() const { return qd_; }
+    const Eigen::VectorXd& q_desired() const { return q_desired_; }
+
+private:
+    void hand_wrench(const Eigen::Vector3d& hand_position, const Eigen::Vector3d& hand_velocity,
+                     const Eigen::Vector3d& normal) noexcept;
+    void robot_torque() noexcept;
+    void integrate(const Eigen::Vector3d& hand_position, const Eigen::Vector3d& hand_velocity,
+                   const Eigen::Vector3d& normal) noexcept;
+
+    std::shared_ptr<const RobotModel> model_;
+    std::shared_ptr<const FrictionModel> friction_;
+    std::shared_ptr<RealtimeStep> step_;
+    Eigen::VectorXd fixed_target_;
+    NullSpaceImpedance robot_;
+    HandImpedance hand_;
+    HandsOnOptions options_;
+    Data data_;
+    int n_;
+    Eigen::VectorXd q_, qd_, q_desired_, torque_, rhs_;
+    Eigen::MatrixXd system_;
+    Eigen::LLT<Eigen::MatrixXd> llt_;
+    Eigen::Matrix<double, 6, 1> wrench_;
+    Eigen::Matrix<double, 6, 6> wrench_damping_;
+};
+
+}  // namespace natmotion

@@ -1,0 +1,165 @@
+#include "natmotion/hands_on.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "natmotion/dynamics.hpp"
+#include "natmotion/operational_space.hpp"
+
+namespace natmotion {
+namespace {
+
+void require(bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("HandsOnSimulation: " + what);
+}
+
+bool finite_nonnegative(double v) { return std::isfinite(v) && v >= 0.0; }
+
+}  // namespace
+
+HandsOnSimulation::HandsOnSimulation(std::shared_ptr<const RobotModel> model, std::shared_ptr<const FrictionModel> friction,
+                                     std::shared_ptr<RealtimeStep> step, Eigen::VectorXd fixed_target,
+                                     NullSpaceImpedance robot, HandImpedance hand, HandsOnOptions options)
+    : model_(model ? std::move(model) : throw std::invalid_argument("HandsOnSimulation needs a model")),
+      friction_(std::move(friction)),
+      step_(std::move(step)),
+      fixed_target_(std::move(fixed_target)),
+      robot_(robot),
+      hand_(hand),
+      options_(options),
+      data_(model_),
+      n_(model_->dof()) {
+    require(!friction_ || friction_->dof() == n_, "friction must have " + std::to_string(n_) + " joints");
+    require(!step_ || step_->simulation()->model()->dof() == n_, "step is for a robot with another number of joints");
+    require(step_ || fixed_target_.size() == n_, "fixed_target must have " + std::to_string(n_) + " entries");
+    require(fixed_target_.size() == 0 || fixed_target_.allFinite(), "fixed_target must be finite");
+    require(finite_nonnegative(robot_.stiffness) && finite_nonnegative(robot_.damping_ratio) &&
+                finite_nonnegative(robot_.damping_stiffness),
+            "null-space impedance parameters must be finite and >= 0");
+    require(finite_nonnegative(hand_.stiffness) && finite_nonnegative(hand_.damping) &&
+                finite_nonnegative(hand_.tilt_stiffness) && finite_nonnegative(hand_.tilt_damping),
+            "hand impedance parameters must be finite and >= 0");
+    require(std::isfinite(options_.dt) && options_.dt > 0.0, "dt must be finite and > 0");
+    require(options_.substeps >= 1, "substeps must be >= 1");
+    require(options_.record_every >= 1, "record_every must be >= 1");
+    require(options_.tool_axis.allFinite() && std::abs(options_.tool_axis.norm() - 1.0) < 1e-9, "tool_axis must be a unit vector");
+    q_.setZero(n_);
+    qd_.setZero(n_);
+    q_desired_.setZero(n_);
+    torque_.setZero(n_);
+    rhs_.setZero(n_);
+    system_.setZero(n_, n_);
+    llt_ = Eigen::LLT<Eigen::MatrixXd>(n_);
+    wrench_.setZero();
+    wrench_damping_.setZero();
+}
+
+void HandsOnSimulation::reset(const Eigen::VectorXd& q) {
+    require(q.size() == n_ && q.allFinite(), "q must have " + std::to_string(n_) + " finite entries");
+    q_ = q;
+    qd_.setZero();
+    if (step_) step_->reset(q);
+    q_desired_ = step_ ? step_->q_desired() : fixed_target_;
+}
+
+void HandsOnSimulation::hand_wrench(const Eigen::Vector3d& hand_position, const Eigen::Vector3d& hand_velocity,
+                                    const Eigen::Vector3d& normal) noexcept {
+    // data_ holds the kinematics at q_.
+    const KDL::Frame& pose = data_.tool_pose;
+    const Eigen::Matrix<double, 6, 1> twist = data_.jacobian * qd_;
+    const Eigen::Vector3d position(pose.p.x(), pose.p.y(), pose.p.z());
+    Eigen::Vector3d axis;
+    for (int i = 0; i < 3; ++i) {
+        axis[i] = pose.M(i, 0) * options_.tool_axis[0] + pose.M(i, 1) * options_.tool_axis[1] +
+                  pose.M(i, 2) * options_.tool_axis[2];
+    }
+    const Eigen::Matrix3d orthogonal = Eigen::Matrix3d::Identity() - axis * axis.transpose();
+    wrench_.head<3>() = hand_.stiffness * (hand_position - position) + hand_.damping * (hand_velocity - twist.head<3>());
+    wrench_.tail<3>() = hand_.tilt_stiffness * axis.cross(normal) - hand_.tilt_damping * (orthogonal * twist.tail<3>());
+    wrench_damping_.topLeftCorner<3, 3>() = hand_.damping * Eigen::Matrix3d::Identity();
+    wrench_damping_.bottomRightCorner<3, 3>() = hand_.tilt_damping * orthogonal;
+}
+
+void HandsOnSimulation::robot_torque() noexcept {
+    compute_kinematics(*model_, data_, q_);
+    compute_mass_matrix(*model_, data_, q_);
+    compute_operational_blocks(data_, false, false, true);  // N only
+    compute_bias_torque(*model_, data_, q_, qd_);
+    for (int i = 0; i < n_; ++i) {
+        const double damping = 2.0 * robot_.damping_ratio * std::sqrt(robot_.damping_stiffness * data_.mass_matrix(i, i));
+        rhs_[i] = robot_.stiffness * (q_desired_[i] - q_[i]) - damping * qd_[i];
+    }
+    torque_ = data_.bias_torque;
+    torque_.noalias() += data_.nullspace.transpose() * rhs_;
+}
+
+void HandsOnSimulation::integrate(const Eigen::Vector3d& hand_position, const Eigen::Vector3d& hand_velocity,
+                                  const Eigen::Vector3d& normal) noexcept {
+    const double h = options_.dt / options_.substeps;
+    for (int s = 0; s < options_.substeps; ++s) {
+        if (s > 0) {  // the first substep starts where robot_torque() left data_
+            compute_kinematics(*model_, data_, q_);
+            compute_mass_matrix(*model_, data_, q_);
+            compute_bias_torque(*model_, data_, q_, qd_);
+        }
+        hand_wrench(hand_position, hand_velocity, normal);
+        // (A + h F' + h J^T D_w J) dqd = h (tau + J^T w - b - g - tau_f): friction and hand damping implicit.
+        system_ = data_.mass_matrix;
+        system_.noalias() += h * data_.jacobian.transpose() * wrench_damping_ * data_.jacobian;
+        rhs_ = torque_ - data_.bias_torque;
+        rhs_.noalias() += data_.jacobian.transpose() * wrench_;
+        if (friction_) {
+            for (int i = 0; i < n_; ++i) {
+                system_(i, i) += h * friction_->slope(i, qd_[i]);
+                rhs_[i] -= friction_->torque(i, qd_[i]);
+            }
+        }
+        llt_.compute(system_);
+        qd_.noalias() += h * llt_.solve(rhs_);
+        q_.noalias() += h * qd_;
+    }
+}
+
+HandsOnRecord HandsOnSimulation::run(const Eigen::MatrixXd& hand_position, const Eigen::MatrixXd& hand_velocity,
+                                     const Eigen::Vector3d& normal) {
+    require(hand_position.cols() == 3 && hand_velocity.cols() == 3 && hand_position.rows() == hand_velocity.rows() &&
+                hand_position.rows() >= 1,
+            "hand_position and hand_velocity must both be N x 3 with N >= 1");
+    require(hand_position.allFinite() && hand_velocity.allFinite(), "the hand reference must be finite");
+    require(normal.allFinite() && std::abs(normal.norm() - 1.0) < 1e-6, "normal must be a unit vector");
+    const long periods = hand_position.rows();
+    const long records = (periods - 1) / options_.record_every + 1 + ((periods - 1) % options_.record_every ? 1 : 0);
+    HandsOnRecord record;
+    record.samples.setZero(records, 14);
+    long row = 0;
+    Eigen::Vector3d position;
+    Eigen::Vector4d quaternion;
+    for (long k = 0; k < periods; ++k) {
+        const Eigen::Vector3d hp = hand_position.row(k).transpose(), hv = hand_velocity.row(k).transpose();
+        compute_kinematics(*model_, data_, q_);
+        const KDL::Frame pose = data_.tool_pose;
+        double x, y, z, w;
+        pose.M.GetQuaternion(x, y, z, w);
+        position << pose.p.x(), pose.p.y(), pose.p.z();
+        quaternion << w, x, y, z;
+        record.max_tool_speed = std::max(record.max_tool_speed, (data_.jacobian.topRows<3>() * qd_).norm());
+        if (k % options_.record_every == 0 || k == periods - 1) {
+            hand_wrench(hp, hv, normal);
+            record.samples.row(row) << k * options_.dt, position.transpose(), quaternion.transpose(),
+                wrench_.transpose();
+            ++row;
+        }
+        if (step_) {
+            const StepStatus status = step_->step(position, quaternion, q_.data());
+            if (status != StepStatus::ok) ++record.rejected_steps;
+            if (step_->limited()) ++record.limited_steps;
+            q_desired_ = step_->q_desired();
+        }
+        robot_torque();  // leaves data_ at (q, qd) for the first substep
+        integrate(hp, hv, normal);
+    }
+    return record;
+}
+
+}  // namespace natmotion

@@ -1,0 +1,193 @@
+"""``natmotion report``: docs/results.md from the results folders, each figure next to the paper's number.
+
+The commands that produce each folder are listed in RUNS (and in the report); ``make results`` runs them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+from typing import Any, Dict, List, Optional
+
+from .cli import SubCommand, register
+
+#: (folder under --results, title, command that makes it)
+RUNS = (
+    ("workspace", "Workspace study (Fig. 2), the paper's controller (22) in simulation, joint limits respected",
+     "natmotion study workspace --compare-methods --out results/workspace"),
+    ("workspace_kinematic", "Workspace study, kinematic path, joint limits respected",
+     "natmotion study workspace --method kinematic --out results/workspace_kinematic"),
+    ("workspace_ignore_limits", "Workspace study, kinematic path, joint limits ignored after the start pose",
+     "natmotion study workspace --method kinematic --joint-limits ignore --out results/workspace_ignore_limits"),
+    ("workspace_beta_small", "Workspace study, kinematic path, near-viscous friction beta = 0.01 s/rad",
+     "natmotion study workspace --method kinematic --beta 0.01 --out results/workspace_beta_small"),
+    ("tradeoff", "Trade-off study (Figs. 3-5), kinematic path",
+     "natmotion study tradeoff --method kinematic --out results/tradeoff"),
+    ("uncertainty", "Model uncertainty (Fig. 6), kinematic path",
+     "natmotion study uncertainty --out results/uncertainty"),
+    ("trials", "Simulated hands-on trials (Figs. 9-10, Table I)", "natmotion trials run --out results/trials"),
+)
+
+PAPER = {
+    "mass_reduction_pct": (44.23, 20.97),
+    "friction_reduction_pct": (41.44, 21.93),
+    "friction_uncertainty": {"worst": 5.298, "mean": 0.0631, "std": 0.361},
+}
+
+NOTES = {
+    "workspace": """\
+Why the numbers differ from the paper's. (1) The model: ours is the public LWR 4+ model of
+models/kuka_lwr4plus.urdf (ISIR CAD inertials, CEP limits), not KUKA's confidential dynamics, and the
+mass reduction depends on how the inertia is spread over the links. (2) Joint limits: the paper does
+not say whether its optimizations respected them; here a run that reaches a limit stops there, and
+most poses have at least one such run (counts in the table), which cuts the self-motion short and the
+reduction with it. The limits-ignored run below shows the other reading. (3) beta: the paper does not
+give it; our default 100 s/rad makes (23) Coulomb-like, so the friction at the tool is dominated by
+the joints that move at all, which changes the shape of the measure (the beta = 0.01 run shows the
+near-viscous regime). Nothing here was tuned towards the paper's numbers.""",
+    "tradeoff": """\
+Fig. 5b's mass axis in the paper (about 2 to 7) cannot be det(Lambda_v^-1) of a public LWR 4+ model
+(below 1 kg^-3); our sweep plots the largest principal mass max eig(Lambda_v) in kg and says so.""",
+    "uncertainty": """\
+With beta = 100 s/rad the friction measure depends on the joint friction levels almost linearly, so a
+10 % error in each tau_max moves the optimum only where two joints trade off; most estimates find the
+same optimum (fraction in summary.json: other_optimum_fraction).""",
+    "trials": """\
+The paper's Table I has active and fixed differing from damped and elbow-up at 0.01 and not from
+each other. The simulated surgeon is a spring-damper on a minimum-jerk reference, not a person who
+adapts; read the result as what this model of the task gives, not as a replication of a user study.""",
+}
+
+
+def _load(path: str) -> Optional[Dict[str, Any]]:
+    if not os.path.isfile(path):
+        return None
+    with open(path) as f:
+        return json.load(f)
+
+
+def _stat(s: Optional[Dict[str, Any]], digits: int = 2) -> str:
+    if not s or s.get("mean") is None:
+        return "-"
+    return f"{s['mean']:.{digits}f} (std {s['std']:.{digits}f}, median {s['median']:.{digits}f})"
+
+
+def _figures(results: str, folder: str, docs: str, names: List[str]) -> List[str]:
+    lines = []
+    fig_dir = os.path.join(docs, "figures")
+    os.makedirs(fig_dir, exist_ok=True)
+    for name in names:
+        source = os.path.join(results, folder, name)
+        if os.path.isfile(source):
+            target = f"{folder}_{name}"
+            shutil.copyfile(source, os.path.join(fig_dir, target))
+            lines.append(f"![{folder} {name}](figures/{target})")
+    return lines
+
+
+def _workspace(s: Dict[str, Any]) -> List[str]:
+    p = s["parameters"]
+    lines = [f"{s['trials']} poses, method {p['method']}, beta {p['beta']:g} s/rad, s {p['speed']:g} m/s, "
+             f"gains kp {p['kp']:g} kd {p['kd']:g} w_max {p['w_max']:g}, seed {p['seed']}.", "",
+             "| quantity | natmotion: mean (std, median) | paper: mean (std) |", "|---|---|---|",
+             f"| largest principal mass reduction [%] | {_stat(s['mass_reduction_pct'])} | "
+             f"{PAPER['mass_reduction_pct'][0]} ({PAPER['mass_reduction_pct'][1]}) |",
+             f"| friction magnitude reduction [%] | {_stat(s['friction_reduction_pct'])} | "
+             f"{PAPER['friction_reduction_pct'][0]} ({PAPER['friction_reduction_pct'][1]}) |",
+             f"| mass, poses with no run at a joint limit [%] | {_stat(s['mass_reduction_pct_no_limit'])} | |",
+             f"| friction, poses with no run at a joint limit [%] | {_stat(s['friction_reduction_pct_no_limit'])} | |",
+             "", "Runs stopped at a joint limit: " + ", ".join(f"{k} {v}" for k, v in s["at_joint_limit"].items()) +
+             ". Not converged: " + ", ".join(f"{k} {v}" for k, v in s["not_converged"].items()) +
+             f". Invariant violations (c_min <= c_start <= c_max): {s['invariant_violations']}. Worst tool drift "
+             f"{s['worst_tool_position_error_m']:.1e} m / {s['worst_tool_rotation_error_rad']:.1e} rad."]
+    if "method_agreement" in s:
+        a = s["method_agreement"]
+        lines.append("Same optimum with the kinematic path (|dq| < %g rad): " % a["same_optimum_tolerance_rad"] +
+                     ", ".join(f"{k} {100 * v:.1f} %" for k, v in a["same_optimum_fraction"].items()) + ".")
+    t = s["timing"]
+    lines.append(f"{t['optimizations']} optimizations in {t['wall_s']:.1f} s on {t['workers']} workers "
+                 f"({t['cpu_per_optimization_ms']:.1f} ms of one core per optimization).")
+    return lines
+
+
+def _tradeoff(s: Dict[str, Any]) -> List[str]:
+    lines = ["| weighting | mass over pure mass optimum [%] | friction over pure friction optimum [%] |",
+             "|---|---|---|"]
+    for label, w in s["weightings"].items():
+        lines.append(f"| {label} | {_stat(w['mass_increase_pct'])} | {_stat(w['friction_increase_pct'])} |")
+    d = s["mass_friction_joint_distance_rad"]
+    lines += ["", f"L2 joint distance between the mass and friction optima (Fig. 5a): {_stat(d, 3)} rad.",
+              f"Sweep of {s['sweep']['joint_name']} over the self-motion of pose 0 (Fig. 5b): "
+              f"{s['sweep']['friction_local_minima']} interior local minima of the friction measure, "
+              f"{s['sweep']['mass_local_minima']} of the mass measure."]
+    return lines
+
+
+def _uncertainty(s: Dict[str, Any]) -> List[str]:
+    lines = [f"{s['poses']} poses x {s['trials']} estimates, {100 * s['relative_std']:g} % std.", "",
+             "| model error | worst [%] | mean [%] | std [%] | paper worst / mean / std [%] |", "|---|---|---|---|---|"]
+    for kind in ("friction", "inertia"):
+        k = s.get(f"{kind}_increase_pct")
+        if k:
+            paper = PAPER["friction_uncertainty"] if kind == "friction" else None
+            ref = f"{paper['worst']} / {paper['mean']} / {paper['std']}" if paper else "small (earlier work)"
+            lines.append(f"| {kind} | {k['worst']:.4f} | {k['mean']:.4f} | {k['std']:.4f} | {ref} |")
+    return lines
+
+
+def _trials(a: Dict[str, Any], protocol: Optional[Dict[str, Any]]) -> List[str]:
+    from .trials.analysis import format_table
+
+    lines = ["```", format_table(a), "```"]
+    if protocol:
+        lines.append(f"{protocol['trials']} trials, {protocol['simulated_s']:.0f} s simulated; "
+                     f"{protocol['real_time_factor_per_core']:.1f}x real time per core.")
+    return lines
+
+
+def write_report(results: str = "results", out: str = os.path.join("docs", "results.md")) -> str:
+    docs = os.path.dirname(out) or "."
+    os.makedirs(docs, exist_ok=True)
+    lines = ["# Results", "",
+             "Written by `natmotion report` from the results folders; each section names the command that made it. "
+             "Paper: Petersen, Bowyer, Rodriguez y Baena, IEEE T-RO 2015 (numbers from method.md).", ""]
+    for folder, title, command in RUNS:
+        lines += [f"## {title}", "", f"`{command}`", ""]
+        if folder == "trials":
+            a = _load(os.path.join(results, folder, "analysis.json"))
+            if a is None:
+                lines += ["Not run yet.", ""]
+                continue
+            lines += _trials(a, _load(os.path.join(results, folder, "protocol.json")))
+            lines += [""] + _figures(results, folder, docs, ["cumulative_work.png", "boxplots.png"])
+        else:
+            s = _load(os.path.join(results, folder, "summary.json"))
+            if s is None:
+                lines += ["Not run yet.", ""]
+                continue
+            lines += {"workspace": _workspace, "tradeoff": _tradeoff, "uncertainty": _uncertainty}[s["study"]](s)
+            lines += [""] + _figures(results, folder, docs, s.get("figures", []))
+        note = NOTES.get(folder)
+        if note:
+            lines += ["", note]
+        lines.append("")
+    with open(out, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return out
+
+
+def _configure(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--results", default="results", metavar="DIR", help="results folders (default results)")
+    parser.add_argument("--out", default=os.path.join("docs", "results.md"), metavar="FILE",
+                        help="report file (default docs/results.md); figures go to FILE's folder/figures")
+
+
+def _run(args: argparse.Namespace) -> int:
+    path = write_report(args.results, args.out)
+    print(f"wrote {path}")
+    return 0
+
+
+register(SubCommand("report", "write docs/results.md from the study and trial results", _configure, _run))

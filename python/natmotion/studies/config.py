@@ -1,0 +1,136 @@
+"""Parameters shared by every study, validated, with the paper's defaults (method.md, Simulation IV)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+from dataclasses import dataclass, field
+from typing import Any, Dict, Optional
+
+#: Optimization methods (PostureOptimizationMethod names).
+METHODS = ("simulation", "kinematic")
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    """Which robot: a bundled model by name, or a URDF file with optional base and tip links.
+
+    Picklable, so that worker processes (or Dask workers) load the robot themselves.
+    """
+
+    name: Optional[str] = "lwr4plus"
+    urdf: Optional[str] = None
+    base: Optional[str] = None
+    tip: Optional[str] = None
+
+    def __post_init__(self) -> None:
+        if (self.name is None) == (self.urdf is None):
+            raise ValueError("robot: give exactly one of a model name or a URDF path")
+        if self.urdf is not None:
+            object.__setattr__(self, "urdf", os.path.abspath(self.urdf))
+
+    def load(self, urdf_text: Optional[str] = None):
+        """The Robot; with urdf_text, that description (a perturbed copy, say) with this spec's links."""
+        from .. import models
+        from .._core import Robot
+
+        if urdf_text is not None:
+            return Robot.from_urdf_string(urdf_text, base=self.base, tip=self.tip)
+        if self.name is not None:
+            return models.by_name(self.name)
+        return Robot.from_urdf(self.urdf, base=self.base, tip=self.tip)
+
+    def urdf_text(self) -> str:
+        """The URDF this spec loads."""
+        from .. import models
+
+        if self.name is not None:
+            if self.name != "lwr4plus":
+                raise ValueError(f"robot: no URDF text for '{self.name}'")
+            return models.lwr4plus_urdf_path().read_text()
+        with open(self.urdf) as f:
+            return f.read()
+
+    def label(self) -> str:
+        return self.name if self.name is not None else f"{self.urdf} ({self.base or 'root'} -> {self.tip or 'leaf'})"
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    """Everything a study depends on; results are a function of this and nothing else.
+
+    Units: beta [s/rad], tau_max [Nm], speed [m/s], gains kp [1], kd [Nm s/rad], w_max [rad/s],
+    dt / max_time / settle_time [s], speed_tolerance [rad/s], singular_threshold on the singular
+    values of J J^T (J with linear rows in [m/rad]).
+    """
+
+    robot: RobotSpec = field(default_factory=RobotSpec)
+    trials: int = 1000
+    seed: int = 0
+    #: friction model (23): tau = tau_max (2/pi) atan(beta qd)
+    beta: float = 100.0
+    tau_max: float = 1.5
+    #: potential tool speed of the friction measure (15)
+    speed: float = 0.05
+    #: Sentis' descent (20), the paper's gains
+    kp: float = 50.0
+    kd: float = 10.0
+    w_max: float = 10.0
+    #: "simulation" (controller (22) in simulation, the paper's) or "kinematic" (projected gradient)
+    method: str = "simulation"
+    respect_joint_limits: bool = True
+    #: simulation method: 1 ms control period, at rest when |qd| < speed_tolerance for settle_time
+    dt: float = 1e-3
+    max_time: float = 30.0
+    speed_tolerance: float = 1e-4
+    settle_time: float = 0.1
+    #: start poses are rejected when the smallest singular value of J J^T is below this
+    singular_threshold: float = 1e-3
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.robot, RobotSpec):
+            raise TypeError(f"robot: expected a RobotSpec, got {type(self.robot).__name__}")
+        for name in ("trials", "seed"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise TypeError(f"{name}: expected an int, got {type(value).__name__}")
+        if self.trials < 1:
+            raise ValueError(f"trials: must be >= 1, got {self.trials}")
+        if self.seed < 0:
+            raise ValueError(f"seed: must be >= 0, got {self.seed}")
+        for name in ("beta", "tau_max", "speed", "kp", "kd", "w_max", "dt", "max_time", "speed_tolerance",
+                     "singular_threshold"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise TypeError(f"{name}: expected a number, got {type(value).__name__}")
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name}: must be finite and > 0, got {value}")
+        if not (math.isfinite(self.settle_time) and self.settle_time >= 0):
+            raise ValueError(f"settle_time: must be finite and >= 0, got {self.settle_time}")
+        if self.method not in METHODS:
+            raise ValueError(f"method: must be one of {', '.join(METHODS)}, got '{self.method}'")
+        if not isinstance(self.respect_joint_limits, bool):
+            raise TypeError("respect_joint_limits: expected a bool")
+
+    def replace(self, **changes: Any) -> "StudyConfig":
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> Dict[str, Any]:
+        d = dataclasses.asdict(self)
+        d["robot"] = {k: v for k, v in d["robot"].items() if v is not None}
+        return d
+
+    def optimization_options(self, method: Optional[str] = None):
+        """The PostureOptimizationOptions these parameters stand for."""
+        from .._core import PostureOptimizationMethod, PostureOptimizationOptions, SentisGains
+
+        return PostureOptimizationOptions(
+            method=getattr(PostureOptimizationMethod, method or self.method),
+            respect_joint_limits=self.respect_joint_limits,
+            gains=SentisGains(kp=self.kp, kd=self.kd, w_max=self.w_max),
+            dt=self.dt,
+            max_time=self.max_time,
+            speed_tolerance=self.speed_tolerance,
+            settle_time=self.settle_time,
+        )

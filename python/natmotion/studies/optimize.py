@@ -1,0 +1,168 @@
+"""One study job: the optimizations from one start configuration, run in a worker process.
+
+A job is plain picklable data (a StudyConfig, q0 and a list of Objectives), so the same function runs
+in a ProcessPoolExecutor or on a Dask cluster. Every optimum is evaluated with the TRUE model and
+friction of the config, whatever estimate the optimization itself used.
+"""
+
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from .config import StudyConfig
+
+
+@dataclass(frozen=True)
+class Objective:
+    """What to optimize: weights of the normalised mass measure (8) and friction measure (15).
+
+    Each measure is divided by its |value| at the start pose (method.md, (18)), so the weights are the
+    relative importance there. Minimum mass: mass=1; maximum mass: mass=-1. ``tau_max`` (one value per
+    joint, [Nm]) and ``urdf`` replace the friction and the inertial model by an estimate.
+    """
+
+    label: str
+    mass: float = 0.0
+    friction: float = 0.0
+    tau_max: Optional[Tuple[float, ...]] = None
+    urdf: Optional[str] = None
+
+
+_LOCAL = threading.local()
+
+
+def _robot(config_robot, urdf: Optional[str] = None):
+    """The robot of a spec, cached per thread: a Robot's Python-side workspace must not be shared by
+    threads (thread and Dask executors run jobs concurrently in one process)."""
+    cache = _LOCAL.__dict__.setdefault("robots", {})
+    key = (config_robot, urdf)
+    if key not in cache:
+        if len(cache) >= 4:
+            cache.pop(next(iter(cache)))
+        cache[key] = config_robot.load(urdf)
+    return cache[key]
+
+
+def measure(config: StudyConfig, robot, objective: Objective, q0: np.ndarray):
+    """The normalised weighted measure of ``objective`` for ``robot``."""
+    from .._core import AtanFriction, Measure, MeasureTerm
+
+    terms = []
+    if objective.mass:
+        terms.append(MeasureTerm.mass(weight=objective.mass))
+    if objective.friction:
+        terms.append(MeasureTerm.friction_force(speed=config.speed, weight=objective.friction))
+    if not terms:
+        raise ValueError(f"objective {objective.label}: needs a mass or a friction weight")
+    tau = config.tau_max if objective.tau_max is None else np.asarray(objective.tau_max, dtype=float)
+    friction = AtanFriction(robot.dof, tau_max=tau, beta=config.beta) if objective.friction else None
+    m = Measure(robot, terms, friction)
+    m.normalize_at(q0)
+    return m
+
+
+def true_measures(config: StudyConfig, robot):
+    """Unnormalised c_mass (8) [kg^-3] and c_f (15) [N^2] of the true model."""
+    from ..measures import standard_measures
+
+    m = standard_measures(robot, beta=config.beta, tau_max=config.tau_max, speed=config.speed)
+    return m["c_mass"], m["c_friction_force"]
+
+
+def evaluate(config: StudyConfig, robot, q: np.ndarray, measures=None) -> Dict[str, float]:
+    """Physical quantities at q (true model): largest principal EE mass [kg] (largest eigenvalue of
+    Lambda_v = 1 / smallest eigenvalue of Lambda_v^-1), the friction magnitude sqrt(c_f) [N] (the
+    three friction force vectors of (15) stacked), and the two measures."""
+    c_mass, c_friction = measures or true_measures(config, robot)
+    inverse = robot.operational_space(q).lambda_v_inv
+    smallest = float(np.linalg.eigvalsh(0.5 * (inverse + inverse.T))[0])
+    cf = float(c_friction.value(q))
+    return {
+        "largest_mass": 1.0 / smallest if smallest > 0 else float("inf"),
+        "friction_force": float(np.sqrt(max(cf, 0.0))),
+        "c_mass": float(c_mass.value(q)),
+        "c_friction": cf,
+    }
+
+
+def run_job(job: Dict[str, Any]) -> Dict[str, Any]:
+    """Optimize every objective of ``job`` from ``job['q0']``; returns the start and each result.
+
+    job: {"config": StudyConfig, "q0": sequence, "objectives": [Objective], "methods": [str] (optional,
+    default [config.method]), "index": int}.
+    """
+    from .._core import optimize_posture
+
+    config: StudyConfig = job["config"]
+    q0 = np.asarray(job["q0"], dtype=float)
+    truth = _robot(config.robot)
+    measures = true_measures(config, truth)
+    out: Dict[str, Any] = {"index": job.get("index", 0), "q0": q0.tolist(), "start": evaluate(config, truth, q0, measures)}
+    start_pose = truth.forward_kinematics(q0)
+    for method in job.get("methods") or [config.method]:
+        options = config.optimization_options(method)
+        for objective in job["objectives"]:
+            robot = _robot(config.robot, objective.urdf) if objective.urdf else truth
+            result = optimize_posture(robot, measure(config, robot, objective, q0), q0, options)
+            q = np.asarray(result.q)
+            pose = truth.forward_kinematics(q)
+            record = evaluate(config, truth, q, measures)
+            record.update(
+                q=q.tolist(),
+                value=result.value,
+                initial_value=result.initial_value,
+                converged=bool(result.converged),
+                at_joint_limit=bool(result.at_joint_limit),
+                time=result.time,
+                iterations=result.iterations,
+                tool_position_error=float(np.linalg.norm(pose[:3, 3] - start_pose[:3, 3])),
+                tool_rotation_error=_rotation_angle(start_pose[:3, :3].T @ pose[:3, :3]),
+                within_limits=bool(np.all(q >= truth.lower_limits - 1e-9) and np.all(q <= truth.upper_limits + 1e-9)),
+            )
+            key = objective.label if method == (job.get("methods") or [config.method])[0] else f"{objective.label}@{method}"
+            out[key] = record
+    return out
+
+
+def _rotation_angle(r: np.ndarray) -> float:
+    """Angle of a rotation matrix, accurate near zero (atan2 of sin and cos, not arccos of the trace)."""
+    sine = 0.5 * np.linalg.norm([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+    return float(np.arctan2(sine, 0.5 * (np.trace(r) - 1.0)))
+
+
+def sample_start_configurations(config: StudyConfig, count: int, rng: np.random.Generator) -> List[np.ndarray]:
+    """``count`` configurations uniform within the joint limits whose J J^T has no singular value below
+    config.singular_threshold (rejection sampling; J with linear rows in [m/rad], angular in [1])."""
+    robot = _robot(config.robot)
+    lower, upper = np.asarray(robot.lower_limits), np.asarray(robot.upper_limits)
+    out: List[np.ndarray] = []
+    attempts = 0
+    while len(out) < count:
+        attempts += 1
+        if attempts > 1000 * count:
+            raise ValueError(f"singular_threshold: {config.singular_threshold} rejects nearly every configuration")
+        q = rng.uniform(lower, upper)
+        j = robot.jacobian(q)
+        if np.linalg.svd(j @ j.T, compute_uv=False)[-1] >= config.singular_threshold:
+            out.append(q)
+    return out
+
+
+def summarize(values: Sequence[float]) -> Dict[str, float]:
+    """mean, std (sample, ddof=1), median, min, max, count of the finite values."""
+    a = np.asarray([v for v in values if np.isfinite(v)], dtype=float)
+    if a.size == 0:
+        return {"mean": float("nan"), "std": float("nan"), "median": float("nan"), "min": float("nan"),
+                "max": float("nan"), "count": 0}
+    return {
+        "mean": float(a.mean()),
+        "std": float(a.std(ddof=1)) if a.size > 1 else 0.0,
+        "median": float(np.median(a)),
+        "min": float(a.min()),
+        "max": float(a.max()),
+        "count": int(a.size),
+    }

@@ -1,0 +1,73 @@
+"""A study's results and how they are written: summary.json, trials.csv (one row per trial), figures."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional
+
+from .config import StudyConfig
+
+
+def reduction_pct(at_max: float, at_min: float) -> float:
+    """100 (at_max - at_min) / at_max: how much less the minimum posture gives than the maximum one."""
+    if not (math.isfinite(at_max) and math.isfinite(at_min)) or at_max == 0:
+        return float("nan")
+    return 100.0 * (at_max - at_min) / at_max
+
+
+@dataclass
+class StudyResult:
+    name: str
+    config: StudyConfig
+    summary: Dict[str, Any]
+    rows: List[Dict[str, Any]]
+    raw: List[Dict[str, Any]] = field(default_factory=list, repr=False)
+    extra: Dict[str, Any] = field(default_factory=dict, repr=False)
+
+    def write(self, out_dir: str, plots: bool = True) -> List[str]:
+        """summary.json, trials.csv and (with plots) the study's PNG figures; returns the paths written."""
+        os.makedirs(out_dir, exist_ok=True)
+        written = [write_json(os.path.join(out_dir, "summary.json"), self.summary),
+                   write_rows(os.path.join(out_dir, "trials.csv"), self.rows)]
+        if plots:
+            from .. import plots as plotting
+
+            figures = plotting.study_figures(self, out_dir)
+            self.summary["figures"] = [os.path.basename(p) for p in figures]
+            write_json(os.path.join(out_dir, "summary.json"), self.summary)
+            written += figures
+        return written
+
+
+def _clean(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    return value
+
+
+def write_json(path: str, data: Dict[str, Any]) -> str:
+    with open(path, "w") as f:
+        json.dump(_clean(data), f, indent=2, sort_keys=False)
+        f.write("\n")
+    return path
+
+
+def write_rows(path: str, rows: List[Dict[str, Any]]) -> str:
+    """One CSV row per trial; vectors as ';'-joined numbers."""
+    if not rows:
+        raise ValueError("no rows to write")
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        for row in rows:
+            writer.writerow({k: ";".join(f"{x:.12g}" for x in v) if isinstance(v, (list, tuple)) else
+                             (f"{v:.12g}" if isinstance(v, float) else v) for k, v in row.items()})
+    return path

@@ -1,0 +1,131 @@
+"""Uncertainty study (method.md, Fig. 6): how much worse is the optimum found with an estimated model?
+
+Friction: per pose, the friction minimum with the true model (tau_max on every joint) and, for each
+trial, the minimum found with an estimate tau_i ~ N(tau_max, (0.1 tau_max)^2) drawn per joint; the
+percent increase 100 (F(q_est) / F(q_true) - 1) of the true friction magnitude F = sqrt(c_f) [N].
+Inertia: the same for the mass measure, with every link's mass, centre of mass and principal moments
+of inertia perturbed by 10 % std (see perturb_inertials), and the true largest principal mass [kg].
+"""
+
+from __future__ import annotations
+
+import time
+import xml.etree.ElementTree as ET
+from typing import Any, Dict, List, Optional
+
+import numpy as np
+
+from .config import StudyConfig
+from .optimize import Objective, run_job, sample_start_configurations, summarize
+from .result import StudyResult
+from .runner import run_jobs
+
+KINDS = ("friction", "inertia")
+
+
+def perturb_inertials(urdf: str, rng: np.random.Generator, relative_std: float = 0.1) -> str:
+    """The URDF with every link's inertial parameters perturbed, kept physically consistent:
+    mass m (1 + s e) (redrawn until > 0), each centre-of-mass coordinate c (1 + s e), and the
+    principal moments of the inertia tensor each scaled by (1 + s e) in the tensor's own principal
+    axes, redrawn until all are positive and satisfy the triangle inequalities I1 <= I2 + I3 (e ~ N(0, 1),
+    s = relative_std)."""
+    root = ET.fromstring(urdf)
+    for inertial in root.iter("inertial"):
+        mass = inertial.find("mass")
+        if mass is not None:
+            m = float(mass.get("value"))
+            while True:
+                new = m * (1.0 + relative_std * rng.standard_normal())
+                if new > 0:
+                    break
+            mass.set("value", repr(new))
+        origin = inertial.find("origin")
+        if origin is not None and origin.get("xyz"):
+            xyz = np.array([float(v) for v in origin.get("xyz").split()])
+            xyz = xyz * (1.0 + relative_std * rng.standard_normal(3))
+            origin.set("xyz", " ".join(repr(float(v)) for v in xyz))
+        inertia = inertial.find("inertia")
+        if inertia is not None:
+            g = {k: float(inertia.get(k, "0")) for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
+            tensor = np.array([[g["ixx"], g["ixy"], g["ixz"]], [g["ixy"], g["iyy"], g["iyz"]],
+                               [g["ixz"], g["iyz"], g["izz"]]])
+            moments, axes = np.linalg.eigh(tensor)
+            for _ in range(1000):
+                new = moments * (1.0 + relative_std * rng.standard_normal(3))
+                if np.all(new > 0) and all(new[i] <= new[(i + 1) % 3] + new[(i + 2) % 3] for i in range(3)):
+                    break
+            else:
+                new = moments
+            t = axes @ np.diag(new) @ axes.T
+            for key, (i, j) in {"ixx": (0, 0), "ixy": (0, 1), "ixz": (0, 2), "iyy": (1, 1), "iyz": (1, 2),
+                                "izz": (2, 2)}.items():
+                inertia.set(key, repr(float(t[i, j])))
+    return ET.tostring(root, encoding="unicode")
+
+
+def run_uncertainty(config: StudyConfig, poses: int = 100, executor=None, progress: Optional[bool] = None,
+                    kinds=KINDS, relative_std: float = 0.1) -> StudyResult:
+    """config.trials estimates for each of ``poses`` random poses, for each kind in ``kinds``."""
+    for kind in kinds:
+        if kind not in KINDS:
+            raise ValueError(f"kinds: unknown kind '{kind}' (choose from {', '.join(KINDS)})")
+    if isinstance(poses, bool) or not isinstance(poses, int) or poses < 1:
+        raise ValueError(f"poses: must be an int >= 1, got {poses!r}")
+    if not (0 < relative_std < 1):
+        raise ValueError(f"relative_std: must be in (0, 1), got {relative_std}")
+    rng = np.random.default_rng(config.seed)
+    starts = sample_start_configurations(config, poses, rng)
+    robot_urdf = config.robot.urdf_text() if "inertia" in kinds else None
+    from .optimize import _robot
+
+    dof = _robot(config.robot).dof
+    jobs: List[Dict[str, Any]] = []
+    for i, q in enumerate(starts):
+        objectives = []
+        if "friction" in kinds:
+            objectives.append(Objective("friction_true", friction=1.0))
+            for t in range(config.trials):
+                tau = config.tau_max * (1.0 + relative_std * rng.standard_normal(dof))
+                objectives.append(Objective(f"friction_{t}", friction=1.0, tau_max=tuple(np.abs(tau))))
+        if "inertia" in kinds:
+            objectives.append(Objective("inertia_true", mass=1.0))
+            for t in range(config.trials):
+                objectives.append(Objective(f"inertia_{t}", mass=1.0, urdf=perturb_inertials(robot_urdf, rng, relative_std)))
+        jobs.append({"config": config, "q0": q, "objectives": objectives, "index": i})
+    t0 = time.perf_counter()
+    outputs = run_jobs(run_job, jobs, executor, label=f"uncertainty ({config.method})", progress=progress)
+    wall = time.perf_counter() - t0
+    rows = []
+    for o in outputs:
+        for kind in kinds:
+            quantity = "friction_force" if kind == "friction" else "largest_mass"
+            true = o[f"{kind}_true"]
+            for t in range(config.trials):
+                r = o[f"{kind}_{t}"]
+                rows.append({
+                    "pose": o["index"], "kind": kind, "estimate": t,
+                    "increase_pct": 100.0 * (r[quantity] / true[quantity] - 1.0),
+                    "true_optimum": true[quantity], "estimate_optimum": r[quantity],
+                    "joint_distance": float(np.linalg.norm(np.subtract(r["q"], true["q"]))),
+                    "converged": r["converged"] and true["converged"],
+                    "at_joint_limit": r["at_joint_limit"] or true["at_joint_limit"],
+                })
+    summary: Dict[str, Any] = {"study": "uncertainty", "poses": poses, "trials": config.trials,
+                               "relative_std": relative_std}
+    for kind in kinds:
+        values = [r["increase_pct"] for r in rows if r["kind"] == kind]
+        s = summarize(values)
+        s["worst"] = s["max"]
+        summary[f"{kind}_increase_pct"] = s
+        summary[f"{kind}_not_converged"] = sum(not r["converged"] for r in rows if r["kind"] == kind)
+        summary[f"{kind}_at_joint_limit"] = sum(r["at_joint_limit"] for r in rows if r["kind"] == kind)
+        summary[f"{kind}_other_optimum_fraction"] = float(np.mean(
+            [r["joint_distance"] > 1e-2 for r in rows if r["kind"] == kind]))
+    summary["parameters"] = config.to_dict()
+    summary["definitions"] = {
+        "friction_increase_pct": "100 (F(q_est) / F(q_true) - 1), F = sqrt(c_f) [N] of the true friction model",
+        "inertia_increase_pct": "100 (m(q_est) / m(q_true) - 1), m = largest eigenvalue of the true Lambda_v [kg]",
+        "other_optimum_fraction": "estimates whose optimum is more than 1e-2 rad from the true one",
+    }
+    summary["timing"] = {"wall_s": wall, "optimizations": sum(len(j["objectives"]) for j in jobs)}
+    return StudyResult("uncertainty", config, summary, rows, outputs)

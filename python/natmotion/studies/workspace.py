@@ -1,0 +1,135 @@
+"""Workspace study (method.md, Fig. 2): from random non-singular start poses, the local minimum and
+maximum of the mass measure (8) and of the friction measure (15), tool pose fixed.
+
+Per pose: mass reduction = 100 (m(q_mass_max) - m(q_mass_min)) / m(q_mass_max), m the largest
+principal component of the EE mass ellipsoid (largest eigenvalue of Lambda_v, [kg]); friction
+reduction likewise with the friction magnitude sqrt(c_f) ([N], the three friction force vectors of
+(15) at potential speed s stacked) between the friction minimum and maximum postures.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any, Dict, List, Optional
+
+import numpy as np
+
+from .config import METHODS, StudyConfig
+from .optimize import Objective, run_job, sample_start_configurations, summarize
+from .result import StudyResult, reduction_pct
+from .runner import default_workers, run_jobs
+
+OBJECTIVES = (
+    Objective("mass_min", mass=1.0),
+    Objective("mass_max", mass=-1.0),
+    Objective("friction_min", friction=1.0),
+    Objective("friction_max", friction=-1.0),
+)
+
+#: Two optima count as the same when their joint vectors are this close (L2, [rad]).
+SAME_OPTIMUM_TOLERANCE = 1e-2
+
+
+def run_workspace(config: StudyConfig, executor=None, progress: Optional[bool] = None,
+                  compare_methods: bool = False) -> StudyResult:
+    """Run the study; with compare_methods, every optimization also runs with the other method and the
+    summary says how often both reach the same optimum."""
+    rng = np.random.default_rng(config.seed)
+    starts = sample_start_configurations(config, config.trials, rng)
+    methods = [config.method] + ([m for m in METHODS if m != config.method] if compare_methods else [])
+    jobs = [{"config": config, "q0": q, "objectives": OBJECTIVES, "methods": methods, "index": i}
+            for i, q in enumerate(starts)]
+    t0 = time.perf_counter()
+    outputs = run_jobs(run_job, jobs, executor, label=f"workspace ({config.method})", progress=progress)
+    wall = time.perf_counter() - t0
+    rows = [_row(o) for o in outputs]
+    summary = _summary(config, outputs, rows, wall, methods)
+    return StudyResult("workspace", config, summary, rows, outputs)
+
+
+def _row(o: Dict[str, Any]) -> Dict[str, Any]:
+    row: Dict[str, Any] = {"trial": o["index"]}
+    row["mass_reduction_pct"] = reduction_pct(o["mass_max"]["largest_mass"], o["mass_min"]["largest_mass"])
+    row["friction_reduction_pct"] = reduction_pct(o["friction_max"]["friction_force"], o["friction_min"]["friction_force"])
+    row["start_largest_mass"] = o["start"]["largest_mass"]
+    row["start_friction_force"] = o["start"]["friction_force"]
+    for objective in OBJECTIVES:
+        r = o[objective.label]
+        for key in ("largest_mass", "friction_force", "c_mass", "c_friction", "converged", "at_joint_limit", "time",
+                    "iterations", "tool_position_error", "tool_rotation_error"):
+            row[f"{objective.label}_{key}"] = r[key]
+    row["q0"] = o["q0"]
+    for objective in OBJECTIVES:
+        row[f"{objective.label}_q"] = o[objective.label]["q"]
+    return row
+
+
+def _summary(config: StudyConfig, outputs, rows, wall: float, methods: List[str]) -> Dict[str, Any]:
+    labels = [o.label for o in OBJECTIVES]
+    mass = [r["mass_reduction_pct"] for r in rows]
+    friction = [r["friction_reduction_pct"] for r in rows]
+    interior_mass = [r["mass_reduction_pct"] for r in rows
+                     if not (r["mass_min_at_joint_limit"] or r["mass_max_at_joint_limit"])]
+    interior_friction = [r["friction_reduction_pct"] for r in rows
+                         if not (r["friction_min_at_joint_limit"] or r["friction_max_at_joint_limit"])]
+    optimizations = len(rows) * len(labels) * len(methods)
+    summary: Dict[str, Any] = {
+        "study": "workspace",
+        "trials": len(rows),
+        "mass_reduction_pct": summarize(mass),
+        "friction_reduction_pct": summarize(friction),
+        "mass_reduction_pct_no_limit": summarize(interior_mass),
+        "friction_reduction_pct_no_limit": summarize(interior_friction),
+        "at_joint_limit": {label: sum(bool(o[label]["at_joint_limit"]) for o in outputs) for label in labels},
+        "not_converged": {label: sum(not o[label]["converged"] for o in outputs) for label in labels},
+        "invariant_violations": _invariant_violations(outputs),
+        "worst_tool_position_error_m": max(o[label]["tool_position_error"] for o in outputs for label in labels),
+        "worst_tool_rotation_error_rad": max(o[label]["tool_rotation_error"] for o in outputs for label in labels),
+        "all_within_joint_limits": all(o[label]["within_limits"] for o in outputs for label in labels)
+        if config.respect_joint_limits else None,
+        "parameters": config.to_dict(),
+        "definitions": {
+            "mass_reduction_pct": "100 (m_max - m_min) / m_max, m = largest eigenvalue of Lambda_v [kg] at the "
+                                  "local maximum / minimum postures of c_mass = -det(Lambda_v^-1) (8)",
+            "friction_reduction_pct": "100 (F_max - F_min) / F_max, F = sqrt(c_f) [N] at the local maximum / "
+                                      "minimum postures of c_f (15)",
+            "_no_limit": "the same over the poses where neither optimum of that measure stopped at a joint limit",
+        },
+        "timing": {
+            "wall_s": wall,
+            "workers": default_workers(),
+            "optimizations": optimizations,
+            "wall_per_optimization_ms": 1e3 * wall / optimizations,
+            "cpu_per_optimization_ms": 1e3 * wall * default_workers() / optimizations,
+        },
+    }
+    summary["at_joint_limit"]["any"] = sum(any(o[label]["at_joint_limit"] for label in labels) for o in outputs)
+    summary["not_converged"]["any"] = sum(any(not o[label]["converged"] for label in labels) for o in outputs)
+    if len(methods) > 1:
+        other = methods[1]
+        agreement = {}
+        for label in labels:
+            same = [np.linalg.norm(np.subtract(o[label]["q"], o[f"{label}@{other}"]["q"])) < SAME_OPTIMUM_TOLERANCE
+                    for o in outputs]
+            agreement[label] = sum(same) / len(same)
+        rel = [abs(o[label]["value"] - o[f"{label}@{other}"]["value"]) / max(abs(o[label]["value"]), 1e-300)
+               for o in outputs for label in labels]
+        summary["method_agreement"] = {
+            "methods": methods,
+            "same_optimum_fraction": agreement,
+            "same_optimum_tolerance_rad": SAME_OPTIMUM_TOLERANCE,
+            "median_relative_value_difference": float(np.median(rel)),
+        }
+    return summary
+
+
+def _invariant_violations(outputs) -> int:
+    """Poses where c(local min) <= c(start) <= c(local max) fails for either measure (tolerance 1e-9 relative)."""
+    bad = 0
+    for o in outputs:
+        s = o["start"]
+        for measure, low, high in (("c_mass", "mass_min", "mass_max"), ("c_friction", "friction_min", "friction_max")):
+            tol = 1e-9 * abs(s[measure])
+            if not (o[low][measure] <= s[measure] + tol and s[measure] <= o[high][measure] + tol):
+                bad += 1
+    return bad

@@ -1,0 +1,379 @@
+"""Analysis of hands-on user trials (Petersen et al. 2015, V-C; method.md "User trials"): the
+absolute work the hand transfers to the tool, its length and per-subject normalisation (eq. 24),
+the mean torque orthogonal to the direction of motion, and the statistics of Table I
+(Kolmogorov-Smirnov normality, Kruskal-Wallis, pairwise Dunn with Sidak adjustment).
+
+Works on any data in the trial file format of natmotion.trials.format, simulated or recorded.
+Units are SI: work [J], length [m], time [s], torque [Nm]; relative quantities are unitless.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any, Dict, Iterable, List, Optional, Tuple, Union
+
+import numpy as np
+import pandas as pd
+import scikit_posthocs
+from scipy import stats as scipy_stats
+from scipy.spatial.transform import Rotation
+
+from .format import METADATA_COLUMNS, read_trials, validate_trial
+
+#: Controllers listed first, in this order, when present; any others follow alphabetically.
+CONTROLLER_ORDER = ("active", "fixed_posture", "elbow_up", "damped")
+#: Tool speed [m/s] above which a sample interval counts as moving (orthogonal torque).
+MOVING_SPEED = 1e-3
+#: The per-subject normalised columns (eq. 24) and the metric each one normalises.
+RELATIVE_COLUMNS = {"relative_work": "normalized_work", "relative_orthogonal_torque": "orthogonal_torque"}
+#: The metrics summarised per controller in analyze().
+SUMMARY_COLUMNS = ("duration", "path_length", "work", "work_force", "work_torque", "normalized_work",
+                   "orthogonal_torque", "relative_work", "relative_orthogonal_torque")
+
+WORK_DEFINITION = (
+    "sum over sample intervals k of |F_k . dp_k| + |tau_k . dphi_k|, dp_k = p_{k+1} - p_k, dphi_k = "
+    "rotation vector of q_{k+1} q_k^-1 (base frame), F_k and tau_k the mean of the hand's wrench "
+    "at samples k and k+1 (midpoint rule)")
+
+
+def order_controllers(names: Iterable[str]) -> List[str]:
+    """The distinct controller names of ``names``: CONTROLLER_ORDER first, then the rest sorted."""
+    distinct = set(str(n) for n in names)
+    return [c for c in CONTROLLER_ORDER if c in distinct] + sorted(distinct - set(CONTROLLER_ORDER))
+
+
+def _work_increments(trial: pd.DataFrame) -> Tuple[np.ndarray, np.ndarray]:
+    """Per sample interval k (N-1 values): |F_k . dp_k| [J] and |tau_k . dphi_k| [J], with the
+    midpoint wrench F_k = (F(k) + F(k+1))/2, tau_k likewise."""
+    position = trial[["px", "py", "pz"]].to_numpy(dtype=float)
+    rotation = Rotation.from_quat(trial[["qw", "qx", "qy", "qz"]].to_numpy(dtype=float), scalar_first=True)
+    force = trial[["fx", "fy", "fz"]].to_numpy(dtype=float)
+    torque = trial[["tx", "ty", "tz"]].to_numpy(dtype=float)
+    displacement = np.diff(position, axis=0)
+    rotation_vector = (rotation[1:] * rotation[:-1].inv()).as_rotvec()
+    force_mid = 0.5 * (force[1:] + force[:-1])
+    torque_mid = 0.5 * (torque[1:] + torque[:-1])
+    return (np.abs(np.einsum("ij,ij->i", force_mid, displacement)),
+            np.abs(np.einsum("ij,ij->i", torque_mid, rotation_vector)))
+
+
+def _describe_trial(trial: pd.DataFrame) -> str:
+    """A name for error messages: the ``trial`` column if present, else the metadata."""
+    if "trial" in trial.columns:
+        return f"trial {trial['trial'].iloc[0]!r}"
+    if all(c in trial.columns for c in METADATA_COLUMNS) and len(trial):
+        return "trial " + ", ".join(f"{c}={trial[c].iloc[0]!r}" for c in METADATA_COLUMNS)
+    return "trial"
+
+
+def _check_one_trial(trial: pd.DataFrame) -> str:
+    """validate_trial() plus a single ``trial`` name; returns the trial's description."""
+    if "trial" in trial.columns and trial["trial"].nunique() > 1:
+        raise ValueError(f"expected one trial, got {trial['trial'].nunique()} (use metrics_table)")
+    source = _describe_trial(trial)
+    validate_trial(trial, source)
+    return source
+
+
+def cumulative_work(trial: pd.DataFrame) -> Tuple[np.ndarray, np.ndarray]:
+    """(time [s], cumulative absolute work [J]) of one trial, both of length N, the work 0 at the
+    first sample (WORK_DEFINITION)."""
+    _check_one_trial(trial)
+    force_part, torque_part = _work_increments(trial)
+    work = np.concatenate([[0.0], np.cumsum(force_part + torque_part)])
+    return trial["time"].to_numpy(dtype=float), work
+
+
+def trial_metrics(trial: pd.DataFrame, moving_speed: float = MOVING_SPEED) -> Dict[str, Any]:
+    """The metrics of one trial (a DataFrame in the trial file format, e.g. from read_trial):
+
+    - ``work`` [J]: absolute work of the hand on the tool, ``work_force + work_torque`` with
+      ``work_force`` = sum_k |F_k . dp_k| and ``work_torque`` = sum_k |tau_k . dphi_k| over the
+      N-1 sample intervals; dp_k = p_{k+1} - p_k, dphi_k the rotation vector of q_{k+1} q_k^-1
+      (base frame). F_k and tau_k are the midpoint wrench, the mean of samples k and k+1: the
+      trapezoidal rule of the power integral when the motion is linear within an interval, and
+      symmetric in time (no half-sample lag towards either end). The absolute value per interval
+      counts work against the motion (braking) as effort, as the paper's "absolute work" does;
+      it depends on the sampling only where the power changes sign within an interval.
+    - ``path_length`` [m] = sum_k |dp_k|; ``duration`` [s] = last minus first time;
+      ``normalized_work`` [J/m] = work / path_length.
+    - ``orthogonal_torque`` [Nm]: time-weighted mean, over the intervals where the tool point
+      moves faster than ``moving_speed`` [m/s], of |tau_k - (tau_k . v_k) v_k|, v_k the unit
+      direction of dp_k (the torque component orthogonal to the direction of linear motion).
+    - the metadata ``subject`` and ``controller`` (text), ``path`` and ``repetition`` (int),
+      and ``trial`` if the DataFrame has that column; ``samples``, the number of samples.
+
+    ValueError for invalid data or a trial in which the tool never moves faster than ``moving_speed``."""
+    source = _check_one_trial(trial)
+    time = trial["time"].to_numpy(dtype=float)
+    interval = np.diff(time)
+    displacement = np.diff(trial[["px", "py", "pz"]].to_numpy(dtype=float), axis=0)
+    distance = np.linalg.norm(displacement, axis=1)
+    moving = distance / interval > moving_speed
+    if not moving.any():
+        raise ValueError(f"{source}: the tool never moves faster than {moving_speed:g} m/s; "
+                         "its length-normalised work and orthogonal torque are undefined")
+    torque = trial[["tx", "ty", "tz"]].to_numpy(dtype=float)
+    torque_mid = (0.5 * (torque[1:] + torque[:-1]))[moving]
+    direction = displacement[moving] / distance[moving, None]
+    along = np.einsum("ij,ij->i", torque_mid, direction)
+    orthogonal = np.linalg.norm(torque_mid - along[:, None] * direction, axis=1)
+    force_part, torque_part = _work_increments(trial)
+    work_force, work_torque = float(force_part.sum()), float(torque_part.sum())
+    path_length = float(distance.sum())
+    metrics: Dict[str, Any] = {}
+    if "trial" in trial.columns:
+        metrics["trial"] = str(trial["trial"].iloc[0])
+    metrics.update({
+        "subject": str(trial["subject"].iloc[0]),
+        "controller": str(trial["controller"].iloc[0]),
+        "path": int(trial["path"].iloc[0]),
+        "repetition": int(trial["repetition"].iloc[0]),
+        "samples": int(len(trial)),
+        "duration": float(time[-1] - time[0]),
+        "path_length": path_length,
+        "work": work_force + work_torque,
+        "work_force": work_force,
+        "work_torque": work_torque,
+        "normalized_work": (work_force + work_torque) / path_length,
+        "orthogonal_torque": float(np.sum(orthogonal * interval[moving]) / np.sum(interval[moving])),
+    })
+    return metrics
+
+
+def metrics_table(trials: pd.DataFrame, moving_speed: float = MOVING_SPEED) -> pd.DataFrame:
+    """trial_metrics() of every trial of ``trials`` (as read_trials returns: a ``trial`` column
+    names each trial), one row per trial in order of first appearance."""
+    if "trial" not in trials.columns:
+        raise ValueError("the trials DataFrame needs a 'trial' column naming each trial (see read_trials)")
+    rows = [trial_metrics(group, moving_speed) for _, group in trials.groupby("trial", sort=False)]
+    return pd.DataFrame(rows)
+
+
+def normalize_per_subject(table: pd.DataFrame) -> pd.DataFrame:
+    """A copy of ``table`` (from metrics_table) with the per-subject normalisation of eq. (24):
+
+    - ``relative_work`` = normalized_work / (the highest, over the subject's controllers, of the
+      mean normalized_work of that subject and controller);
+    - ``relative_orthogonal_torque`` likewise from orthogonal_torque.
+
+    Unitless; the subject's highest-mean controller has mean 1. NaN where that reference is 0
+    (a subject who applied no force, or no torque, at all)."""
+    missing = [c for c in ("subject", "controller", *RELATIVE_COLUMNS.values()) if c not in table.columns]
+    if missing:
+        raise ValueError(f"metrics table: missing columns: {', '.join(missing)}")
+    normalized = table.copy()
+    for relative, column in RELATIVE_COLUMNS.items():
+        reference = normalized.groupby(["subject", "controller"])[column].mean().groupby(level="subject").max()
+        denominator = normalized["subject"].map(reference).to_numpy(dtype=float)
+        values = normalized[column].to_numpy(dtype=float)
+        normalized[relative] = np.divide(values, denominator, out=np.full_like(values, np.nan),
+                                         where=denominator > 0.0)
+    return normalized
+
+
+def _number(value: Any) -> Optional[float]:
+    """A JSON-safe float: None for NaN or infinity."""
+    value = float(value)
+    return value if np.isfinite(value) else None
+
+
+def describe(values: Iterable[float]) -> Dict[str, Any]:
+    """n, median, q1 and q3 (25th and 75th percentiles, linear interpolation) and iqr = q3 - q1
+    of the finite ``values``; None for an empty sample."""
+    finite = np.asarray(list(values), dtype=float)
+    finite = finite[np.isfinite(finite)]
+    if finite.size == 0:
+        return {"n": 0, "median": None, "q1": None, "q3": None, "iqr": None}
+    q1, median, q3 = np.percentile(finite, [25.0, 50.0, 75.0])
+    return {"n": int(finite.size), "median": float(median), "q1": float(q1), "q3": float(q3),
+            "iqr": float(q3 - q1)}
+
+
+def _check_groups(table: pd.DataFrame) -> List[str]:
+    """The ordered controllers of ``table``; ValueError unless there are at least 2 and every
+    one has at least 2 trials."""
+    counts = table.groupby("controller").size()
+    controllers = order_controllers(counts.index)
+    shown = ", ".join(f"{c}: {int(counts[c])}" for c in controllers) or "none"
+    if len(controllers) < 2 or any(counts[c] < 2 for c in controllers):
+        raise ValueError("the statistics need at least 2 controllers with at least 2 trials each; "
+                         f"trials per controller: {shown}")
+    return controllers
+
+
+def _ks_normality(values: np.ndarray, alpha: float) -> Dict[str, Any]:
+    """One-sample Kolmogorov-Smirnov test of the standardised sample against N(0, 1)."""
+    spread = float(np.std(values, ddof=1))
+    if spread == 0.0:
+        return {"statistic": None, "pvalue": None, "normal": False}
+    result = scipy_stats.kstest((values - values.mean()) / spread, "norm")
+    return {"statistic": float(result.statistic), "pvalue": float(result.pvalue),
+            "normal": bool(result.pvalue >= alpha)}
+
+
+def statistics(table: pd.DataFrame, column: str, alpha: float = 0.01) -> Dict[str, Any]:
+    """The Table-I statistics of ``column`` of ``table`` across its controllers (JSON-serialisable):
+
+    - ``groups``: per controller, describe() (n, median, q1, q3, iqr);
+    - ``normality``: per controller, the Kolmogorov-Smirnov test (scipy.stats.kstest) of the
+      sample standardised by its own mean and standard deviation (ddof=1) against N(0, 1), and
+      ``normal`` = p >= alpha. Estimating mean and deviation from the sample is the Lilliefors
+      situation: these KS p-values are conservative (too large), so "not normal" is reliable
+      and "normal" is not. A sample without spread has statistic and p None and is not normal.
+      ``all_normal`` tells whether every controller passed;
+    - ``kruskal_wallis``: H (tie-corrected) and p of scipy.stats.kruskal, ``significant`` = p < alpha;
+    - ``dunn_sidak``: pairwise Dunn tests (scikit_posthocs.posthoc_dunn, tie-corrected), the
+      two-sided p-values unadjusted and Sidak-adjusted, 1 - (1 - p)^m for the m = k(k-1)/2 pairs,
+      and ``significant``, Table I: 1 where the adjusted p < alpha, else 0; each a nested
+      {row controller: {column controller: value}} with None on the diagonal.
+
+    Controllers in the order of order_controllers(). ValueError if ``column`` is missing or has
+    non-finite values, with fewer than 2 controllers, a controller with fewer than 2 trials, or
+    all values identical."""
+    if column not in table.columns:
+        raise ValueError(f"statistics: no column {column!r} in the table")
+    values = table[column].to_numpy(dtype=float)
+    if not np.isfinite(values).all():
+        raise ValueError(f"statistics: column {column!r} has {int(np.sum(~np.isfinite(values)))} "
+                         "non-finite value(s)")
+    controllers = _check_groups(table)
+    if np.ptp(values) == 0.0:
+        raise ValueError(f"statistics: all values of {column!r} are identical; the rank tests are undefined")
+    data = pd.DataFrame({"controller": table["controller"].astype(str).to_numpy(), "value": values})
+    groups = {c: data.loc[data["controller"] == c, "value"].to_numpy() for c in controllers}
+    normality = {c: _ks_normality(groups[c], alpha) for c in controllers}
+    kruskal = scipy_stats.kruskal(*groups.values())
+
+    def matrix(p_adjust: Optional[str]) -> pd.DataFrame:
+        with np.errstate(divide="ignore"):  # Sidak of p = 1 takes log(0) on the way to 1
+            p = scikit_posthocs.posthoc_dunn(data, val_col="value", group_col="controller", p_adjust=p_adjust)
+        return p.reindex(index=controllers, columns=controllers)
+
+    def nested(frame: pd.DataFrame, convert) -> Dict[str, Dict[str, Any]]:
+        return {r: {c: (None if r == c else convert(frame.loc[r, c])) for c in controllers} for r in controllers}
+
+    unadjusted, adjusted = matrix(None), matrix("sidak")
+    return {
+        "column": column,
+        "alpha": float(alpha),
+        "controllers": controllers,
+        "groups": {c: describe(groups[c]) for c in controllers},
+        "normality": normality,
+        "all_normal": all(n["normal"] for n in normality.values()),
+        "kruskal_wallis": {"H": float(kruskal.statistic), "pvalue": float(kruskal.pvalue),
+                           "significant": bool(kruskal.pvalue < alpha)},
+        "dunn_sidak": {
+            "comparisons": len(controllers) * (len(controllers) - 1) // 2,
+            "p_unadjusted": nested(unadjusted, float),
+            "p_adjusted": nested(adjusted, float),
+            "significant": nested(adjusted, lambda p: int(p < alpha)),
+        },
+    }
+
+
+def analyze(path: Union[str, Path], out_dir: Union[str, Path], alpha: float = 0.01,
+            make_plots: bool = True) -> Dict[str, Any]:
+    """Analyse the trials of ``path`` (a trial file or a directory of them) into ``out_dir``
+    (created if needed):
+
+    - ``metrics.csv``: one row per trial, trial_metrics() plus relative_work and
+      relative_orthogonal_torque (normalize_per_subject);
+    - ``cumulative_work.png`` (Fig. 9) and ``boxplots.png`` (Fig. 10) if ``make_plots``;
+    - ``analysis.json``: the returned summary: ``counts``, ``per_controller`` (describe() of
+      each SUMMARY_COLUMNS metric), ``statistics`` of relative_work and relative_orthogonal_torque
+      (statistics(); for a column with undefined values, NaN in normalize_per_subject, a dict with
+      the reason under ``unavailable`` instead), ``parameters`` and ``files``.
+
+    ValueError for invalid trial files or too few controllers or trials for the statistics."""
+    out_dir = Path(out_dir)
+    trials = read_trials(path)
+    table = normalize_per_subject(metrics_table(trials))
+    controllers = _check_groups(table)
+    statistics_by_column: Dict[str, Any] = {}
+    for column, metric in RELATIVE_COLUMNS.items():
+        if np.isfinite(table[column].to_numpy(dtype=float)).all():
+            statistics_by_column[column] = statistics(table, column, alpha)
+        else:
+            subjects = sorted(table.loc[~np.isfinite(table[column]), "subject"].astype(str).unique())
+            statistics_by_column[column] = {
+                "unavailable": f"{metric} is 0 in every trial of subject(s) {', '.join(subjects)}, "
+                               "so eq. (24) is undefined for them"}
+    out_dir.mkdir(parents=True, exist_ok=True)
+    files = {"metrics": str(out_dir / "metrics.csv"), "analysis": str(out_dir / "analysis.json"), "figures": []}
+    table.to_csv(files["metrics"], index=False, float_format="%.9g")
+    if make_plots:
+        from . import plots  # plots imports this module; matplotlib only when figures are wanted
+        files["figures"] = [str(plots.plot_cumulative_work(trials, out_dir / "cumulative_work.png")),
+                            str(plots.plot_boxplots(table, out_dir / "boxplots.png"))]
+    summary = {
+        "source": str(path),
+        "controllers": controllers,
+        "counts": {
+            "trials": int(len(table)),
+            "samples": int(len(trials)),
+            "subjects": int(table["subject"].nunique()),
+            "paths": int(table["path"].nunique()),
+            "trials_per_controller": {c: int((table["controller"] == c).sum()) for c in controllers},
+        },
+        "per_controller": {
+            c: {m: describe(table.loc[table["controller"] == c, m]) for m in SUMMARY_COLUMNS}
+            for c in controllers
+        },
+        "statistics": statistics_by_column,
+        "parameters": {
+            "alpha": float(alpha),
+            "moving_speed": MOVING_SPEED,
+            "work": WORK_DEFINITION,
+            "normalization": "eq. (24): normalized_work / max over the subject's controllers of their "
+                             "mean normalized_work; orthogonal torque likewise",
+            "normality": "Kolmogorov-Smirnov of the standardised sample against N(0,1) (conservative: "
+                         "Lilliefors situation)",
+            "omnibus": "Kruskal-Wallis (scipy.stats.kruskal)",
+            "pairwise": "Dunn, Sidak-adjusted (scikit_posthocs.posthoc_dunn)",
+        },
+        "files": files,
+    }
+    Path(files["analysis"]).write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n")
+    return summary
+
+
+def format_table(summary: Dict[str, Any]) -> str:
+    """A short text of an analyze() summary: per controller n and median [q1, q3] of relative work
+    and relative orthogonal torque; Kruskal-Wallis H and p of both; the Table-I 0/1 matrix of
+    relative work (1: Dunn-Sidak significant at alpha)."""
+    controllers = summary["controllers"]
+    alpha = summary["parameters"]["alpha"]
+
+    def quartiles(d: Dict[str, Any]) -> str:
+        if d["median"] is None:
+            return "undefined"
+        return f"{d['median']:.3f} [{d['q1']:.3f}, {d['q3']:.3f}]"
+
+    width = max(len("controller"), *(len(c) for c in controllers))
+    lines = [f"{summary['counts']['trials']} trials, {summary['counts']['subjects']} subject(s); "
+             "median [25th, 75th percentile] per controller",
+             f"{'controller':<{width}}  {'n':>4}  {'relative work':<24}  relative orthogonal torque"]
+    for c in controllers:
+        row = summary["per_controller"][c]
+        count = summary["counts"]["trials_per_controller"][c]
+        lines.append(f"{c:<{width}}  {count:>4}  {quartiles(row['relative_work']):<24}  "
+                     f"{quartiles(row['relative_orthogonal_torque'])}")
+    lines.append("")
+    for column, result in summary["statistics"].items():
+        label = column.replace("_", " ")
+        if "unavailable" in result:
+            lines.append(f"Kruskal-Wallis, {label}: unavailable ({result['unavailable']})")
+        else:
+            kw = result["kruskal_wallis"]
+            lines.append(f"Kruskal-Wallis, {label}: H = {kw['H']:.3f}, p = {kw['pvalue']:.3g}")
+    work = summary["statistics"]["relative_work"]
+    if "unavailable" not in work:
+        lines += ["", f"Dunn-Sidak, relative work: 1 = significant at alpha = {alpha:g}"]
+        column_width = max(len(c) for c in controllers)
+        lines.append(" " * width + "".join(f"  {c:>{column_width}}" for c in controllers))
+        for r in controllers:
+            cells = ("X" if r == c else str(work["dunn_sidak"]["significant"][r][c]) for c in controllers)
+            lines.append(f"{r:<{width}}" + "".join(f"  {cell:>{column_width}}" for cell in cells))
+    return "\n".join(lines)

@@ -1,0 +1,71 @@
+"""``natmotion trials run`` (simulate the protocol, then analyse it) and ``natmotion trials analyze PATH``
+(simulated or real recorded trials, format.py)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+
+from ..cli import CliError, SubCommand, register
+
+
+def _configure(parser: argparse.ArgumentParser) -> None:
+    sub = parser.add_subparsers(dest="trials_command", metavar="ACTION", parser_class=type(parser))
+    run = sub.add_parser("run", help="simulate the hands-on protocol with the four controllers, then analyse it")
+    run.add_argument("--subjects", type=int, default=8, help="simulated subjects (default 8)")
+    run.add_argument("--orders", type=int, default=5, help="random orders of the six points (default 5)")
+    run.add_argument("--repetitions", type=int, default=3, help="repetitions per controller (default 3)")
+    run.add_argument("--controllers", default="active,fixed_posture,elbow_up,damped",
+                     help="comma-separated subset of active,fixed_posture,elbow_up,damped (default all)")
+    run.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    run.add_argument("--beta", type=float, default=100.0, help="friction (23) slope in s/rad (default 100)")
+    run.add_argument("--tau-max", type=float, default=1.5, help="joint friction in Nm (default 1.5)")
+    run.add_argument("--workers", type=int, help="worker processes (default: all cores)")
+    run.add_argument("--scheduler", metavar="ADDRESS", help="run on this Dask distributed scheduler")
+    run.add_argument("--out", default=os.path.join("results", "trials"), metavar="DIR",
+                     help="results folder (default results/trials); trial files in DIR/trials")
+    run.add_argument("--alpha", type=float, default=0.01, help="significance level (default 0.01)")
+    run.add_argument("--no-plots", action="store_true", help="do not draw the figures")
+    analyze = sub.add_parser("analyze", help="work metric, statistics and figures of recorded trials")
+    analyze.add_argument("path", help="a trial CSV file or a folder of them")
+    analyze.add_argument("--out", metavar="DIR", help="results folder (default: PATH's folder, or PATH/..)")
+    analyze.add_argument("--alpha", type=float, default=0.01, help="significance level (default 0.01)")
+    analyze.add_argument("--no-plots", action="store_true", help="do not draw the figures")
+    analyze.add_argument("--json", action="store_true", help="print analysis.json instead of the table")
+
+
+def _analyze(path: str, out: str, alpha: float, plots: bool, as_json: bool) -> int:
+    from .analysis import analyze, format_table
+
+    if not (0 < alpha < 1):
+        raise CliError(f"--alpha: must be in (0, 1), got {alpha}")
+    summary = analyze(path, out, alpha=alpha, make_plots=plots)
+    print(json.dumps(summary, indent=2) if as_json else format_table(summary))
+    print(f"results: {out}/")
+    return 0
+
+
+def _run(args: argparse.Namespace) -> int:
+    if args.trials_command is None:
+        raise CliError("trials: choose an action (run, analyze)")
+    if args.trials_command == "analyze":
+        if not os.path.exists(args.path):
+            raise CliError(f"no such file or folder: '{args.path}'")
+        default_out = os.path.dirname(os.path.abspath(args.path.rstrip("/")))
+        return _analyze(args.path, args.out or default_out, args.alpha, not args.no_plots, args.json)
+    from ..studies.runner import executor_for
+    from .simulate import prepare, run_trials
+
+    controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
+    setup = prepare(beta=args.beta, tau_max=args.tau_max)
+    with executor_for(args.workers, args.scheduler) as executor:
+        summary = run_trials(args.out, args.subjects, args.orders, args.repetitions, args.seed, controllers,
+                             executor, setup=setup)
+    print(f"{summary['trials']} trials, {summary['simulated_s']:.0f} s simulated in {summary['wall_s']:.1f} s "
+          f"({summary['real_time_factor_per_core']:.1f}x real time per core); rejected steps "
+          f"{summary['rejected_steps']}, max hand-tool lag {1000 * summary['max_hand_lag_m']:.1f} mm")
+    return _analyze(os.path.join(args.out, "trials"), args.out, args.alpha, not args.no_plots, False)
+
+
+register(SubCommand("trials", "simulated hands-on trials: run the protocol, analyze recorded trials", _configure, _run))

@@ -1,0 +1,290 @@
+"""Simulated hands-on trials (method.md, "Real-time implementation" and "User trials (V-B, V-C)").
+
+Set-up (all lengths in [m], base frame of the LWR 4+, z up):
+- Target: a horizontal surface; six reference points on a circle of radius 0.08 m around
+  TARGET_CENTRE = (0.55, 0.0, 0.30), at 0, 60, ..., 300 degrees. The tool axis (tool z) is kept
+  pointing down, along -z, the target's inward normal; rotation about it is free.
+- The "real" arm: LWR 4+ rigid-body dynamics plus its joint-level virtual impedance felt as Coulomb
+  friction, tau_max (2/pi) atan(beta qd) with tau_max = 1.5 Nm, beta = 100 s/rad; commanded in
+  Cartesian impedance with zero Cartesian stiffness and damping, b + g compensated, null-space joint
+  impedance towards q_D (100 Nm/rad, damping ratio 0.1) at 1 kHz (HandsOnSimulation).
+- Redundancy controllers: active (the 1 ms step with the 50/50 mass/friction measure), fixed_posture
+  (q_D = q*, the optimum of that measure at the target centre, precomputed), elbow_up (the step with
+  the elbow-up strategy), damped (null-space stiffness 0, damping 2 0.7 sqrt(100 A_ii): gravity
+  compensation plus damping of the redundancy).
+- The simulated surgeon: a hand attached to the tool point by a spring-damper. Per subject:
+  translational stiffness ~ U(200, 600) N/m and damping ~ U(8, 20) N s/m (the range of human hand
+  endpoint stiffness and viscosity in a maintained posture: Mussa-Ivaldi, Hogan, Bizzi, J. Neurosci.
+  1985; Tsuji, Morasso, Goto, Ito, Biol. Cybern. 1995), tilt stiffness ~ U(1, 4) Nm/rad and damping
+  ~ U(0.05, 0.2) Nm s/rad (wrist: Formica, Charles, Zhang, Hogan, J. Neurophysiol. 2012, passive
+  wrist stiffness of the order of 1 Nm/rad). Ranges from those sources, not fitted to anything.
+  The hand reference moves point to point along minimum-jerk paths (Flash and Hogan 1985) with a
+  parabolic lift of height H and a sideways deviation D from the vertical plane through the points
+  (method.md, V-C): per subject mean H ~ U(0.03, 0.08) m, mean speed ~ U(0.08, 0.15) m/s, and per
+  move H, D ~ N(0, 0.01 m) and the speed vary by 20 % (std). The hand dwells 0.3 s on each point.
+- Protocol: five random orders of the six points (the same for every subject), three repetitions of
+  the five per controller, the four controllers in a random order per subject, N subjects (default 8).
+  Before each trial the hand holds the tool 1 s at the first point (not recorded), so each controller
+  starts from its own resting posture.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+import time
+from dataclasses import dataclass
+from typing import Any, Dict, List, Optional, Sequence
+
+import numpy as np
+
+CONTROLLERS = ("active", "fixed_posture", "elbow_up", "damped")
+TARGET_CENTRE = np.array([0.55, 0.0, 0.30])
+TARGET_RADIUS = 0.08
+TOOL_NORMAL = np.array([0.0, 0.0, -1.0])  #: the tool axis is kept along this (pointing into the target)
+#: a nominal posture whose tool points down near the target, the seed of the start configuration
+NOMINAL_POSTURE = np.array([0.0, -0.6, 0.0, 1.4, 0.0, -1.1, 0.0])
+DT = 1e-3
+DWELL = 0.3
+PRE_ROLL = 1.0
+
+
+def reference_points() -> np.ndarray:
+    angles = np.radians(np.arange(6) * 60.0)
+    return TARGET_CENTRE + TARGET_RADIUS * np.stack([np.cos(angles), np.sin(angles), np.zeros(6)], axis=1)
+
+
+@dataclass(frozen=True)
+class Subject:
+    """One simulated surgeon's hand and motion style (units in the module docstring)."""
+
+    index: int
+    hand_stiffness: float
+    hand_damping: float
+    tilt_stiffness: float
+    tilt_damping: float
+    lift_height: float
+    speed: float
+
+    @staticmethod
+    def draw(index: int, rng: np.random.Generator) -> "Subject":
+        return Subject(index, float(rng.uniform(200, 600)), float(rng.uniform(8, 20)), float(rng.uniform(1, 4)),
+                       float(rng.uniform(0.05, 0.2)), float(rng.uniform(0.03, 0.08)), float(rng.uniform(0.08, 0.15)))
+
+
+def minimum_jerk_path(points: np.ndarray, subject: Subject, rng: np.random.Generator, dt: float = DT):
+    """Hand reference through ``points`` in order: positions and velocities, one row per dt."""
+    positions: List[np.ndarray] = []
+    velocities: List[np.ndarray] = []
+
+    def dwell(p):
+        k = int(round(DWELL / dt))
+        positions.append(np.repeat(p[None, :], k, axis=0))
+        velocities.append(np.zeros((k, 3)))
+
+    dwell(points[0])
+    for a, b in zip(points[:-1], points[1:]):
+        chord = b - a
+        length = float(np.linalg.norm(chord))
+        speed = subject.speed * max(0.3, 1.0 + 0.2 * rng.standard_normal())
+        height = max(0.0, subject.lift_height * (1.0 + 0.2 * rng.standard_normal()))
+        side = 0.01 * rng.standard_normal()
+        lateral = np.cross([0.0, 0.0, 1.0], chord / length)
+        duration = max(0.5, (length + 2 * height) / speed)
+        t = np.arange(1, int(round(duration / dt)) + 1) * dt
+        tau = t / duration
+        s = 10 * tau**3 - 15 * tau**4 + 6 * tau**5
+        ds = (30 * tau**2 - 60 * tau**3 + 30 * tau**4) / duration
+        bump, dbump = 4 * s * (1 - s), 4 * (1 - 2 * s) * ds
+        p = a + np.outer(s, chord) + np.outer(height * bump, [0.0, 0.0, 1.0]) + np.outer(side * bump, lateral)
+        v = np.outer(ds, chord) + np.outer(height * dbump, [0.0, 0.0, 1.0]) + np.outer(side * dbump, lateral)
+        positions.append(p)
+        velocities.append(v)
+        dwell(b)
+    return np.vstack(positions), np.vstack(velocities)
+
+
+def tool_pose_target(position: np.ndarray) -> np.ndarray:
+    """4x4 pose at ``position`` with the tool z axis along TOOL_NORMAL."""
+    pose = np.eye(4)
+    pose[:3, :3] = np.diag([1.0, -1.0, -1.0])
+    pose[:3, 3] = position
+    return pose
+
+
+def inverse_kinematics(robot, pose: np.ndarray, q_seed: np.ndarray, iterations: int = 200) -> np.ndarray:
+    """Damped least-squares Newton from q_seed onto pose (position and full orientation)."""
+    from ..studies.self_motion import _pose_error
+
+    q = np.array(q_seed, dtype=float)
+    for _ in range(iterations):
+        e = _pose_error(pose, robot.forward_kinematics(q))
+        if np.linalg.norm(e) < 1e-12:
+            break
+        j = robot.jacobian(q)
+        q += j.T @ np.linalg.solve(j @ j.T + 1e-8 * np.eye(6), e)
+        q = np.clip(q, robot.lower_limits, robot.upper_limits)
+    if np.linalg.norm(_pose_error(pose, robot.forward_kinematics(q))) > 1e-8:
+        raise ValueError("inverse kinematics did not reach the target pose")
+    return q
+
+
+@dataclass(frozen=True)
+class TrialSpec:
+    subject: Subject
+    controller: str
+    path: int
+    repetition: int
+    order: tuple
+    seed: int
+
+
+@dataclass(frozen=True)
+class TrialSetup:
+    """What every trial shares: start configuration, q* of the fixed posture, friction parameters."""
+
+    q_start: tuple
+    q_fixed: tuple
+    beta: float = 100.0
+    tau_max: float = 1.5
+    friction: bool = True
+    substeps: int = 1
+    record_every: int = 10
+
+
+def prepare(beta: float = 100.0, tau_max: float = 1.5, friction: bool = True) -> TrialSetup:
+    """Start configuration at the first reference point and q*, the optimum of the active measure at the
+    target centre (from NOMINAL_POSTURE moved there)."""
+    from .. import models
+    from .._core import PostureOptimizationOptions, optimize_posture
+    from ..controllers import default_active_measure
+
+    robot = models.lwr4plus()
+    q_centre = inverse_kinematics(robot, tool_pose_target(TARGET_CENTRE), NOMINAL_POSTURE)
+    measure = default_active_measure(robot, q_centre, beta=beta, tau_max=tau_max)
+    q_fixed = np.asarray(optimize_posture(robot, measure, q_centre, PostureOptimizationOptions()).q)
+    q_start = inverse_kinematics(robot, tool_pose_target(reference_points()[0]), q_centre)
+    return TrialSetup(tuple(q_start), tuple(q_fixed), beta, tau_max, friction)
+
+
+def _robot():
+    from .. import models
+
+    global _ROBOT
+    try:
+        return _ROBOT
+    except NameError:
+        _ROBOT = models.lwr4plus()
+        return _ROBOT
+
+
+def _simulation(robot, setup: TrialSetup, spec: TrialSpec, q_start: np.ndarray):
+    from .._core import AtanFriction, HandsOnSimulation
+    from ..controllers import make_step
+
+    friction = AtanFriction(robot.dof, tau_max=setup.tau_max, beta=setup.beta) if setup.friction else None
+    s = spec.subject
+    hand = dict(hand_stiffness=s.hand_stiffness, hand_damping=s.hand_damping, hand_tilt_stiffness=s.tilt_stiffness,
+                hand_tilt_damping=s.tilt_damping, substeps=setup.substeps, record_every=setup.record_every)
+    if spec.controller in ("active", "elbow_up"):
+        step = make_step(robot, spec.controller, q_start, beta=setup.beta, tau_max=setup.tau_max)
+        return HandsOnSimulation(robot, friction=friction, step=step, **hand)
+    if spec.controller == "fixed_posture":
+        return HandsOnSimulation(robot, friction=friction, fixed_target=np.asarray(setup.q_fixed), **hand)
+    if spec.controller == "damped":
+        return HandsOnSimulation(robot, friction=friction, fixed_target=q_start, null_stiffness=0.0,
+                                 null_damping_ratio=0.7, null_damping_stiffness=100.0, **hand)
+    raise ValueError(f"controller: unknown '{spec.controller}' (choose from {', '.join(CONTROLLERS)})")
+
+
+def run_trial(job: Dict[str, Any]) -> Dict[str, Any]:
+    """Simulate one trial and write its CSV (format.py); returns the file and the run's figures."""
+    from .format import write_trial
+
+    setup: TrialSetup = job["setup"]
+    spec: TrialSpec = job["spec"]
+    robot = _robot()
+    q_start = np.asarray(setup.q_start)
+    sim = _simulation(robot, setup, spec, q_start)
+    sim.reset(q_start)
+    points = reference_points()[list(spec.order)]
+    rng = np.random.default_rng(spec.seed)
+    hold = int(round(PRE_ROLL / DT))
+    sim.run(np.repeat(points[:1], hold, axis=0), np.zeros((hold, 3)), TOOL_NORMAL)
+    position, velocity = minimum_jerk_path(points, spec.subject, rng)
+    t0 = time.perf_counter()
+    record = sim.run(position, velocity, TOOL_NORMAL)
+    wall = time.perf_counter() - t0
+    samples = np.asarray(record["samples"])
+    path = os.path.join(job["out_dir"], f"s{spec.subject.index:02d}_{spec.controller}_p{spec.path}_r{spec.repetition}.csv")
+    write_trial(path, samples[:, 0], samples[:, 1:4], samples[:, 4:8], samples[:, 8:11], samples[:, 11:14],
+                subject=spec.subject.index, controller=spec.controller, path_id=spec.path, repetition=spec.repetition)
+    return {"file": path, "simulated_s": len(position) * DT, "wall_s": wall, "rejected_steps": record["rejected_steps"],
+            "limited_steps": record["limited_steps"], "max_tool_speed": record["max_tool_speed"],
+            "max_hand_lag": float(np.max(np.linalg.norm(position[:: setup.record_every] - samples[: len(position[:: setup.record_every]), 1:4], axis=1)))}
+
+
+def protocol(subjects: int = 8, orders: int = 5, repetitions: int = 3, seed: int = 0,
+             controllers: Sequence[str] = CONTROLLERS) -> List[TrialSpec]:
+    """The trial list, in the order a subject would run it."""
+    for name, value in (("subjects", subjects), ("orders", orders), ("repetitions", repetitions)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise ValueError(f"{name}: must be an int >= 1, got {value!r}")
+    for c in controllers:
+        if c not in CONTROLLERS:
+            raise ValueError(f"controllers: unknown '{c}' (choose from {', '.join(CONTROLLERS)})")
+    rng = np.random.default_rng(seed)
+    paths = [tuple(int(i) for i in rng.permutation(6)) for _ in range(orders)]
+    specs = []
+    for s in range(subjects):
+        subject = Subject.draw(s, rng)
+        for controller in rng.permutation(list(controllers)):
+            for repetition in range(repetitions):
+                for path, order in enumerate(paths):
+                    specs.append(TrialSpec(subject, str(controller), path, repetition, order, int(rng.integers(2**31))))
+    return specs
+
+
+def run_trials(out_dir: str, subjects: int = 8, orders: int = 5, repetitions: int = 3, seed: int = 0,
+               controllers: Sequence[str] = CONTROLLERS, executor=None, progress: Optional[bool] = None,
+               setup: Optional[TrialSetup] = None) -> Dict[str, Any]:
+    """Simulate the protocol; trial CSVs go to out_dir/trials/, protocol.json to out_dir. Returns the
+    protocol summary (parameters, subjects, real-time factor)."""
+    from ..studies.result import write_json
+    from ..studies.runner import run_jobs
+
+    specs = protocol(subjects, orders, repetitions, seed, controllers)
+    setup = setup or prepare()
+    trial_dir = os.path.join(out_dir, "trials")
+    os.makedirs(trial_dir, exist_ok=True)
+    for old in os.listdir(trial_dir):
+        if old.endswith(".csv"):
+            os.remove(os.path.join(trial_dir, old))
+    jobs = [{"setup": setup, "spec": spec, "out_dir": trial_dir} for spec in specs]
+    t0 = time.perf_counter()
+    results = run_jobs(run_trial, jobs, executor, label="trials", progress=progress)
+    wall = time.perf_counter() - t0
+    simulated = sum(r["simulated_s"] for r in results)
+    loop_wall = sum(r["wall_s"] for r in results)
+    summary = {
+        "trials": len(results),
+        "subjects": [dataclasses.asdict(s) for s in {spec.subject.index: spec.subject for spec in specs}.values()],
+        "paths": sorted({spec.path: list(spec.order) for spec in specs}.items()),
+        "controllers": list(controllers),
+        "parameters": {"seed": seed, "orders": orders, "repetitions": repetitions, "beta": setup.beta,
+                       "tau_max": setup.tau_max, "friction": setup.friction, "null_stiffness": 100.0,
+                       "null_damping_ratio": 0.1, "dt": DT, "substeps": setup.substeps,
+                       "record_every": setup.record_every, "target_centre": TARGET_CENTRE.tolist(),
+                       "target_radius": TARGET_RADIUS, "reference_points": reference_points().tolist(),
+                       "q_start": list(setup.q_start), "q_fixed": list(setup.q_fixed)},
+        "simulated_s": simulated,
+        "wall_s": wall,
+        "real_time_factor_per_core": simulated / loop_wall if loop_wall > 0 else math.inf,
+        "rejected_steps": sum(r["rejected_steps"] for r in results),
+        "limited_steps": sum(r["limited_steps"] for r in results),
+        "max_tool_speed": max(r["max_tool_speed"] for r in results),
+        "max_hand_lag_m": max(r["max_hand_lag"] for r in results),
+    }
+    write_json(os.path.join(out_dir, "protocol.json"), summary)
+    return summary

@@ -1,0 +1,96 @@
+"""The simulated hands-on set-up (issue 5): conservation without a hand, bad input, a small full run."""
+
+import numpy as np
+import pytest
+
+import natmotion
+from natmotion.cli import main
+from natmotion.trials import simulate
+from natmotion.trials.format import read_trials
+
+
+@pytest.fixture(scope="module")
+def setup():
+    return simulate.prepare()
+
+
+def _still_hand(q, seconds, robot):
+    p = robot.forward_kinematics(q)[:3, 3]
+    n = int(seconds / simulate.DT)
+    return np.repeat(p[None, :], n, axis=0), np.zeros((n, 3))
+
+
+@pytest.mark.parametrize("controller", ["damped", "fixed_posture"])
+def test_without_hand_force_or_friction_the_tool_does_not_move(lwr, setup, controller):
+    q0 = np.asarray(setup.q_start)
+    kw = dict(hand_stiffness=0.0, hand_damping=0.0, hand_tilt_stiffness=0.0, hand_tilt_damping=0.0)
+    if controller == "damped":
+        sim = natmotion.HandsOnSimulation(lwr, fixed_target=q0, null_stiffness=0.0, null_damping_ratio=0.7, **kw)
+    else:  # fixed target at the start posture: at rest, in equilibrium
+        sim = natmotion.HandsOnSimulation(lwr, fixed_target=q0, **kw)
+    sim.reset(q0)
+    record = sim.run(*_still_hand(q0, 1.0, lwr), simulate.TOOL_NORMAL)
+    samples = record["samples"]
+    assert np.abs(samples[:, 1:4] - samples[0, 1:4]).max() < 1e-9
+    assert np.abs(samples[:, 8:]).max() == 0.0  # no hand, no wrench
+
+
+def test_active_self_motion_without_hand_barely_moves_the_tool(lwr, setup):
+    """The robot compensates b + g but not dJ/dt qd, so self-motion moves the tool at second order;
+    measured bound, not zero."""
+    q0 = np.asarray(setup.q_start)
+    step = natmotion.controllers.make_step(lwr, "active", q0)
+    sim = natmotion.HandsOnSimulation(lwr, step=step, hand_stiffness=0.0, hand_damping=0.0, hand_tilt_stiffness=0.0,
+                                      hand_tilt_damping=0.0)
+    sim.reset(q0)
+    samples = sim.run(*_still_hand(q0, 1.0, lwr), simulate.TOOL_NORMAL)["samples"]
+    moved = np.linalg.norm(np.asarray(sim.q) - q0)
+    drift = np.linalg.norm(samples[:, 1:4] - samples[0, 1:4], axis=1).max()
+    assert moved > 1e-3  # the posture did change
+    assert drift < 5e-3
+
+
+def test_hands_on_rejects_bad_input(lwr):
+    with pytest.raises(ValueError, match="step or a fixed_target"):
+        natmotion.HandsOnSimulation(lwr)
+    with pytest.raises(ValueError, match="hand impedance"):
+        natmotion.HandsOnSimulation(lwr, fixed_target=np.zeros(7), hand_stiffness=-1.0)
+    sim = natmotion.HandsOnSimulation(lwr, fixed_target=np.zeros(7))
+    sim.reset(np.zeros(7) + 0.3)
+    with pytest.raises(ValueError, match=r"shape \(N, 3\)"):
+        sim.run(np.zeros((5, 2)), np.zeros((5, 3)), simulate.TOOL_NORMAL)
+    with pytest.raises(ValueError, match="unit"):
+        sim.run(np.zeros((5, 3)), np.zeros((5, 3)), [0.0, 0.0, 2.0])
+    with pytest.raises(ValueError, match="controller"):
+        simulate.protocol(1, 1, 1, controllers=["magic"])
+
+
+def test_protocol_is_seeded():
+    a, b = simulate.protocol(2, 5, 3, seed=4), simulate.protocol(2, 5, 3, seed=4)
+    assert a == b and len(a) == 2 * 4 * 3 * 5
+    assert a != simulate.protocol(2, 5, 3, seed=5)
+    assert {s.controller for s in a} == set(simulate.CONTROLLERS)
+
+
+def test_minimum_jerk_reference_starts_and_ends_at_rest_on_the_points():
+    subject = simulate.Subject.draw(0, np.random.default_rng(0))
+    points = simulate.reference_points()[[0, 3]]
+    p, v = simulate.minimum_jerk_path(points, subject, np.random.default_rng(1))
+    assert np.allclose(p[0], points[0]) and np.allclose(p[-1], points[1])
+    assert np.abs(v[0]).max() == 0 and np.abs(v[-1]).max() == 0
+    assert np.allclose(np.diff(p, axis=0) / simulate.DT, v[1:], atol=2e-3)  # v is dp/dt
+
+
+def test_small_full_run(tmp_path, capsys):
+    """1 subject, 1 order, 2 repetitions (statistics need two trials per controller)."""
+    assert main(["trials", "run", "--subjects", "1", "--orders", "1", "--repetitions", "2", "--workers", "2",
+                 "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "Kruskal-Wallis" in out and "real time" in out
+    trials = read_trials(tmp_path / "trials")
+    assert trials["trial"].nunique() == 8
+    assert set(trials["controller"]) == set(simulate.CONTROLLERS)
+    for png in ("cumulative_work.png", "boxplots.png"):
+        assert (tmp_path / png).read_bytes().startswith(b"\x89PNG")
+    assert main(["trials", "analyze", str(tmp_path / "trials"), "--out", str(tmp_path / "again")]) == 0
+    assert main(["trials", "analyze", str(tmp_path / "missing")]) == 2

@@ -76,6 +76,7 @@ python-test: python
 bench: cpp python
 	$(VENV)/bin/pip install -q pytest-benchmark
 	$(VENV_PY) bench/run_all.py --build-dir $(CPP_BUILD)
+	$(VENV_PY) bench/bench_studies_trials.py
 
 clean:
 	rm -rf $(BUILD) $(VENV)

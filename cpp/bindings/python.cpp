@@ -1296,13 +1296,14 @@ dt=1e-3 [s], substeps=2, record_every=10, tool_axis=(0, 0, 1)).
             out["rejected_steps"] = record.rejected_steps;
             out["limited_steps"] = record.limited_steps;
             out["max_tool_speed"] = record.max_tool_speed;
+            out["mean_joint_speed"] = record.mean_joint_speed;
             return out;
         },
         "hand_position"_a, "hand_velocity"_a, "normal"_a,
         "Moves the hand along the reference (one row per period, (N, 3) in [m] and [m/s]) keeping the tool axis "
         "along normal (unit, base frame). Returns {'samples': (M, 14) rows t, p(3), quaternion wxyz, force(3), "
         "torque(3) of the hand on the tool (base frame, tool point), 'rejected_steps', 'limited_steps', "
-        "'max_tool_speed' [m/s]}.");
+        "'max_tool_speed' [m/s], 'mean_joint_speed' [rad/s]}.");
     hands_on.def_property_readonly("q", [](const nm::HandsOnSimulation& h) { return vector_out(h.q()); }, "Arm q [rad].");
     hands_on.def_property_readonly("qd", [](const nm::HandsOnSimulation& h) { return vector_out(h.qd()); }, "Arm qd [rad/s].");
     hands_on.def_property_readonly("q_desired", [](const nm::HandsOnSimulation& h) { return vector_out(h.q_desired()); },

@@ -82,7 +82,7 @@ void HandsOnSimulation::hand_wrench(const Eigen::Vector3d& hand_position, const 
 }
 
 void HandsOnSimulation::robot_torque() noexcept {
-    compute_kinematics(*model_, data_, q_);
+    // data_ holds the kinematics at q_ (run() computed them for the measured pose)
     compute_mass_matrix(*model_, data_, q_);
     compute_operational_blocks(data_, false, false, true);  // N only
     compute_bias_torque(*model_, data_, q_, qd_);
@@ -144,6 +144,7 @@ HandsOnRecord HandsOnSimulation::run(const Eigen::MatrixXd& hand_position, const
         position << pose.p.x(), pose.p.y(), pose.p.z();
         quaternion << w, x, y, z;
         record.max_tool_speed = std::max(record.max_tool_speed, (data_.jacobian.topRows<3>() * qd_).norm());
+        record.mean_joint_speed += qd_.norm() / static_cast<double>(periods);
         if (k % options_.record_every == 0 || k == periods - 1) {
             hand_wrench(hp, hv, normal);
             record.samples.row(row) << k * options_.dt, position.transpose(), quaternion.transpose(),

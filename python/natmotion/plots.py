@@ -40,7 +40,7 @@ def sorted_curves(path: str, curves: Sequence[tuple], ylabel: str, title: str, x
                 if v.size else label)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
-    ax.set_title(title)
+    ax.set_title(title, fontsize=10)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     return _save(fig, path)
@@ -79,7 +79,7 @@ def sweep_plot(path: str, sweep, joint_name: str, speed: float, beta: float) -> 
     ax1.plot(x, sweep["c_friction"], ".", color="tab:red", markersize=3)
     ax1.set_ylabel(f"friction measure c_f (15) [N^2] (s = {speed * 100:g} cm/s, beta = {beta:g} s/rad)",
                    color="tab:red", fontsize=8)
-    ax1.set_xlabel(f"{joint_name} [deg] (self-motion of one tool pose)")
+    ax1.set_xlabel(f"{joint_name} [deg], unwrapped along the self-motion loop of one tool pose")
     ax2 = ax1.twinx()
     ax2.plot(x, sweep["largest_mass"], ".", color="tab:blue", markersize=3)
     ax2.set_ylabel("largest principal EE mass, max eig(Lambda_v) [kg]", color="tab:blue", fontsize=8)
@@ -139,6 +139,7 @@ def study_figures(result, out_dir: str) -> List[str]:
             if values:
                 written.append(sorted_curves(
                     join(f"uncertainty_{kind}.png"), [(f"{kind} estimate, 10 % std", values)],
-                    f"increase of the {what} over the true-model optimum [%]",
-                    f"Optimizing with an estimated {kind} model ({len(values)} trials) (Fig. 6)"))
+                    "increase over the true-model optimum [%]",
+                    f"Optimizing with an estimated {kind} model, {len(values)} trials (Fig. 6)\n"
+                    f"y: {what}, estimate's vs true-model optimum"))
     return written

@@ -28,6 +28,8 @@ RUNS = (
     ("uncertainty", "Model uncertainty (Fig. 6), kinematic path",
      "natmotion study uncertainty --out results/uncertainty"),
     ("trials", "Simulated hands-on trials (Figs. 9-10, Table I)", "natmotion trials run --out results/trials"),
+    ("trials_damping_0.7", "Sensitivity: the same trials with null-space damping ratio 0.7 instead of the paper's 0.1",
+     "natmotion trials run --null-damping-ratio 0.7 --out results/trials_damping_0.7"),
 )
 
 PAPER = {
@@ -44,20 +46,24 @@ mass reduction depends on how the inertia is spread over the links. (2) Joint li
 not say whether its optimizations respected them; here a run that reaches a limit stops there, and
 most poses have at least one such run (counts in the table), which cuts the self-motion short and the
 reduction with it. The limits-ignored run below shows the other reading. (3) beta: the paper does not
-give it; our default 100 s/rad makes (23) Coulomb-like, so the friction at the tool is dominated by
-the joints that move at all, which changes the shape of the measure (the beta = 0.01 run shows the
-near-viscous regime). Nothing here was tuned towards the paper's numbers.""",
+give it; our default 100 s/rad makes (23) Coulomb-like (method.md notes that Fig. 5b's values point to
+a near-viscous beta of 0.01 s/rad or less); the beta = 0.01 run below shows that regime. Nothing here
+was tuned towards the paper's numbers.""",
     "tradeoff": """\
 Fig. 5b's mass axis in the paper (about 2 to 7) cannot be det(Lambda_v^-1) of a public LWR 4+ model
 (below 1 kg^-3); our sweep plots the largest principal mass max eig(Lambda_v) in kg and says so.""",
-    "uncertainty": """\
-With beta = 100 s/rad the friction measure depends on the joint friction levels almost linearly, so a
-10 % error in each tau_max moves the optimum only where two joints trade off; most estimates find the
-same optimum (fraction in summary.json: other_optimum_fraction).""",
     "trials": """\
-The paper's Table I has active and fixed differing from damped and elbow-up at 0.01 and not from
-each other. The simulated surgeon is a spring-damper on a minimum-jerk reference, not a person who
-adapts; read the result as what this model of the task gives, not as a replication of a user study.""",
+The paper (Table I): active and fixed differ from damped and elbow-up at 0.01, not from each other.
+Here, with the paper's null-space impedance (100 Nm/rad, damping ratio 0.1), the active controller
+needs the MOST work. The lightly damped null-space impedance lets the real arm ring around the moving
+q_D (about 1.6 Hz); that self-motion runs the joints at several times the speed of the other
+controllers (mean |qd| above) and its Coulomb friction, which is not dynamically consistent with the
+null space, pushes on the tool and on the hand. The sensitivity run below, damping ratio 0.7 and
+nothing else changed, removes the ringing: the four controllers then no longer differ in work at
+0.01. The simulated surgeon is a spring-damper on a minimum-jerk reference, not a person who adapts
+(a real hand damps such motion and a real user slows down where the tool feels heavy), and the
+measure is optimised at a potential velocity, while the work is integrated along the real motion;
+read these results as what this model of the task gives, not as a replication of the user study.""",
 }
 
 
@@ -98,7 +104,8 @@ def _workspace(s: Dict[str, Any]) -> List[str]:
              f"{PAPER['friction_reduction_pct'][0]} ({PAPER['friction_reduction_pct'][1]}) |",
              f"| mass, poses with no run at a joint limit [%] | {_stat(s['mass_reduction_pct_no_limit'])} | |",
              f"| friction, poses with no run at a joint limit [%] | {_stat(s['friction_reduction_pct_no_limit'])} | |",
-             "", "Runs stopped at a joint limit: " + ", ".join(f"{k} {v}" for k, v in s["at_joint_limit"].items()) +
+             "", ("Runs stopped at a joint limit: " if p["respect_joint_limits"] else
+                  "Runs that ended at or beyond a joint limit (limits ignored): ") + ", ".join(f"{k} {v}" for k, v in s["at_joint_limit"].items()) +
              ". Not converged: " + ", ".join(f"{k} {v}" for k, v in s["not_converged"].items()) +
              f". Invariant violations (c_min <= c_start <= c_max): {s['invariant_violations']}. Worst tool drift "
              f"{s['worst_tool_position_error_m']:.1e} m / {s['worst_tool_rotation_error_rad']:.1e} rad."]
@@ -125,6 +132,23 @@ def _tradeoff(s: Dict[str, Any]) -> List[str]:
     return lines
 
 
+def _uncertainty_note(s: Dict[str, Any]) -> List[str]:
+    lines = []
+    for kind in ("friction", "inertia"):
+        k = s.get(f"{kind}_increase_pct")
+        if k:
+            lines.append(
+                f"{kind}: {100 * s[f'{kind}_within_1pct_fraction']:.1f} % of the estimates end within 1 % of the true-model "
+                f"optimum and {100 * (1 - s[f'{kind}_moved_optimum_fraction']):.0f} % within 0.01 rad of it (median "
+                f"increase {k['median']:.4f} %); the tail (worst {k['worst']:.1f} %, best {k['min']:.1f} %) "
+                f"comes from estimates that tip the descent into another basin or onto another joint limit "
+                f"({s[f'{kind}_at_joint_limit']} of the {k['count']} pairs involve a run ending at a limit).")
+    lines.append("The paper's worst case (+5.3 %) is far smaller. Its model (KUKA's dynamics) and beta are not public, "
+                 "so we cannot tell whether its descents met competing optima and joint limits as often as ours; we "
+                 "report what comes out and do not tune towards it.")
+    return lines
+
+
 def _uncertainty(s: Dict[str, Any]) -> List[str]:
     lines = [f"{s['poses']} poses x {s['trials']} estimates, {100 * s['relative_std']:g} % std.", "",
              "| model error | worst [%] | mean [%] | std [%] | paper worst / mean / std [%] |", "|---|---|---|---|---|"]
@@ -142,9 +166,21 @@ def _trials(a: Dict[str, Any], protocol: Optional[Dict[str, Any]]) -> List[str]:
 
     lines = ["```", format_table(a), "```"]
     if protocol:
-        lines.append(f"{protocol['trials']} trials, {protocol['simulated_s']:.0f} s simulated; "
-                     f"{protocol['real_time_factor_per_core']:.1f}x real time per core.")
+        p = protocol["parameters"]
+        lines.append(f"{protocol['trials']} trials, {protocol['simulated_s']:.0f} s simulated; null-space impedance "
+                     f"{p['null_stiffness']:g} Nm/rad, damping ratio {p['null_damping_ratio']:g}; real time factor per "
+                     "core (worker processes sharing the cores; one core alone: bench/bench_studies_trials.py): " + ", ".join(f"{c} {f:.1f}x" for c, f in protocol.get("real_time_factor_per_controller", {}).items())
+                     + ".")
     return lines
+
+
+def _joint_speeds(results: str, folder: str) -> str:
+    protocol = _load(os.path.join(results, folder, "protocol.json"))
+    speeds = (protocol or {}).get("mean_joint_speed_per_controller")
+    if not speeds:
+        return ""
+    return ("Mean joint speed |qd| of the arm during the trials: " +
+            ", ".join(f"{c} {v:.2f} rad/s" for c, v in speeds.items()) + ".")
 
 
 def write_report(results: str = "results", out: str = os.path.join("docs", "results.md")) -> str:
@@ -155,13 +191,15 @@ def write_report(results: str = "results", out: str = os.path.join("docs", "resu
              "Paper: Petersen, Bowyer, Rodriguez y Baena, IEEE T-RO 2015 (numbers from method.md).", ""]
     for folder, title, command in RUNS:
         lines += [f"## {title}", "", f"`{command}`", ""]
-        if folder == "trials":
+        if folder.startswith("trials"):
             a = _load(os.path.join(results, folder, "analysis.json"))
             if a is None:
                 lines += ["Not run yet.", ""]
                 continue
             lines += _trials(a, _load(os.path.join(results, folder, "protocol.json")))
             lines += [""] + _figures(results, folder, docs, ["cumulative_work.png", "boxplots.png"])
+            if protocol_speeds := _joint_speeds(results, folder):
+                lines += ["", protocol_speeds]
         else:
             s = _load(os.path.join(results, folder, "summary.json"))
             if s is None:
@@ -169,13 +207,40 @@ def write_report(results: str = "results", out: str = os.path.join("docs", "resu
                 continue
             lines += {"workspace": _workspace, "tradeoff": _tradeoff, "uncertainty": _uncertainty}[s["study"]](s)
             lines += [""] + _figures(results, folder, docs, s.get("figures", []))
+            if s["study"] == "uncertainty":
+                lines += [""] + _uncertainty_note(s)
         note = NOTES.get(folder)
         if note:
             lines += ["", note]
         lines.append("")
+    lines += _comparison(results)
     with open(out, "w") as f:
         f.write("\n".join(lines) + "\n")
     return out
+
+
+def _comparison(results: str) -> List[str]:
+    """Which reading of the joint limits the paper's workspace numbers resemble (method.md notes)."""
+    rows = []
+    for folder, label in (("workspace", "controller (22), limits respected"),
+                          ("workspace_kinematic", "kinematic, limits respected"),
+                          ("workspace_ignore_limits", "kinematic, limits ignored"),
+                          ("workspace_beta_small", "kinematic, limits respected, beta 0.01 s/rad")):
+        s = _load(os.path.join(results, folder, "summary.json"))
+        if s:
+            m, f = s["mass_reduction_pct"], s["friction_reduction_pct"]
+            rows.append(f"| {label} | {m['mean']:.2f} ({m['std']:.2f}) | {f['mean']:.2f} ({f['std']:.2f}) |")
+    if not rows:
+        return []
+    return ["## Workspace results side by side", "",
+            "| run | mass reduction [%] mean (std) | friction reduction [%] mean (std) |", "|---|---|---|",
+            f"| paper | {PAPER['mass_reduction_pct'][0]} ({PAPER['mass_reduction_pct'][1]}) | "
+            f"{PAPER['friction_reduction_pct'][0]} ({PAPER['friction_reduction_pct'][1]}) |"] + rows + [
+            "", "The paper's mass figure is matched, mean and spread, by the reading in which the optimizations ignore "
+            "the joint limits after the start pose; with the limits respected the self-motion is cut short at a limit "
+            "in most poses. The friction reduction stays well below the paper's in every reading, including the "
+            "near-viscous beta: how the public model's link inertias and the unknown friction model shape (15) is the "
+            "likely reason; we have not tuned anything to close the gap.", ""]
 
 
 def _configure(parser: argparse.ArgumentParser) -> None:

@@ -245,6 +245,78 @@ TEST_CASE("optimize_posture: local minimum and maximum of the mass measure, the 
     }
 }
 
+TEST_CASE("optimize_posture, kinematic path: same optimum as the simulation, stationary on the self-motion") {
+    std::mt19937 rng(27);
+    auto model = fixtures::lwr();
+    Data data(model);
+    PostureOptimizationOptions kinematic;
+    kinematic.method = PostureOptimizationMethod::kinematic;
+    PostureOptimizationOptions simulated;
+    simulated.speed_tolerance = 1e-5;
+    int same = 0;
+    for (int trial = 0; trial < 3; ++trial) {
+        const Eigen::VectorXd q0 = fixtures::random_configuration(*model, rng, 0.4);
+        Measure measure(*model, {MeasureTerm::friction_force(0.05, 1.0)}, std::make_shared<AtanFriction>(model->dof()));
+        measure.normalize_at(*model, data, q0);
+        const PostureOptimizationResult fast = optimize_posture(model, measure, q0, kinematic);
+        const PostureOptimizationResult slow = optimize_posture(model, measure, q0, simulated);
+        std::printf("  trial %d: kinematic %.6f (%d steps, limit %d), simulation %.6f (%.2f s, limit %d), |dq| %.1e\n", trial,
+                    fast.value, fast.iterations, fast.at_joint_limit, slow.value, slow.time, slow.at_joint_limit,
+                    (fast.q - slow.q).norm());
+        CHECK(fast.converged && fast.value <= fast.initial_value);
+        CHECK(fast.tool_position_error < 1e-9 && fast.tool_rotation_error < 1e-9);
+        for (int i = 0; i < model->dof(); ++i) {
+            CHECK(fast.q[i] >= model->lower_limits[i] && fast.q[i] <= model->upper_limits[i]);
+        }
+        if (!fast.at_joint_limit) {
+            // stationary: the gradient lies in the row space of J (no component along the self-motion)
+            Eigen::VectorXd gradient(model->dof());
+            measure.value_and_gradient(*model, data, fast.q, gradient);
+            const Eigen::MatrixXd j = data.jacobian;
+            const Eigen::VectorXd along = gradient - j.transpose() * (j * j.transpose()).ldlt().solve(j * gradient);
+            CHECK(along.norm() < 1e-6);
+        }
+        same += (fast.q - slow.q).norm() < 1e-2;
+    }
+    CHECK(same >= 2);
+}
+
+TEST_CASE("hands-on simulation: no hand, no friction, at rest: the tool does not move; a pulling hand moves it") {
+    auto model = fixtures::lwr();
+    std::mt19937 rng(28);
+    const Eigen::VectorXd q0 = fixtures::random_configuration(*model, rng, 0.4);
+    Data data(model);
+    compute_kinematics(*model, data, q0);
+    const Eigen::Vector3d start(data.tool_pose.p.x(), data.tool_pose.p.y(), data.tool_pose.p.z());
+    const Eigen::Vector3d normal(data.tool_pose.M(0, 2), data.tool_pose.M(1, 2), data.tool_pose.M(2, 2));
+    const int periods = 500;
+    Eigen::MatrixXd hand = start.transpose().replicate(periods, 1), velocity = Eigen::MatrixXd::Zero(periods, 3);
+    HandImpedance none{0.0, 0.0, 0.0, 0.0};
+    HandsOnSimulation still(model, nullptr, nullptr, q0, NullSpaceImpedance{}, none);
+    still.reset(q0);
+    const HandsOnRecord rest = still.run(hand, velocity, normal);
+    CHECK((rest.samples.col(1).array() - start.x()).abs().maxCoeff() < 1e-9);
+    CHECK((rest.samples.col(3).array() - start.z()).abs().maxCoeff() < 1e-9);
+    CHECK(rest.samples.rightCols<6>().cwiseAbs().maxCoeff() == 0.0);
+    // A hand 2 cm away along x pulls the tool towards it; the sensor reads a force towards the hand.
+    hand.col(0).array() += 0.02;
+    HandsOnSimulation pulled(model, std::make_shared<AtanFriction>(model->dof()), nullptr, q0, NullSpaceImpedance{},
+                             HandImpedance{});
+    pulled.reset(q0);
+    const HandsOnRecord moved = pulled.run(hand, velocity, normal);
+    const long last = moved.samples.rows() - 1;
+    CHECK(moved.samples(0, 8) > 0.0);                         // first force along +x
+    CHECK(moved.samples(last, 1) - start.x() > 0.0);          // the tool moved towards the hand
+    CHECK(moved.samples.allFinite());
+    bool threw = false;
+    try {
+        HandsOnSimulation bad(model, nullptr, nullptr, Eigen::VectorXd::Zero(3), NullSpaceImpedance{}, HandImpedance{});
+    } catch (const std::invalid_argument&) {
+        threw = true;
+    }
+    CHECK(threw);
+}
+
 TEST_CASE("joint limits: a posture pulled beyond every limit never takes q_D past one") {
     std::mt19937 rng(26);
     auto model = fixtures::lwr();

@@ -202,6 +202,8 @@ def test_cli_study_and_report(tmp_path, capsys):
     (["study", "workspace", "--beta", "-1"], "beta"),
     (["study", "workspace", "--method", "magic"], "method"),
     (["study", "nothing"], "name"),
+    (["study", "workspace", "--tip", "nolink", "--trials", "1", "--method", "kinematic"], "nolink"),
+    (["study", "workspace", "--urdf", "/no/such.urdf"], "no such file"),
     (["study", "tradeoff", "--weights", "0.5,2", "--trials", "1", "--method", "kinematic"], "weights"),
 ])
 def test_cli_bad_input_is_one_line(argv, field, capsys, tmp_path):

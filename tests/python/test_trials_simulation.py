@@ -63,6 +63,8 @@ def test_hands_on_rejects_bad_input(lwr):
         sim.run(np.zeros((5, 3)), np.zeros((5, 3)), [0.0, 0.0, 2.0])
     with pytest.raises(ValueError, match="controller"):
         simulate.protocol(1, 1, 1, controllers=["magic"])
+    with pytest.raises(ValueError, match="null_damping_ratio"):
+        simulate.prepare(null_damping_ratio=-0.1)
 
 
 def test_protocol_is_seeded():

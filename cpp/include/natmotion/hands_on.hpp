@@ -51,6 +51,7 @@ struct HandsOnRecord {
     int rejected_steps = 0;       //!< RealtimeStep statuses other than ok
     int limited_steps = 0;        //!< steps whose self-motion was dropped at a joint limit
     double max_tool_speed = 0.0;  //!< in [m/s]
+    double mean_joint_speed = 0.0;  //!< mean of |qd| over the periods, in [rad/s]
 };
 
 class HandsOnSimulation {

@@ -97,7 +97,8 @@ def format_table(summary: Dict[str, Any]) -> str:
                   f"{'friction force magnitude [%]':34s} " + stat(summary["friction_reduction_pct"]),
                   f"{'  mass, no joint limit reached':34s} " + stat(summary["mass_reduction_pct_no_limit"]),
                   f"{'  friction, no joint limit reached':34s} " + stat(summary["friction_reduction_pct_no_limit"]),
-                  "stopped at a joint limit: " + ", ".join(f"{k} {v}" for k, v in summary["at_joint_limit"].items()),
+                  ("stopped at a joint limit: " if p["respect_joint_limits"] else "ended at/beyond a limit:  ")
+                  + ", ".join(f"{k} {v}" for k, v in summary["at_joint_limit"].items()),
                   "not converged:            " + ", ".join(f"{k} {v}" for k, v in summary["not_converged"].items())]
         if "method_agreement" in summary:
             a = summary["method_agreement"]

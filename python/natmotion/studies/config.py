@@ -35,11 +35,12 @@ class RobotSpec:
         from .. import models
         from .._core import Robot
 
+        links = {k: v for k, v in (("base", self.base), ("tip", self.tip)) if v is not None}
         if urdf_text is not None:
-            return Robot.from_urdf_string(urdf_text, base=self.base, tip=self.tip)
+            return Robot.from_urdf_string(urdf_text, **links)
         if self.name is not None:
-            return models.by_name(self.name)
-        return Robot.from_urdf(self.urdf, base=self.base, tip=self.tip)
+            return models.by_name(self.name, **links)
+        return Robot.from_urdf(self.urdf, **links)
 
     def urdf_text(self) -> str:
         """The URDF this spec loads."""

@@ -119,13 +119,14 @@ def run_uncertainty(config: StudyConfig, poses: int = 100, executor=None, progre
         summary[f"{kind}_increase_pct"] = s
         summary[f"{kind}_not_converged"] = sum(not r["converged"] for r in rows if r["kind"] == kind)
         summary[f"{kind}_at_joint_limit"] = sum(r["at_joint_limit"] for r in rows if r["kind"] == kind)
-        summary[f"{kind}_other_optimum_fraction"] = float(np.mean(
+        summary[f"{kind}_within_1pct_fraction"] = float(np.mean([abs(v) < 1.0 for v in values]))
+        summary[f"{kind}_moved_optimum_fraction"] = float(np.mean(
             [r["joint_distance"] > 1e-2 for r in rows if r["kind"] == kind]))
     summary["parameters"] = config.to_dict()
     summary["definitions"] = {
         "friction_increase_pct": "100 (F(q_est) / F(q_true) - 1), F = sqrt(c_f) [N] of the true friction model",
         "inertia_increase_pct": "100 (m(q_est) / m(q_true) - 1), m = largest eigenvalue of the true Lambda_v [kg]",
-        "other_optimum_fraction": "estimates whose optimum is more than 1e-2 rad from the true one",
+        "moved_optimum_fraction": "estimates whose optimum lies more than 1e-2 rad (L2) from the true-model optimum",
     }
     summary["timing"] = {"wall_s": wall, "optimizations": sum(len(j["objectives"]) for j in jobs)}
     return StudyResult("uncertainty", config, summary, rows, outputs)

@@ -21,6 +21,10 @@ def _configure(parser: argparse.ArgumentParser) -> None:
     run.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     run.add_argument("--beta", type=float, default=100.0, help="friction (23) slope in s/rad (default 100)")
     run.add_argument("--tau-max", type=float, default=1.5, help="joint friction in Nm (default 1.5)")
+    run.add_argument("--null-stiffness", type=float, default=100.0,
+                     help="robot's null-space joint stiffness in Nm/rad (paper: 100)")
+    run.add_argument("--null-damping-ratio", type=float, default=0.1,
+                     help="robot's null-space damping ratio (paper: 0.1); damped uses 0.7 and no stiffness")
     run.add_argument("--workers", type=int, help="worker processes (default: all cores)")
     run.add_argument("--scheduler", metavar="ADDRESS", help="run on this Dask distributed scheduler")
     run.add_argument("--out", default=os.path.join("results", "trials"), metavar="DIR",
@@ -58,12 +62,15 @@ def _run(args: argparse.Namespace) -> int:
     from .simulate import prepare, run_trials
 
     controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
-    setup = prepare(beta=args.beta, tau_max=args.tau_max)
+    setup = prepare(beta=args.beta, tau_max=args.tau_max, null_stiffness=args.null_stiffness,
+                    null_damping_ratio=args.null_damping_ratio)
     with executor_for(args.workers, args.scheduler) as executor:
         summary = run_trials(args.out, args.subjects, args.orders, args.repetitions, args.seed, controllers,
                              executor, setup=setup)
     print(f"{summary['trials']} trials, {summary['simulated_s']:.0f} s simulated in {summary['wall_s']:.1f} s "
-          f"({summary['real_time_factor_per_core']:.1f}x real time per core); rejected steps "
+          f"({summary['real_time_factor_per_core']:.1f}x real time per core; "
+          + ", ".join(f"{c} {f:.1f}x" for c, f in summary["real_time_factor_per_controller"].items())
+          + "); rejected steps "
           f"{summary['rejected_steps']}, max hand-tool lag {1000 * summary['max_hand_lag_m']:.1f} mm")
     return _analyze(os.path.join(args.out, "trials"), args.out, args.alpha, not args.no_plots, False)
 

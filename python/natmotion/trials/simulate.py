@@ -149,11 +149,15 @@ class TrialSetup:
     beta: float = 100.0
     tau_max: float = 1.5
     friction: bool = True
+    #: the robot's null-space joint impedance (paper: 100 Nm/rad, damping ratio 0.1)
+    null_stiffness: float = 100.0
+    null_damping_ratio: float = 0.1
     substeps: int = 1
     record_every: int = 10
 
 
-def prepare(beta: float = 100.0, tau_max: float = 1.5, friction: bool = True) -> TrialSetup:
+def prepare(beta: float = 100.0, tau_max: float = 1.5, friction: bool = True, null_stiffness: float = 100.0,
+            null_damping_ratio: float = 0.1) -> TrialSetup:
     """Start configuration at the first reference point and q*, the optimum of the active measure at the
     target centre (from NOMINAL_POSTURE moved there)."""
     from .. import models
@@ -165,7 +169,10 @@ def prepare(beta: float = 100.0, tau_max: float = 1.5, friction: bool = True) ->
     measure = default_active_measure(robot, q_centre, beta=beta, tau_max=tau_max)
     q_fixed = np.asarray(optimize_posture(robot, measure, q_centre, PostureOptimizationOptions()).q)
     q_start = inverse_kinematics(robot, tool_pose_target(reference_points()[0]), q_centre)
-    return TrialSetup(tuple(q_start), tuple(q_fixed), beta, tau_max, friction)
+    for name, value in (("null_stiffness", null_stiffness), ("null_damping_ratio", null_damping_ratio)):
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{name}: must be finite and > 0, got {value}")
+    return TrialSetup(tuple(q_start), tuple(q_fixed), beta, tau_max, friction, null_stiffness, null_damping_ratio)
 
 
 def _robot():
@@ -187,11 +194,13 @@ def _simulation(robot, setup: TrialSetup, spec: TrialSpec, q_start: np.ndarray):
     s = spec.subject
     hand = dict(hand_stiffness=s.hand_stiffness, hand_damping=s.hand_damping, hand_tilt_stiffness=s.tilt_stiffness,
                 hand_tilt_damping=s.tilt_damping, substeps=setup.substeps, record_every=setup.record_every)
+    impedance = dict(null_stiffness=setup.null_stiffness, null_damping_ratio=setup.null_damping_ratio,
+                     null_damping_stiffness=setup.null_stiffness)
     if spec.controller in ("active", "elbow_up"):
         step = make_step(robot, spec.controller, q_start, beta=setup.beta, tau_max=setup.tau_max)
-        return HandsOnSimulation(robot, friction=friction, step=step, **hand)
+        return HandsOnSimulation(robot, friction=friction, step=step, **impedance, **hand)
     if spec.controller == "fixed_posture":
-        return HandsOnSimulation(robot, friction=friction, fixed_target=np.asarray(setup.q_fixed), **hand)
+        return HandsOnSimulation(robot, friction=friction, fixed_target=np.asarray(setup.q_fixed), **impedance, **hand)
     if spec.controller == "damped":
         return HandsOnSimulation(robot, friction=friction, fixed_target=q_start, null_stiffness=0.0,
                                  null_damping_ratio=0.7, null_damping_stiffness=100.0, **hand)
@@ -222,6 +231,7 @@ def run_trial(job: Dict[str, Any]) -> Dict[str, Any]:
                 subject=spec.subject.index, controller=spec.controller, path_id=spec.path, repetition=spec.repetition)
     return {"file": path, "simulated_s": len(position) * DT, "wall_s": wall, "rejected_steps": record["rejected_steps"],
             "limited_steps": record["limited_steps"], "max_tool_speed": record["max_tool_speed"],
+            "mean_joint_speed": record["mean_joint_speed"],
             "max_hand_lag": float(np.max(np.linalg.norm(position[:: setup.record_every] - samples[: len(position[:: setup.record_every]), 1:4], axis=1)))}
 
 
@@ -273,14 +283,20 @@ def run_trials(out_dir: str, subjects: int = 8, orders: int = 5, repetitions: in
         "paths": sorted({spec.path: list(spec.order) for spec in specs}.items()),
         "controllers": list(controllers),
         "parameters": {"seed": seed, "orders": orders, "repetitions": repetitions, "beta": setup.beta,
-                       "tau_max": setup.tau_max, "friction": setup.friction, "null_stiffness": 100.0,
-                       "null_damping_ratio": 0.1, "dt": DT, "substeps": setup.substeps,
+                       "tau_max": setup.tau_max, "friction": setup.friction, "null_stiffness": setup.null_stiffness,
+                       "null_damping_ratio": setup.null_damping_ratio, "dt": DT, "substeps": setup.substeps,
                        "record_every": setup.record_every, "target_centre": TARGET_CENTRE.tolist(),
                        "target_radius": TARGET_RADIUS, "reference_points": reference_points().tolist(),
                        "q_start": list(setup.q_start), "q_fixed": list(setup.q_fixed)},
         "simulated_s": simulated,
         "wall_s": wall,
         "real_time_factor_per_core": simulated / loop_wall if loop_wall > 0 else math.inf,
+        "real_time_factor_per_controller": {
+            c: sum(r["simulated_s"] for r, j in zip(results, jobs) if j["spec"].controller == c) /
+            sum(r["wall_s"] for r, j in zip(results, jobs) if j["spec"].controller == c) for c in controllers},
+        "mean_joint_speed_per_controller": {
+            c: float(np.mean([r["mean_joint_speed"] for r, j in zip(results, jobs) if j["spec"].controller == c]))
+            for c in controllers},
         "rejected_steps": sum(r["rejected_steps"] for r in results),
         "limited_steps": sum(r["limited_steps"] for r in results),
         "max_tool_speed": max(r["max_tool_speed"] for r in results),

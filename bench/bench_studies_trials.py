@@ -1,0 +1,78 @@
+"""Throughput of the studies and of the hands-on trial loop; prints a table, writes
+bench/results/studies_trials.json.
+
+- workspace study: time per optimization for the kinematic path (1000 poses, the issue's full size)
+  and for the paper's controller (22) in simulation (a sample of poses), on all cores;
+- trial loop: simulated time over wall time of one trial per controller, one core (robot at 1 kHz
+  plus, for active and elbow_up, the 1 ms step).
+
+    python bench/bench_studies_trials.py [--poses 1000] [--simulation-poses 40]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from natmotion.studies import StudyConfig, executor_for, run_workspace
+from natmotion.trials import simulate
+
+OUT = Path(__file__).resolve().parent / "results" / "studies_trials.json"
+
+
+def workspace(method: str, poses: int) -> dict:
+    config = StudyConfig(trials=poses, method=method, seed=0)
+    with executor_for() as pool:
+        t0 = time.perf_counter()
+        result = run_workspace(config, pool, progress=False)
+        wall = time.perf_counter() - t0
+    t = result.summary["timing"]
+    return {"poses": poses, "optimizations": t["optimizations"], "wall_s": wall, "workers": t["workers"],
+            "wall_per_optimization_ms": 1e3 * wall / t["optimizations"],
+            "core_per_optimization_ms": 1e3 * wall * t["workers"] / t["optimizations"]}
+
+
+def trial_loop() -> dict:
+    setup = simulate.prepare()
+    specs = {}
+    for spec in simulate.protocol(1, 1, 1, seed=0):
+        specs.setdefault(spec.controller, spec)
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for controller, spec in specs.items():
+            r = simulate.run_trial({"setup": setup, "spec": spec, "out_dir": tmp})
+            out[controller] = {"simulated_s": r["simulated_s"], "wall_s": r["wall_s"],
+                               "real_time_factor": r["simulated_s"] / r["wall_s"]}
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--poses", type=int, default=1000)
+    parser.add_argument("--simulation-poses", type=int, default=40)
+    args = parser.parse_args()
+    results = {"load_average": os.getloadavg(),
+               "workspace_kinematic": workspace("kinematic", args.poses),
+               "workspace_simulation": workspace("simulation", args.simulation_poses),
+               "trial_loop": trial_loop()}
+    for key in ("workspace_kinematic", "workspace_simulation"):
+        r = results[key]
+        print(f"{key:22s} {r['poses']:5d} poses, {r['optimizations']:5d} optimizations in {r['wall_s']:7.1f} s "
+              f"on {r['workers']} cores: {r['core_per_optimization_ms']:8.2f} ms of one core per optimization"
+              + (f" -> 1000 poses in {r['wall_s'] * 1000 / r['poses']:.0f} s" if r["poses"] != 1000 else ""))
+    for controller, r in results["trial_loop"].items():
+        print(f"trial loop {controller:14s} {r['simulated_s']:5.1f} s simulated in {r['wall_s']:5.2f} s: "
+              f"{r['real_time_factor']:5.1f}x real time (goal >= 20x)")
+    OUT.parent.mkdir(exist_ok=True)
+    OUT.write_text(json.dumps(results, indent=2) + "\n")
+    print(f"wrote {OUT}")
+
+
+if __name__ == "__main__":
+    main()

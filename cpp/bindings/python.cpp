@@ -835,11 +835,14 @@ compute() evaluates into the controller's own workspace; the quantities of the l
         },
         "q"_a, "qd"_a, "Start a control period at (q, qd): forwards to the tasks (zero-order-hold gradients).");
     controller.def_property_readonly("torque", [](const PyController& c) { return vector_out(c.torque()); },
-                                     "Gamma of the last evaluation (n,), in [Nm].");
+                                     "Gamma of the last evaluation (n,), in [Nm]. After a Simulation step of the "
+                                     "controller's own model this is Gamma - (b + g): the simulation lets b + g "
+                                     "cancel and does not compute them (call compute() for Gamma itself).");
     controller.def(
         "task_torque",
         [](const PyController& c, int k) { return vector_out(c.task_torque(task_index(c, k))); }, "k"_a,
-        "Projected torque of task k alone, J_{k|prec}^T F_{k|prec} (n,), in [Nm], from the last evaluation.");
+        "Projected torque of task k alone, J_{k|prec}^T F_{k|prec} (n,), in [Nm], from the last evaluation "
+        "(without its b + g share after a Simulation step, see torque).");
     controller.def(
         "nullspace_after",
         [](const PyController& c, int k) { return matrix_out(c.nullspace_after(task_index(c, k))); }, "k"_a,

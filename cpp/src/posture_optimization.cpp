@@ -125,11 +125,15 @@ void descend(const std::shared_ptr<const RobotModel>& model_ptr, const Measure& 
     double c = measure.value_and_gradient(model, data, q, gradient);
     double h = options.initial_step;
     int iteration = 0;
-    bool fresh_gradient = true;
+    bool fresh_gradient = true;  // gradient (and data) belong to q
+    bool data_at_q = true;       // false after a rejected trial overwrote data's kinematics
     for (; iteration < options.max_iterations; ++iteration) {
         if (!fresh_gradient) {
             c = measure.value_and_gradient(model, data, q, gradient);
-            fresh_gradient = true;
+            fresh_gradient = data_at_q = true;
+        } else if (!data_at_q) {
+            compute_kinematics(model, data, q);  // J at q for the projection, not at the rejected trial
+            data_at_q = true;
         }
         // Steepest descent within the self-motion: -(I - J^T (J J^T)^-1 J) grad c.
         jjt.compute(data.jacobian * data.jacobian.transpose());
@@ -155,6 +159,7 @@ void descend(const std::shared_ptr<const RobotModel>& model_ptr, const Measure& 
         const double length = std::min(h, reach);
         trial = q + length * direction;
         bool accepted = false;
+        data_at_q = false;  // correct_pose and value() below evaluate at the trial point
         if (correct_pose(model, data, pose, trial)) {
             bool inside = true;
             if (options.respect_joint_limits) {

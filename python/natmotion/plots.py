@@ -138,7 +138,8 @@ def study_figures(result, out_dir: str) -> List[str]:
             values = [r["increase_pct"] for r in rows if r["kind"] == kind]
             if values:
                 written.append(sorted_curves(
-                    join(f"uncertainty_{kind}.png"), [(f"{kind} estimate, 10 % std", values)],
+                    join(f"uncertainty_{kind}.png"),
+                    [(f"{kind} estimate, {100 * result.summary['relative_std']:g} % std", values)],
                     "increase over the true-model optimum [%]",
                     f"Optimizing with an estimated {kind} model, {len(values)} trials (Fig. 6)\n"
                     f"y: {what}, estimate's vs true-model optimum"))

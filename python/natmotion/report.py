@@ -43,27 +43,14 @@ NOTES = {
 Why the numbers differ from the paper's. (1) The model: ours is the public LWR 4+ model of
 models/kuka_lwr4plus.urdf (ISIR CAD inertials, CEP limits), not KUKA's confidential dynamics, and the
 mass reduction depends on how the inertia is spread over the links. (2) Joint limits: the paper does
-not say whether its optimizations respected them; here a run that reaches a limit stops there, and
-most poses have at least one such run (counts in the table), which cuts the self-motion short and the
-reduction with it. The limits-ignored run below shows the other reading. (3) beta: the paper does not
+not say whether its optimizations respected them; here a run that reaches a limit stops there, which
+cuts the self-motion short and the reduction with it (counts above). The limits-ignored run below shows the other reading. (3) beta: the paper does not
 give it; our default 100 s/rad makes (23) Coulomb-like (method.md notes that Fig. 5b's values point to
 a near-viscous beta of 0.01 s/rad or less); the beta = 0.01 run below shows that regime. Nothing here
 was tuned towards the paper's numbers.""",
     "tradeoff": """\
 Fig. 5b's mass axis in the paper (about 2 to 7) cannot be det(Lambda_v^-1) of a public LWR 4+ model
 (below 1 kg^-3); our sweep plots the largest principal mass max eig(Lambda_v) in kg and says so.""",
-    "trials": """\
-The paper (Table I): active and fixed differ from damped and elbow-up at 0.01, not from each other.
-Here, with the paper's null-space impedance (100 Nm/rad, damping ratio 0.1), the active controller
-needs the MOST work. The lightly damped null-space impedance lets the real arm ring around the moving
-q_D (about 1.6 Hz); that self-motion runs the joints at several times the speed of the other
-controllers (mean |qd| above) and its Coulomb friction, which is not dynamically consistent with the
-null space, pushes on the tool and on the hand. The sensitivity run below, damping ratio 0.7 and
-nothing else changed, removes the ringing: the four controllers then no longer differ in work at
-0.01. The simulated surgeon is a spring-damper on a minimum-jerk reference, not a person who adapts
-(a real hand damps such motion and a real user slows down where the tool feels heavy), and the
-measure is optimised at a potential velocity, while the work is integrated along the real motion;
-read these results as what this model of the task gives, not as a replication of the user study.""",
 }
 
 
@@ -111,7 +98,7 @@ def _workspace(s: Dict[str, Any]) -> List[str]:
              f"{s['worst_tool_position_error_m']:.1e} m / {s['worst_tool_rotation_error_rad']:.1e} rad."]
     if "method_agreement" in s:
         a = s["method_agreement"]
-        lines.append("Same optimum with the kinematic path (|dq| < %g rad): " % a["same_optimum_tolerance_rad"] +
+        lines.append(f"Same optimum with the {a['methods'][1]} method (|dq| < {a['same_optimum_tolerance_rad']:g} rad): " +
                      ", ".join(f"{k} {100 * v:.1f} %" for k, v in a["same_optimum_fraction"].items()) + ".")
     t = s["timing"]
     lines.append(f"{t['optimizations']} optimizations in {t['wall_s']:.1f} s on {t['workers']} workers "
@@ -143,9 +130,13 @@ def _uncertainty_note(s: Dict[str, Any]) -> List[str]:
                 f"increase {k['median']:.4f} %); the tail (worst {k['worst']:.1f} %, best {k['min']:.1f} %) "
                 f"comes from estimates that tip the descent into another basin or onto another joint limit "
                 f"({s[f'{kind}_at_joint_limit']} of the {k['count']} pairs involve a run ending at a limit).")
-    lines.append("The paper's worst case (+5.3 %) is far smaller. Its model (KUKA's dynamics) and beta are not public, "
-                 "so we cannot tell whether its descents met competing optima and joint limits as often as ours; we "
-                 "report what comes out and do not tune towards it.")
+    worst = s.get("friction_increase_pct", {}).get("worst")
+    if worst is not None:
+        paper = PAPER["friction_uncertainty"]["worst"]
+        lines.append(f"Our friction worst case ({worst:+.1f} %) is {'above' if worst > paper else 'within'} the paper's "
+                     f"(+{paper} %). Its model (KUKA's dynamics) and beta are not public, so we cannot tell whether its "
+                     "descents met competing optima and joint limits as often as ours; we report what comes out and do "
+                     "not tune towards it.")
     return lines
 
 
@@ -158,6 +149,31 @@ def _uncertainty(s: Dict[str, Any]) -> List[str]:
             paper = PAPER["friction_uncertainty"] if kind == "friction" else None
             ref = f"{paper['worst']} / {paper['mean']} / {paper['std']}" if paper else "small (earlier work)"
             lines.append(f"| {kind} | {k['worst']:.4f} | {k['mean']:.4f} | {k['std']:.4f} | {ref} |")
+    return lines
+
+
+def _trials_note(a: Dict[str, Any], protocol: Optional[Dict[str, Any]]) -> List[str]:
+    """What the statistics say against the paper's Table I, from this run's numbers."""
+    work = a["statistics"]["relative_work"]
+    medians = {c: g["median"] for c, g in work["groups"].items()}
+    significant = work.get("dunn_sidak", {}).get("significant", {})
+    pairs = sorted({tuple(sorted((r, c))) for r, row in significant.items() for c, v in row.items() if v})
+    lines = ["The paper (Table I): active and fixed differ from damped and elbow-up at 0.01, not from each other.",
+             f"Here: highest median relative work {max(medians, key=medians.get)}, lowest {min(medians, key=medians.get)}; "
+             f"Kruskal-Wallis p = {work['kruskal_wallis']['pvalue']:.3g}; pairs that differ at {work['alpha']:g}: "
+             + (", ".join(f"{x}-{y}" for x, y in pairs) if pairs else "none") + "."]
+    speeds = (protocol or {}).get("mean_joint_speed_per_controller", {})
+    others = [v for c, v in speeds.items() if c != "active"]
+    if "active" in speeds and others and speeds["active"] > 2 * max(others):
+        lines.append(
+            f"The active controller's arm moves its joints at {speeds['active']:.2f} rad/s on average against at most "
+            f"{max(others):.2f} rad/s for the others: with the null-space impedance of this run (damping ratio "
+            f"{protocol['parameters']['null_damping_ratio']:g}) the real arm rings around the moving q_D, and the Coulomb "
+            "friction of that self-motion, which is not dynamically consistent with the null space, pushes on the "
+            "tool and the hand.")
+    lines.append("The simulated surgeon is a spring-damper on a minimum-jerk reference, not a person who adapts (a real "
+                 "hand damps such motion, a real user slows down where the tool feels heavy); read these results as "
+                 "what this model of the task gives, not as a replication of the user study.")
     return lines
 
 
@@ -200,6 +216,7 @@ def write_report(results: str = "results", out: str = os.path.join("docs", "resu
             lines += [""] + _figures(results, folder, docs, ["cumulative_work.png", "boxplots.png"])
             if protocol_speeds := _joint_speeds(results, folder):
                 lines += ["", protocol_speeds]
+            lines += [""] + _trials_note(a, _load(os.path.join(results, folder, "protocol.json")))
         else:
             s = _load(os.path.join(results, folder, "summary.json"))
             if s is None:
@@ -220,27 +237,28 @@ def write_report(results: str = "results", out: str = os.path.join("docs", "resu
 
 
 def _comparison(results: str) -> List[str]:
-    """Which reading of the joint limits the paper's workspace numbers resemble (method.md notes)."""
-    rows = []
+    """Which reading of the joint limits and beta the paper's workspace numbers resemble (method.md notes)."""
+    runs = []
     for folder, label in (("workspace", "controller (22), limits respected"),
                           ("workspace_kinematic", "kinematic, limits respected"),
                           ("workspace_ignore_limits", "kinematic, limits ignored"),
                           ("workspace_beta_small", "kinematic, limits respected, beta 0.01 s/rad")):
         s = _load(os.path.join(results, folder, "summary.json"))
         if s:
-            m, f = s["mass_reduction_pct"], s["friction_reduction_pct"]
-            rows.append(f"| {label} | {m['mean']:.2f} ({m['std']:.2f}) | {f['mean']:.2f} ({f['std']:.2f}) |")
-    if not rows:
+            runs.append((label, s["mass_reduction_pct"], s["friction_reduction_pct"]))
+    if not runs:
         return []
+    (pm, ps), (pf, pfs) = PAPER["mass_reduction_pct"], PAPER["friction_reduction_pct"]
+    mass = min(runs, key=lambda r: abs(r[1]["mean"] - pm))
+    friction = min(runs, key=lambda r: abs(r[2]["mean"] - pf))
     return ["## Workspace results side by side", "",
             "| run | mass reduction [%] mean (std) | friction reduction [%] mean (std) |", "|---|---|---|",
-            f"| paper | {PAPER['mass_reduction_pct'][0]} ({PAPER['mass_reduction_pct'][1]}) | "
-            f"{PAPER['friction_reduction_pct'][0]} ({PAPER['friction_reduction_pct'][1]}) |"] + rows + [
-            "", "The paper's mass figure is matched, mean and spread, by the reading in which the optimizations ignore "
-            "the joint limits after the start pose; with the limits respected the self-motion is cut short at a limit "
-            "in most poses. The friction reduction stays well below the paper's in every reading, including the "
-            "near-viscous beta: how the public model's link inertias and the unknown friction model shape (15) is the "
-            "likely reason; we have not tuned anything to close the gap.", ""]
+            f"| paper | {pm} ({ps}) | {pf} ({pfs}) |"] + [
+            f"| {label} | {m['mean']:.2f} ({m['std']:.2f}) | {f['mean']:.2f} ({f['std']:.2f}) |" for label, m, f in runs] + [
+            "", f"Closest to the paper's mass figure: {mass[0]}, {mass[1]['mean']:.2f} % (std {mass[1]['std']:.2f}) against "
+            f"{pm} % ({ps}). Closest to its friction figure: {friction[0]}, {friction[2]['mean']:.2f} % (std "
+            f"{friction[2]['std']:.2f}) against {pf} % ({pfs}). Where a gap remains, the public model's link inertias "
+            "and the unknown friction model of (15) are the likely reasons; nothing was tuned to close it.", ""]
 
 
 def _configure(parser: argparse.ArgumentParser) -> None:

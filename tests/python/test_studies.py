@@ -39,7 +39,9 @@ def test_kinematic_optimum_is_stationary_on_the_self_motion(lwr):
         if not r.at_joint_limit:
             j = lwr.jacobian(q)
             projector = np.eye(7) - np.linalg.pinv(j) @ j
-            assert np.linalg.norm(projector @ m.gradient(q)) < 1e-6
+            # the stop on "no decrease at any step" resolves the optimum to about sqrt(eps c H): for the
+            # Coulomb-like friction measure (large curvature H) that leaves |N grad c| of order 1e-6
+            assert np.linalg.norm(projector @ m.gradient(q)) < 1e-5
 
 
 def test_kinematic_ignoring_limits_may_leave_them_and_respecting_never_does(lwr):

@@ -22,7 +22,7 @@ def _still_hand(q, seconds, robot):
 
 @pytest.mark.parametrize("controller", ["damped", "fixed_posture"])
 def test_without_hand_force_or_friction_the_tool_does_not_move(lwr, setup, controller):
-    q0 = np.asarray(setup.q_start)
+    q0 = np.asarray(setup.q_starts[0])
     kw = dict(hand_stiffness=0.0, hand_damping=0.0, hand_tilt_stiffness=0.0, hand_tilt_damping=0.0)
     if controller == "damped":
         sim = natmotion.HandsOnSimulation(lwr, fixed_target=q0, null_stiffness=0.0, null_damping_ratio=0.7, **kw)
@@ -38,7 +38,7 @@ def test_without_hand_force_or_friction_the_tool_does_not_move(lwr, setup, contr
 def test_active_self_motion_without_hand_barely_moves_the_tool(lwr, setup):
     """The robot compensates b + g but not dJ/dt qd, so self-motion moves the tool at second order;
     measured bound, not zero."""
-    q0 = np.asarray(setup.q_start)
+    q0 = np.asarray(setup.q_starts[0])
     step = natmotion.controllers.make_step(lwr, "active", q0)
     sim = natmotion.HandsOnSimulation(lwr, step=step, hand_stiffness=0.0, hand_damping=0.0, hand_tilt_stiffness=0.0,
                                       hand_tilt_damping=0.0)
@@ -81,6 +81,22 @@ def test_minimum_jerk_reference_starts_and_ends_at_rest_on_the_points():
     assert np.allclose(p[0], points[0]) and np.allclose(p[-1], points[1])
     assert np.abs(v[0]).max() == 0 and np.abs(v[-1]).max() == 0
     assert np.allclose(np.diff(p, axis=0) / simulate.DT, v[1:], atol=2e-3)  # v is dp/dt
+
+
+def test_every_trial_starts_with_the_tool_in_the_hand(setup, tmp_path):
+    """The arm starts on the trial's first point, whatever the order: little force at t = 0."""
+    specs = [s for s in simulate.protocol(1, 5, 1, seed=2) if s.controller == "damped"]
+    assert any(s.order[0] != 0 for s in specs)
+    for spec in specs[:2]:
+        result = simulate.run_trial({"setup": setup, "spec": spec, "out_dir": str(tmp_path)})
+        first = read_trials(result["file"]).iloc[0]
+        assert np.linalg.norm([first.fx, first.fy, first.fz]) < 2.0
+        assert np.linalg.norm([first.px, first.py, first.pz] - simulate.reference_points()[spec.order[0]]) < 0.01
+
+
+def test_subsets_of_controllers_keep_the_subjects():
+    full, subset = simulate.protocol(3, 2, 1, seed=1), simulate.protocol(3, 2, 1, seed=1, controllers=["active"])
+    assert {s.subject for s in full} == {s.subject for s in subset}
 
 
 def test_small_full_run(tmp_path, capsys):

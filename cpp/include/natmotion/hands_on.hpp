@@ -4,7 +4,7 @@
 //! tool through a spring-damper. Offline (it allocates only at construction and for the record).
 //!
 //! Plant:   A qdd + b + g + tau_f(qd) = tau_cmd + J^T w_hand, integrated with a linearly implicit
-//!          Euler step (friction slope and hand damping implicit, so beta = 100 s/rad is stable at 0.5 ms).
+//!          Euler step (friction slope and hand damping implicit, so beta = 100 s/rad is stable at the 1 ms period).
 //! Robot:   tau_cmd = b + g + N^T (K (q_D - q) - D qd), held for each 1 ms period: Cartesian impedance
 //!          with zero Cartesian stiffness and damping, gravity and Coriolis compensated by the robot's
 //!          model, null-space joint impedance (N^T = I - J^T J_bar^T dynamically consistent),

@@ -24,8 +24,9 @@ Set-up (all lengths in [m], base frame of the LWR 4+, z up):
   move H, D ~ N(0, 0.01 m) and the speed vary by 20 % (std). The hand dwells 0.3 s on each point.
 - Protocol: five random orders of the six points (the same for every subject), three repetitions of
   the five per controller, the four controllers in a random order per subject, N subjects (default 8).
-  Before each trial the hand holds the tool 1 s at the first point (not recorded), so each controller
-  starts from its own resting posture.
+  Each trial starts with the tool on its first point (the arm in the posture reached from the target
+  centre's) and the hand holding it there 1 s (not recorded), so each controller starts from its own
+  resting posture.
 """
 
 from __future__ import annotations
@@ -130,6 +131,29 @@ def inverse_kinematics(robot, pose: np.ndarray, q_seed: np.ndarray, iterations: 
     return q
 
 
+def _moved(robot, q: np.ndarray, start: np.ndarray, end: np.ndarray, steps: int = 20) -> np.ndarray:
+    """q carried along the straight tool path from start to end with the tool axis kept along
+    TOOL_NORMAL and the rotation about it free (as for the hand): minimum-norm Newton steps on the
+    five constraints, so the posture stays on q's branch."""
+    q = np.array(q, dtype=float)
+    for s in np.linspace(0.0, 1.0, steps + 1)[1:]:
+        target = start + s * (end - start)
+        for _ in range(50):
+            pose = robot.forward_kinematics(q)
+            axis = pose[:3, 2]
+            error = np.concatenate([target - pose[:3, 3], np.cross(axis, TOOL_NORMAL)])
+            if np.linalg.norm(error) < 1e-12:
+                break
+            j = robot.jacobian(q)
+            rows = np.vstack([j[:3], (np.eye(3) - np.outer(axis, axis)) @ j[3:]])
+            q += np.linalg.lstsq(rows, error, rcond=1e-10)[0]
+        if np.linalg.norm(error) > 1e-9:
+            raise ValueError("could not move the tool to the reference point")
+    if np.any(q < robot.lower_limits) or np.any(q > robot.upper_limits):
+        raise ValueError("the start configuration of a reference point is outside the joint limits")
+    return q
+
+
 @dataclass(frozen=True)
 class TrialSpec:
     subject: Subject
@@ -142,9 +166,10 @@ class TrialSpec:
 
 @dataclass(frozen=True)
 class TrialSetup:
-    """What every trial shares: start configuration, q* of the fixed posture, friction parameters."""
+    """What every trial shares: a start configuration for each reference point (the tool on it, the
+    arm in the posture reached from the target centre's), q* of the fixed posture, friction parameters."""
 
-    q_start: tuple
+    q_starts: tuple
     q_fixed: tuple
     beta: float = 100.0
     tau_max: float = 1.5
@@ -168,11 +193,11 @@ def prepare(beta: float = 100.0, tau_max: float = 1.5, friction: bool = True, nu
     q_centre = inverse_kinematics(robot, tool_pose_target(TARGET_CENTRE), NOMINAL_POSTURE)
     measure = default_active_measure(robot, q_centre, beta=beta, tau_max=tau_max)
     q_fixed = np.asarray(optimize_posture(robot, measure, q_centre, PostureOptimizationOptions()).q)
-    q_start = inverse_kinematics(robot, tool_pose_target(reference_points()[0]), q_centre)
+    q_starts = tuple(tuple(_moved(robot, q_centre, TARGET_CENTRE, p)) for p in reference_points())
     for name, value in (("null_stiffness", null_stiffness), ("null_damping_ratio", null_damping_ratio)):
         if not (math.isfinite(value) and value > 0):
             raise ValueError(f"{name}: must be finite and > 0, got {value}")
-    return TrialSetup(tuple(q_start), tuple(q_fixed), beta, tau_max, friction, null_stiffness, null_damping_ratio)
+    return TrialSetup(q_starts, tuple(q_fixed), beta, tau_max, friction, null_stiffness, null_damping_ratio)
 
 
 def _robot():
@@ -214,7 +239,7 @@ def run_trial(job: Dict[str, Any]) -> Dict[str, Any]:
     setup: TrialSetup = job["setup"]
     spec: TrialSpec = job["spec"]
     robot = _robot()
-    q_start = np.asarray(setup.q_start)
+    q_start = np.asarray(setup.q_starts[spec.order[0]])  # the tool on the trial's first point
     sim = _simulation(robot, setup, spec, q_start)
     sim.reset(q_start)
     points = reference_points()[list(spec.order)]
@@ -244,15 +269,18 @@ def protocol(subjects: int = 8, orders: int = 5, repetitions: int = 3, seed: int
     for c in controllers:
         if c not in CONTROLLERS:
             raise ValueError(f"controllers: unknown '{c}' (choose from {', '.join(CONTROLLERS)})")
-    rng = np.random.default_rng(seed)
-    paths = [tuple(int(i) for i in rng.permutation(6)) for _ in range(orders)]
+    # Independent streams, so that a subset of controllers or fewer orders leaves the subjects unchanged.
+    streams = [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(4)]
+    order_rng, subject_rng, controller_rng, trial_rng = streams
+    paths = [tuple(int(i) for i in order_rng.permutation(6)) for _ in range(orders)]
     specs = []
     for s in range(subjects):
-        subject = Subject.draw(s, rng)
-        for controller in rng.permutation(list(controllers)):
+        subject = Subject.draw(s, subject_rng)
+        for controller in controller_rng.permutation(list(controllers)):
             for repetition in range(repetitions):
                 for path, order in enumerate(paths):
-                    specs.append(TrialSpec(subject, str(controller), path, repetition, order, int(rng.integers(2**31))))
+                    specs.append(TrialSpec(subject, str(controller), path, repetition, order,
+                                           int(trial_rng.integers(2**31))))
     return specs
 
 
@@ -287,7 +315,7 @@ def run_trials(out_dir: str, subjects: int = 8, orders: int = 5, repetitions: in
                        "null_damping_ratio": setup.null_damping_ratio, "dt": DT, "substeps": setup.substeps,
                        "record_every": setup.record_every, "target_centre": TARGET_CENTRE.tolist(),
                        "target_radius": TARGET_RADIUS, "reference_points": reference_points().tolist(),
-                       "q_start": list(setup.q_start), "q_fixed": list(setup.q_fixed)},
+                       "q_starts": [list(q) for q in setup.q_starts], "q_fixed": list(setup.q_fixed)},
         "simulated_s": simulated,
         "wall_s": wall,
         "real_time_factor_per_core": simulated / loop_wall if loop_wall > 0 else math.inf,

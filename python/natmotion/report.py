@@ -167,10 +167,10 @@ def _trials_note(a: Dict[str, Any], protocol: Optional[Dict[str, Any]]) -> List[
     if "active" in speeds and others and speeds["active"] > 2 * max(others):
         lines.append(
             f"The active controller's arm moves its joints at {speeds['active']:.2f} rad/s on average against at most "
-            f"{max(others):.2f} rad/s for the others: with the null-space impedance of this run (damping ratio "
-            f"{protocol['parameters']['null_damping_ratio']:g}) the real arm rings around the moving q_D, and the Coulomb "
-            "friction of that self-motion, which is not dynamically consistent with the null space, pushes on the "
-            "tool and the hand.")
+            f"{max(others):.2f} rad/s for the others (null-space damping ratio "
+            f"{protocol['parameters']['null_damping_ratio']:g} in this run; at the paper's 0.1 the arm visibly rings "
+            "around the moving q_D). The Coulomb friction of that self-motion is not dynamically consistent with the "
+            "null space: it pushes on the tool and the hand, and costs work the measure does not see.")
     lines.append("The simulated surgeon is a spring-damper on a minimum-jerk reference, not a person who adapts (a real "
                  "hand damps such motion, a real user slows down where the tool feels heavy); read these results as "
                  "what this model of the task gives, not as a replication of the user study.")

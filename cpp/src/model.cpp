@@ -267,6 +267,18 @@ std::shared_ptr<const RobotModel> load_urdf_file(const std::string& path, const 
     return load_urdf_string(read_file(path), options);
 }
 
+void check_configuration(const RobotModel& model, const Eigen::VectorXd& q, const std::string& name) {
+    const int n = model.dof();
+    if (q.size() != n) throw std::invalid_argument(name + " must have " + std::to_string(n) + " entries");
+    for (int i = 0; i < n; ++i) {
+        const std::string entry = name + "[" + std::to_string(i) + "]";
+        if (!std::isfinite(q[i])) throw std::invalid_argument(entry + " is not finite");
+        if (q[i] < model.lower_limits[i] || q[i] > model.upper_limits[i]) {
+            throw std::invalid_argument(entry + " is outside the joint limits");
+        }
+    }
+}
+
 std::string installed_model_path(const std::string& file_name) {
     return std::string(NATMOTION_MODELS_DIR) + "/" + file_name;
 }

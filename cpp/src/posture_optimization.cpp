@@ -42,16 +42,6 @@ void check_options(const PostureOptimizationOptions& o) {
     }
 }
 
-void check_start(const RobotModel& model, const Eigen::VectorXd& q0) {
-    if (q0.size() != model.dof()) throw std::invalid_argument("q0 must have " + std::to_string(model.dof()) + " entries");
-    for (int i = 0; i < model.dof(); ++i) {
-        if (!std::isfinite(q0[i])) throw std::invalid_argument("q0[" + std::to_string(i) + "] is not finite");
-        if (q0[i] < model.lower_limits[i] || q0[i] > model.upper_limits[i]) {
-            throw std::invalid_argument("q0[" + std::to_string(i) + "] is outside the joint limits");
-        }
-    }
-}
-
 bool near_limit(const RobotModel& model, const Eigen::VectorXd& q, double margin) {
     for (int i = 0; i < model.dof(); ++i) {
         if (q[i] - model.lower_limits[i] < margin || model.upper_limits[i] - q[i] < margin) return true;
@@ -201,7 +191,7 @@ PostureOptimizationResult optimize_posture(std::shared_ptr<const RobotModel> mod
                                            const Eigen::VectorXd& q0, const PostureOptimizationOptions& options) {
     if (!model) throw std::invalid_argument("optimize_posture needs a model");
     check_options(options);
-    check_start(*model, q0);
+    check_configuration(*model, q0, "q0");
 
     Data data(model);
     compute_kinematics(*model, data, q0);

@@ -61,14 +61,7 @@ RealtimeStep::RealtimeStep(std::shared_ptr<Simulation> simulation, StepOptions o
 }
 
 void RealtimeStep::reset(const Eigen::VectorXd& q) {
-    const RobotModel& model = *simulation_->model();
-    if (q.size() != n_) throw std::invalid_argument("q must have " + std::to_string(n_) + " entries");
-    for (int i = 0; i < n_; ++i) {
-        if (!std::isfinite(q[i])) throw std::invalid_argument("q[" + std::to_string(i) + "] is not finite");
-        if (q[i] < model.lower_limits[i] || q[i] > model.upper_limits[i]) {
-            throw std::invalid_argument("q[" + std::to_string(i) + "] is outside the joint limits");
-        }
-    }
+    check_configuration(*simulation_->model(), q, "q");
     simulation_->reset(q, Eigen::VectorXd::Zero(n_));
     start_from(q);
 }

@@ -35,7 +35,7 @@ class Objective:
 _LOCAL = threading.local()
 
 
-def _robot(config_robot, urdf: Optional[str] = None):
+def cached_robot(config_robot, urdf: Optional[str] = None):
     """The robot of a spec, cached per thread: a Robot's Python-side workspace must not be shared by
     threads (thread and Dask executors run jobs concurrently in one process)."""
     cache = _LOCAL.__dict__.setdefault("robots", {})
@@ -99,14 +99,14 @@ def run_job(job: Dict[str, Any]) -> Dict[str, Any]:
 
     config: StudyConfig = job["config"]
     q0 = np.asarray(job["q0"], dtype=float)
-    truth = _robot(config.robot)
+    truth = cached_robot(config.robot)
     measures = true_measures(config, truth)
     out: Dict[str, Any] = {"index": job.get("index", 0), "q0": q0.tolist(), "start": evaluate(config, truth, q0, measures)}
     start_pose = truth.forward_kinematics(q0)
     for method in job.get("methods") or [config.method]:
         options = config.optimization_options(method)
         for objective in job["objectives"]:
-            robot = _robot(config.robot, objective.urdf) if objective.urdf else truth
+            robot = cached_robot(config.robot, objective.urdf) if objective.urdf else truth
             result = optimize_posture(robot, measure(config, robot, objective, q0), q0, options)
             q = np.asarray(result.q)
             pose = truth.forward_kinematics(q)
@@ -137,7 +137,7 @@ def _rotation_angle(r: np.ndarray) -> float:
 def sample_start_configurations(config: StudyConfig, count: int, rng: np.random.Generator) -> List[np.ndarray]:
     """``count`` configurations uniform within the joint limits whose J J^T has no singular value below
     config.singular_threshold (rejection sampling; J with linear rows in [m/rad], angular in [1])."""
-    robot = _robot(config.robot)
+    robot = cached_robot(config.robot)
     lower, upper = np.asarray(robot.lower_limits), np.asarray(robot.upper_limits)
     out: List[np.ndarray] = []
     attempts = 0

@@ -15,7 +15,7 @@ from typing import Any, Dict, Optional
 import numpy as np
 
 from .config import StudyConfig
-from .optimize import Objective, _robot, evaluate, run_job, sample_start_configurations, summarize, true_measures
+from .optimize import Objective, cached_robot, evaluate, run_job, sample_start_configurations, summarize, true_measures
 from .result import StudyResult
 from .runner import run_jobs
 from .self_motion import sweep
@@ -43,7 +43,7 @@ def objectives(mass_weights=MASS_WEIGHTS):
 def run_tradeoff(config: StudyConfig, executor=None, progress: Optional[bool] = None, sweep_joint: int = 2,
                  sweep_samples: int = 361, mass_weights=MASS_WEIGHTS) -> StudyResult:
     chosen = objectives(mass_weights)
-    robot = _robot(config.robot)
+    robot = cached_robot(config.robot)
     if not (0 <= sweep_joint < robot.dof):
         raise ValueError(f"sweep_joint: must be a joint index in [0, {robot.dof - 1}], got {sweep_joint}")
     rng = np.random.default_rng(config.seed)

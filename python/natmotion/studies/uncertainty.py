@@ -76,9 +76,9 @@ def run_uncertainty(config: StudyConfig, poses: int = 100, executor=None, progre
     rng = np.random.default_rng(config.seed)
     starts = sample_start_configurations(config, poses, rng)
     robot_urdf = config.robot.urdf_text() if "inertia" in kinds else None
-    from .optimize import _robot
+    from .optimize import cached_robot
 
-    dof = _robot(config.robot).dof
+    dof = cached_robot(config.robot).dof
     jobs: List[Dict[str, Any]] = []
     for i, q in enumerate(starts):
         objectives = []

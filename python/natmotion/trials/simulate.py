@@ -40,6 +40,9 @@ from typing import Any, Dict, List, Optional, Sequence
 
 import numpy as np
 
+from ..studies.config import RobotSpec
+from ..studies.optimize import cached_robot
+
 CONTROLLERS = ("active", "fixed_posture", "elbow_up", "damped")
 TARGET_CENTRE = np.array([0.55, 0.0, 0.30])
 TARGET_RADIUS = 0.08
@@ -183,8 +186,8 @@ class TrialSetup:
 
 def prepare(beta: float = 100.0, tau_max: float = 1.5, friction: bool = True, null_stiffness: float = 100.0,
             null_damping_ratio: float = 0.1) -> TrialSetup:
-    """Start configuration at the first reference point and q*, the optimum of the active measure at the
-    target centre (from NOMINAL_POSTURE moved there)."""
+    """A start configuration for every reference point (the centre posture carried there) and q*, the
+    optimum of the active measure at the target centre (from NOMINAL_POSTURE moved there)."""
     from .. import models
     from .._core import PostureOptimizationOptions, optimize_posture
     from ..controllers import default_active_measure
@@ -198,17 +201,6 @@ def prepare(beta: float = 100.0, tau_max: float = 1.5, friction: bool = True, nu
         if not (math.isfinite(value) and value > 0):
             raise ValueError(f"{name}: must be finite and > 0, got {value}")
     return TrialSetup(q_starts, tuple(q_fixed), beta, tau_max, friction, null_stiffness, null_damping_ratio)
-
-
-def _robot():
-    from .. import models
-
-    global _ROBOT
-    try:
-        return _ROBOT
-    except NameError:
-        _ROBOT = models.lwr4plus()
-        return _ROBOT
 
 
 def _simulation(robot, setup: TrialSetup, spec: TrialSpec, q_start: np.ndarray):
@@ -238,7 +230,7 @@ def run_trial(job: Dict[str, Any]) -> Dict[str, Any]:
 
     setup: TrialSetup = job["setup"]
     spec: TrialSpec = job["spec"]
-    robot = _robot()
+    robot = cached_robot(RobotSpec())
     q_start = np.asarray(setup.q_starts[spec.order[0]])  # the tool on the trial's first point
     sim = _simulation(robot, setup, spec, q_start)
     sim.reset(q_start)

@@ -17,7 +17,8 @@ DEB_PACKAGES := build-essential cmake pkg-config libeigen3-dev liborocos-kdl-dev
 TEST_DEB_PACKAGES := chromium  # headless browser of the viewer's screenshot test (tests/python/test_view.py)
 PY_SOURCES := $(shell find cpp python models cmake -type f -not -path '*/__pycache__/*') CMakeLists.txt pyproject.toml
 
-.PHONY: demo results test deps cpp cpp-test python python-test downstream bench check-sanitizers fuzz bench-realtime clean
+.PHONY: demo results test deps cpp cpp-test python python-test downstream lint format bench check-sanitizers fuzz \
+        bench-realtime clean
 
 ## demo: install (the package and its plots extra only), build, run the main job: a reduced workspace study
 demo: deps $(VENV)/.extra-plots
@@ -43,8 +44,8 @@ results: deps $(VENV)/.extra-all
 	$(VENV)/bin/natmotion trials run --plant mujoco --out results/trials_mujoco
 	$(VENV)/bin/natmotion report
 
-## test: install, build, run every test (C++ unit tests, downstream consumer, Python tests)
-test: cpp-test downstream python-test
+## test: install, build, run every test (formatting and lint, C++ unit tests, downstream consumer, Python tests)
+test: lint cpp-test downstream python-test
 
 ## deps: Debian packages (apt-get only when one is missing)
 deps:
@@ -103,6 +104,24 @@ $(VENV)/.extra-%: $(VENV)/.installed
 python-test: deps $(VENV)/.extra-test downstream
 	@$(MAKE) --no-print-directory deps DEB_PACKAGES="$(TEST_DEB_PACKAGES)"
 	NATMOTION_INSTALLED_PREFIX=$(MOVED_PREFIX) $(VENV)/bin/python -m pytest tests/python -q
+
+## lint: the C++ is formatted as .clang-format says and the Python as ruff's configuration in pyproject.toml
+## says, and ruff's lint passes; `make format` applies both formatters (and ruff's safe fixes).
+## The tools are pinned so that every machine formats alike.
+LINT_TOOLS := ruff==0.17.7 clang-format==23.1.5
+CPP_SOURCES = $$(git ls-files '*.cpp' '*.hpp')
+$(VENV)/.lint-tools: $(VENV_PY)
+	$(VENV)/bin/pip install -q $(LINT_TOOLS)
+	touch $@
+lint: deps $(VENV)/.lint-tools
+	@$(VENV)/bin/clang-format --dry-run --Werror $(CPP_SOURCES) || \
+	  { echo "lint: C++ not formatted as .clang-format says: run make format"; exit 1; }
+	@$(VENV)/bin/ruff format --check -q . || { echo "lint: Python not formatted: run make format"; exit 1; }
+	$(VENV)/bin/ruff check -q .
+format: $(VENV)/.lint-tools
+	$(VENV)/bin/clang-format -i $(CPP_SOURCES)
+	$(VENV)/bin/ruff format -q .
+	$(VENV)/bin/ruff check -q --fix .
 
 ## bench: every benchmark; figures in bench/results/latest.json
 bench: cpp $(VENV)/.extra-test

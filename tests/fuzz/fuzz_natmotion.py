@@ -212,7 +212,7 @@ def main() -> int:
     for target in targets:
         started = time.monotonic()
         try:
-            rounds = run_for(lambda: TARGETS[target](out), args.seconds / len(targets), ROUND_EXAMPLES[target],
+            rounds = run_for(lambda target=target: TARGETS[target](out), args.seconds / len(targets), ROUND_EXAMPLES[target],
                              DEADLINE_MS[target])
             print(f"fuzz {target:7s}: {rounds * ROUND_EXAMPLES[target]} examples in {time.monotonic() - started:.0f} s, no failure", flush=True)
         except Exception as error:  # a failed property: hypothesis has printed the falsifying example

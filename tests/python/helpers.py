@@ -17,7 +17,7 @@ def central_difference(f, q, h=1e-5):
     q = np.asarray(q, dtype=float)
     out = []
     for k in range(q.size):
-        def at(s):
+        def at(s, k=k):
             x = q.copy()
             x[k] += s * h
             return np.asarray(f(x), dtype=float)

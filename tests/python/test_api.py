@@ -677,7 +677,7 @@ def robot_calls(robot):
 ], ids=["short", "long", "empty", "nan", "inf", "-inf", "2d", "scalar", "string", "strings", "none", "complex",
         "ragged"])
 def test_bad_q_is_rejected_by_every_entry_point(lwr, bad, exception, message):
-    for name, call in robot_calls(lwr):
+    for _name, call in robot_calls(lwr):
         with pytest.raises(exception, match=message):
             call(bad)
 

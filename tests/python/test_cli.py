@@ -127,7 +127,7 @@ def test_text_table():
     assert "{" not in out  # not JSON
     # The printed masses are 1 / eigenvalues of Lambda_v^-1.
     masses = np.sort(1.0 / np.linalg.eigvalsh(robot.operational_space(Q_NEGATIVE).lambda_v_inv))[::-1]
-    start = out.splitlines().index(next(l for l in out.splitlines() if l.startswith("effective mass")))
+    start = out.splitlines().index(next(line for line in out.splitlines() if line.startswith("effective mass")))
     printed = [float(out.splitlines()[start + 1 + i].split()[0]) for i in range(3)]
     assert_close(printed, masses, rtol=1e-3)
     # Joint values are echoed in rad.

@@ -176,7 +176,7 @@ def test_self_motion_bound_reaches_the_step_and_slows_it(viewer):
     peaks = {}
     for bound in (0.1, server.DEFAULT_SELF_MOTION_BOUND):  # the slow one first, farther from the optimum
         viewer.configure(goal="minimum of friction", self_motion_bound=bound)
-        wait_for(lambda: viewer.snapshot()["step_self_motion_bound"] == bound, 5, "the step with the new bound")
+        wait_for(lambda bound=bound: viewer.snapshot()["step_self_motion_bound"] == bound, 5, "the step with the new bound")
         t0 = viewer.snapshot()["time_s"]
         speeds = []
         while viewer.snapshot()["time_s"] < t0 + 0.4:

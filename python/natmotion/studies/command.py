@@ -144,8 +144,10 @@ def format_table(summary: Dict[str, Any], out: str = "") -> str:
             f"joint limits {'respected' if p['respect_joint_limits'] else 'ignored'}, beta {p['beta']:g} s/rad, "
             f"s {p['speed']:g} m/s, seed {p['seed']}")
     lines = [head]
-    stat = lambda s: (f"{s['count']:6d} {s['mean']:8.2f} {s['std']:8.2f} {s['median']:8.2f} {s['min']:8.2f} "  # noqa: E731
-                      f"{s['max']:8.2f}")
+    def stat(s: Dict[str, Any]) -> str:
+        return (f"{s['count']:6d} {s['mean']:8.2f} {s['std']:8.2f} {s['median']:8.2f} {s['min']:8.2f} "
+                f"{s['max']:8.2f}")
+
     header = f"{'':44s} {'poses':>6s} {'mean':>8s} {'std':>8s} {'median':>8s} {'min':>8s} {'max':>8s}"
     if summary["study"] == "workspace":
         n = summary["trials"]

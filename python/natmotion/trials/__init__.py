@@ -14,3 +14,22 @@ from .analysis import (
     trial_metrics,
 )
 from .format import TRIAL_COLUMNS, read_trial, read_trials, trial_name, validate_trial, write_trial
+
+__all__ = [
+    "CONTROLLER_ORDER",
+    "TRIAL_COLUMNS",
+    "analyze",
+    "cumulative_work",
+    "describe",
+    "format_table",
+    "metrics_table",
+    "normalize_per_subject",
+    "order_controllers",
+    "read_trial",
+    "read_trials",
+    "statistics",
+    "trial_metrics",
+    "trial_name",
+    "validate_trial",
+    "write_trial",
+]

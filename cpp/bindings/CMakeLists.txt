@@ -3,7 +3,19 @@
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 
-pybind11_add_module(_core python.cpp)
+pybind11_add_module(_core
+  module.cpp
+  conversions.cpp
+  expose_errors.cpp
+  expose_model.cpp
+  expose_dynamics.cpp
+  expose_friction.cpp
+  expose_measures.cpp
+  expose_controller.cpp
+  expose_simulation.cpp
+  expose_step.cpp
+  expose_posture_optimization.cpp
+  expose_hands_on.cpp)
 target_link_libraries(_core PRIVATE natmotion::natmotion)
 target_compile_options(_core PRIVATE -Wall -Wextra)
 target_compile_definitions(_core PRIVATE NATMOTION_VERSION="${PROJECT_VERSION}")

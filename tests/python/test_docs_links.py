@@ -15,7 +15,8 @@ METHOD = REPO / "docs" / "method.md"
 
 def user_facing_files():
     files = [REPO / "README.md", *sorted((REPO / "docs").glob("*.md")),
-             *sorted((REPO / "cpp" / "include" / "natmotion").glob("*.hpp")), REPO / "cpp" / "bindings" / "python.cpp",
+             *sorted((REPO / "cpp" / "include" / "natmotion").glob("*.hpp")),
+             *sorted((REPO / "cpp" / "bindings").glob("*.?pp")),
              *sorted((REPO / "python" / "natmotion").rglob("*.py")), REPO / "python" / "natmotion" / "_core.pyi",
              *sorted((REPO / "models").glob("*.urdf"))]
     return [f for f in files if f.is_file()]

@@ -1,0 +1,248 @@
+// Hands-on trials: HandsOnSimulation, the robot's torque law (RobotTorqueController), HandImpedance.
+
+#include "natmotion/dynamics.hpp"
+#include "natmotion/hands_on.hpp"
+#include "natmotion/robot_torque.hpp"
+#include "natmotion/step.hpp"
+
+#include "bindings.hpp"
+
+namespace natmotion_python {
+
+using namespace pybind11::literals;
+
+namespace {
+
+//! A RobotTorqueController with its own workspace (used under the GIL, like a Robot).
+struct PyTorqueController {
+    PyTorqueController(std::shared_ptr<const nm::RobotModel> m, nm::NullSpaceImpedance impedance,
+                       std::shared_ptr<const nm::FrictionModel> friction = nullptr, nm::TorqueCompensation compensation = {})
+        : controller(m, impedance, std::move(friction), compensation), data(std::make_unique<nm::Data>(std::move(m))) {}
+
+    nm::RobotTorqueController controller;
+    std::unique_ptr<nm::Data> data;
+};
+
+const char* self_motion_friction_name(nm::SelfMotionFriction f) {
+    return f == nm::SelfMotionFriction::off ? "off" : f == nm::SelfMotionFriction::commanded ? "commanded" : "measured";
+}
+
+nm::SelfMotionFriction self_motion_friction_arg(const std::string& name) {
+    for (auto f : {nm::SelfMotionFriction::off, nm::SelfMotionFriction::commanded, nm::SelfMotionFriction::measured}) {
+        if (name == self_motion_friction_name(f)) return f;
+    }
+    throw py::value_error("self_motion_friction must be 'measured', 'commanded' or 'off', got '" + name + "'");
+}
+
+}  // namespace
+
+void bind_hands_on(py::module_& m) {
+    // --- hands-on trial simulation ---------------------------------------------------------------
+    py::class_<nm::HandsOnSimulation, std::shared_ptr<nm::HandsOnSimulation>> hands_on(m, "HandsOnSimulation", R"doc(
+A hands-on trial in simulation: the "real" arm (rigid-body dynamics + joint friction), its torque
+controller (b + g compensated, zero Cartesian stiffness and damping, null-space joint impedance
+K (q_D - q) - D qd with D_i = 2 zeta sqrt(K_d A_ii)), a redundancy controller producing q_D (a
+RealtimeStep fed the measured tool pose each period, or a fixed target) and a hand pulling the tool
+through a spring-damper (translational K_h, D_h; tilt K_r, D_r, rotation about the tool axis free).
+
+HandsOnSimulation(robot, *, friction=None, step=None, fixed_target=None, null_stiffness=100 [Nm/rad],
+null_damping_ratio=0.1, null_damping_stiffness=100 [Nm/rad], hand_stiffness=300 [N/m],
+hand_damping=15 [N s/m], hand_tilt_stiffness=2 [Nm/rad], hand_tilt_damping=0.1 [Nm s/rad],
+dt=1e-3 [s], substeps=2, record_every=10, tool_axis=(0, 0, 1), self_motion_friction="off",
+tool_acceleration_compensation=False).
+self_motion_friction: the robot supplies the friction the arm's self-motion adds, its friction model
+being the plant's: "measured" (N qd), "commanded" (the step's self-motion velocity) or "off";
+tool_acceleration_compensation: it adds J^T (-Lambda dJ/dt qd) (robot_torque.hpp).
+)doc");
+    hands_on.def(py::init([](py::object robot, py::object friction, py::object step, py::object fixed_target,
+                             double null_stiffness, double null_damping_ratio, double null_damping_stiffness,
+                             double hand_stiffness, double hand_damping, double hand_tilt_stiffness,
+                             double hand_tilt_damping, double dt, int substeps, int record_every, py::handle tool_axis,
+                             const std::string& self_motion_friction, bool tool_acceleration_compensation) {
+                     const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
+                     auto f = shared_arg<nm::FrictionModel>(friction, "friction", "a FrictionModel or None", true);
+                     auto s = shared_arg<nm::RealtimeStep>(step, "step", "a RealtimeStep or None", true);
+                     Vector target;
+                     if (!fixed_target.is_none()) target = to_vector(fixed_target, "fixed_target", r.dof());
+                     if (!s && fixed_target.is_none()) throw py::value_error("give a step or a fixed_target");
+                     nm::NullSpaceImpedance ns{null_stiffness, null_damping_ratio, null_damping_stiffness};
+                     nm::HandImpedance hand{hand_stiffness, hand_damping, hand_tilt_stiffness, hand_tilt_damping};
+                     nm::HandsOnOptions o;
+                     o.dt = dt;
+                     o.substeps = substeps;
+                     o.record_every = record_every;
+                     o.tool_axis = to_vector(tool_axis, "tool_axis", 3);
+                     o.robot_compensation = nm::TorqueCompensation{self_motion_friction_arg(self_motion_friction),
+                                                                   tool_acceleration_compensation};
+                     return std::make_shared<nm::HandsOnSimulation>(r.model, f, s, target, ns, hand, o);
+                 }),
+                 "robot"_a, py::kw_only(), "friction"_a = py::none(), "step"_a = py::none(), "fixed_target"_a = py::none(),
+                 "null_stiffness"_a = 100.0, "null_damping_ratio"_a = 0.1, "null_damping_stiffness"_a = 100.0,
+                 "hand_stiffness"_a = 300.0, "hand_damping"_a = 15.0, "hand_tilt_stiffness"_a = 2.0,
+                 "hand_tilt_damping"_a = 0.1, "dt"_a = 1e-3, "substeps"_a = 2, "record_every"_a = 10,
+                 "tool_axis"_a = py::make_tuple(0.0, 0.0, 1.0),
+                 "self_motion_friction"_a = self_motion_friction_name(nm::TorqueCompensation{}.self_motion_friction),
+                 "tool_acceleration_compensation"_a = nm::TorqueCompensation{}.tool_acceleration);
+    hands_on.def("reset", [](nm::HandsOnSimulation& h, py::handle q) { h.reset(to_vector(q, "q", h.q().size())); },
+                 "q"_a, "The arm at rest at q [rad] (the step reset there).");
+    hands_on.def(
+        "run",
+        [](nm::HandsOnSimulation& h, py::array_t<double, py::array::c_style | py::array::forcecast> position,
+           py::array_t<double, py::array::c_style | py::array::forcecast> velocity, py::handle normal) {
+            const auto as_matrix = [](const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
+                                      const char* name) {
+                if (a.ndim() != 2 || a.shape(1) != 3) {
+                    throw py::value_error(std::string(name) + " must have shape (N, 3)");
+                }
+                using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+                return Eigen::MatrixXd(Eigen::Map<const RowMajor>(a.data(), a.shape(0), 3));
+            };
+            const Eigen::MatrixXd p = as_matrix(position, "hand_position"), v = as_matrix(velocity, "hand_velocity");
+            const Eigen::Vector3d n = to_vector(normal, "normal", 3);
+            nm::HandsOnRecord record;
+            {
+                py::gil_scoped_release release;
+                record = h.run(p, v, n);
+            }
+            py::dict out;
+            out["samples"] = matrix_out(record.samples);
+            out["rejected_steps"] = record.rejected_steps;
+            out["limited_steps"] = record.limited_steps;
+            out["max_tool_speed"] = record.max_tool_speed;
+            out["mean_joint_speed"] = record.mean_joint_speed;
+            out["mean_self_motion_speed"] = record.mean_self_motion_speed;
+            out["max_self_motion_speed"] = record.max_self_motion_speed;
+            out["mean_commanded_self_motion_speed"] = record.mean_commanded_self_motion_speed;
+            out["max_commanded_self_motion_speed"] = record.max_commanded_self_motion_speed;
+            out["friction_power"] = record.friction_power;
+            out["self_motion_friction_power"] = record.self_motion_friction_power;
+            return out;
+        },
+        "hand_position"_a, "hand_velocity"_a, "normal"_a,
+        "Moves the hand along the reference (one row per period, (N, 3) in [m] and [m/s]) keeping the tool axis "
+        "along normal (unit, base frame). Returns {'samples': (M, 14) rows t, p(3), quaternion wxyz, force(3), "
+        "torque(3) of the hand on the tool (base frame, tool point), 'rejected_steps', 'limited_steps', "
+        "'max_tool_speed' [m/s], 'mean_joint_speed' [rad/s], the self-motion qd_s = N qd of the arm: "
+        "'mean_self_motion_speed', 'max_self_motion_speed' [rad/s], the step's commanded one: "
+        "'mean_commanded_self_motion_speed', 'max_commanded_self_motion_speed' [rad/s], and the mean joint friction "
+        "power 'friction_power' = tau_f . qd and 'self_motion_friction_power' = tau_f . qd_s [W]}.");
+    hands_on.def_property_readonly("q", [](const nm::HandsOnSimulation& h) { return vector_out(h.q()); }, "Arm q [rad].");
+    hands_on.def_property_readonly("qd", [](const nm::HandsOnSimulation& h) { return vector_out(h.qd()); }, "Arm qd [rad/s].");
+    hands_on.def_property_readonly("q_desired", [](const nm::HandsOnSimulation& h) { return vector_out(h.q_desired()); },
+                                   "Last null-space target q_D [rad].");
+
+    py::class_<PyTorqueController> torque_controller(m, "RobotTorqueController", R"doc(
+The robot's own 1 kHz joint-torque law: tau_cmd = b + g + N^T (K (q_D - q) - D qd), D_i = 2 zeta
+sqrt(K_d A_ii), with b + g, A and the dynamically consistent null-space projector N of the tool from
+the robot's model (zero Cartesian stiffness and damping). The torque is meant to be held for one
+control period. The same law drives HandsOnSimulation's arm.
+
+RobotTorqueController(robot, *, stiffness=100 [Nm/rad], damping_ratio=0.1, damping_stiffness=100 [Nm/rad],
+friction=None, self_motion_friction="off", tool_acceleration=False).
+)doc");
+    torque_controller.def(py::init([](py::object robot, double stiffness, double damping_ratio, double damping_stiffness,
+                                      py::object friction, const std::string& self_motion_friction,
+                                      bool tool_acceleration) {
+                              const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
+                              auto f = shared_arg<nm::FrictionModel>(friction, "friction", "a FrictionModel or None", true);
+                              return std::make_unique<PyTorqueController>(
+                                  r.model, nm::NullSpaceImpedance{stiffness, damping_ratio, damping_stiffness}, f,
+                                  nm::TorqueCompensation{self_motion_friction_arg(self_motion_friction), tool_acceleration});
+                          }),
+                          "robot"_a, py::kw_only(), "stiffness"_a = 100.0, "damping_ratio"_a = 0.1,
+                          "damping_stiffness"_a = 100.0, "friction"_a = py::none(),
+                          "self_motion_friction"_a = self_motion_friction_name(nm::TorqueCompensation{}.self_motion_friction),
+                          "tool_acceleration"_a = nm::TorqueCompensation{}.tool_acceleration,
+                          "friction: the robot's model of its joint friction (None: none) for self_motion_friction: "
+                          "tau += tau_f(qd_h + qd_s) - tau_f(qd_h), qd_s the measured ('measured') or the step's "
+                          "('commanded') self-motion velocity, or 'off'; "
+                          "tool_acceleration: tau += J^T (-Lambda dJ/dt qd) (robot_torque.hpp).");
+    torque_controller.def(
+        "torque",
+        [](PyTorqueController& c, py::handle q, py::handle qd, py::handle q_desired) {
+            const int n = c.controller.dof();
+            const Vector qv = to_vector(q, "q", n), qdv = to_vector(qd, "qd", n), target = to_vector(q_desired, "q_desired", n);
+            c.controller.compute(*c.data, qv, qdv, target);
+            return vector_out(c.controller.torque());
+        },
+        "q"_a, "qd"_a, "q_desired"_a,
+        "tau_cmd (n,) in [Nm] at the measured q [rad], qd [rad/s] towards the null-space target q_desired [rad].");
+    torque_controller.def(
+        "torque_from_step",
+        [](PyTorqueController& c, nm::RealtimeStep& step, py::handle q, py::handle qd) {
+            const int n = c.controller.dof();
+            if (step.simulation()->model()->dof() != n) {
+                throw py::value_error("step is for a robot with " + std::to_string(step.simulation()->model()->dof()) +
+                                      " joints, the controller has " + std::to_string(n));
+            }
+            const Vector qv = to_vector(q, "q", n), qdv = to_vector(qd, "qd", n);
+            nm::compute_kinematics(*c.controller.model(), *c.data, qv);
+            const KDL::Frame& pose = c.data->tool_pose;
+            double x, y, z, w;
+            pose.M.GetQuaternion(x, y, z, w);
+            const nm::StepStatus status =
+                step.step(Eigen::Vector3d(pose.p.x(), pose.p.y(), pose.p.z()), Eigen::Vector4d(w, x, y, z), qv.data());
+            c.controller.compute(*c.data, qv, qdv, step.q_desired(), step.self_motion_velocity());
+            return py::make_tuple(vector_out(c.controller.torque()),
+                                  py::reinterpret_borrow<py::object>(status_objects()[static_cast<std::size_t>(status)]));
+        },
+        "step"_a, "q"_a, "qd"_a,
+        "One control period as on the robot: the tool pose measured by the robot's model at q feeds the "
+        "RealtimeStep (q as its measured q), whose q_desired is the target of tau_cmd. Returns (tau_cmd (n,) in "
+        "[Nm], StepStatus).");
+    torque_controller.def_property_readonly("stiffness", [](const PyTorqueController& c) { return c.controller.impedance().stiffness; },
+                                            "K, in [Nm/rad].");
+    torque_controller.def_property_readonly("damping_ratio", [](const PyTorqueController& c) { return c.controller.impedance().damping_ratio; },
+                                            "zeta.");
+    torque_controller.def_property_readonly("damping_stiffness",
+                                            [](const PyTorqueController& c) { return c.controller.impedance().damping_stiffness; },
+                                            "K_d of the damping law, in [Nm/rad].");
+    torque_controller.def_property_readonly("dof", [](const PyTorqueController& c) { return c.controller.dof(); },
+                                            "Number of joints (n).");
+    torque_controller.def("__repr__", [](const PyTorqueController& c) {
+        const nm::NullSpaceImpedance& i = c.controller.impedance();
+        return "RobotTorqueController(stiffness=" + number(i.stiffness) + ", damping_ratio=" + number(i.damping_ratio) +
+               ", damping_stiffness=" + number(i.damping_stiffness) + ")";
+    });
+
+    py::class_<nm::HandImpedance> hand(m, "HandImpedance", R"doc(
+The simulated hand holding the tool: a spring-damper from the hand's reference to the tool point,
+w = [K_h (x_h - x) + D_h (v_h - v);  K_r (a x n) - D_r (w - (w.a) a)] with a the tool axis and n the
+target normal it is kept along (rotation about the tool axis is free). HandsOnSimulation's hand.
+
+HandImpedance(stiffness=300 [N/m], damping=15 [N s/m], tilt_stiffness=2 [Nm/rad], tilt_damping=0.1 [Nm s/rad]).
+)doc");
+    hand.def(py::init([](double stiffness, double damping, double tilt_stiffness, double tilt_damping) {
+                 nm::HandImpedance h{positive(stiffness, "stiffness", true), positive(damping, "damping", true),
+                                     positive(tilt_stiffness, "tilt_stiffness", true),
+                                     positive(tilt_damping, "tilt_damping", true)};
+                 return h;
+             }),
+             "stiffness"_a = 300.0, "damping"_a = 15.0, "tilt_stiffness"_a = 2.0, "tilt_damping"_a = 0.1);
+    checked_field(hand, "stiffness", &nm::HandImpedance::stiffness, true, "K_h, in [N/m].");
+    checked_field(hand, "damping", &nm::HandImpedance::damping, true, "D_h, in [N s/m].");
+    checked_field(hand, "tilt_stiffness", &nm::HandImpedance::tilt_stiffness, true, "K_r, in [Nm/rad].");
+    checked_field(hand, "tilt_damping", &nm::HandImpedance::tilt_damping, true, "D_r, in [Nm s/rad].");
+    hand.def(
+        "wrench",
+        [](const nm::HandImpedance& h, py::handle tool_position, py::handle tool_axis, py::handle tool_twist,
+           py::handle hand_position, py::handle hand_velocity, py::handle normal) {
+            const Eigen::Vector3d p = to_vector(tool_position, "tool_position", 3), a = to_vector(tool_axis, "tool_axis", 3);
+            const Eigen::Matrix<double, 6, 1> twist = to_vector(tool_twist, "tool_twist", 6);
+            const Eigen::Vector3d hp = to_vector(hand_position, "hand_position", 3),
+                                  hv = to_vector(hand_velocity, "hand_velocity", 3), n = to_vector(normal, "normal", 3);
+            Eigen::Matrix<double, 6, 1> wrench;
+            nm::Matrix6d damping;
+            nm::hand_wrench(h, p, a, twist, hp, hv, n, wrench, damping);
+            return vector_out(wrench);
+        },
+        "tool_position"_a, "tool_axis"_a, "tool_twist"_a, "hand_position"_a, "hand_velocity"_a, "normal"_a,
+        "The hand's wrench on the tool point (6,) [N; Nm], base frame, from the tool position [m], its unit axis, "
+        "its twist [m/s; rad/s], the hand's reference position [m] and velocity [m/s] and the target normal (unit).");
+    hand.def("__repr__", [](const nm::HandImpedance& h) {
+        return "HandImpedance(stiffness=" + number(h.stiffness) + ", damping=" + number(h.damping) +
+               ", tilt_stiffness=" + number(h.tilt_stiffness) + ", tilt_damping=" + number(h.tilt_damping) + ")";
+    });
+}
+
+}  // namespace natmotion_python

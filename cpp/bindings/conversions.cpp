@@ -164,16 +164,6 @@ double bound(double v, const std::string& name) {
     return v;
 }
 
-void check_limits(const nm::RobotModel& model, const Vector& q, const std::string& name) {
-    for (Eigen::Index i = 0; i < q.size(); ++i) {
-        if (q[i] < model.lower_limits[i] || q[i] > model.upper_limits[i]) {
-            throw py::value_error(name + "[" + std::to_string(i) + "] = " + number(q[i]) +
-                                  " is outside the joint limits [" + number(model.lower_limits[i]) + ", " +
-                                  number(model.upper_limits[i]) + "]");
-        }
-    }
-}
-
 // ------------------------------------------------------------------------------------------------
 // Output conversion
 

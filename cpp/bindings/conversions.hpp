@@ -48,8 +48,6 @@ int check_dof(int dof);
 double positive(double v, const std::string& name, bool zero_ok = false);
 //! v > 0, +infinity allowed (a bound switched off); ValueError naming the field otherwise.
 double bound(double v, const std::string& name);
-//! The joint limits of robot `r` hold for q (checked entry by entry, named).
-void check_limits(const nm::RobotModel& model, const Vector& q, const std::string& name);
 
 //! obj as a reference to the bound class T; TypeError naming the argument otherwise.
 template <class T>

@@ -30,46 +30,21 @@ struct PyActiveStrategy : nm::ActiveStrategy {
     std::shared_ptr<nm::FrictionModel> friction;
 };
 
-//! ElbowUpStrategy that knows its dof (the core class does not expose it).
-struct PyElbowUpStrategy : nm::ElbowUpStrategy {
-    PyElbowUpStrategy(const Robot& r, nm::SentisGains gains, int elbow_joint)
-        : nm::ElbowUpStrategy(r.model, gains, elbow_joint), dof(r.dof()) {}
-    int dof;
-};
-
-//! Joints of a strategy, or -1 when it works with any number (DampedStrategy).
-int strategy_dof(const nm::RedundancyStrategy& s) {
-    if (auto* a = dynamic_cast<const nm::ActiveStrategy*>(&s)) return static_cast<int>(a->last_gradient().size());
-    if (auto* f = dynamic_cast<const nm::FixedPostureStrategy*>(&s)) return static_cast<int>(f->target().size());
-    if (auto* e = dynamic_cast<const PyElbowUpStrategy*>(&s)) return e->dof;
-    return -1;
+//! The strategy argument (its dof against the task's is checked by the core's PostureTask).
+std::shared_ptr<nm::RedundancyStrategy> strategy_arg(py::handle obj) {
+    return shared_arg<nm::RedundancyStrategy>(obj, "strategy", "a RedundancyStrategy");
 }
 
-std::shared_ptr<nm::RedundancyStrategy> strategy_arg(py::handle obj, int dof, const std::string& name = "strategy") {
-    auto s = shared_arg<nm::RedundancyStrategy>(obj, name, "a RedundancyStrategy");
-    const int n = strategy_dof(*s);
-    if (n >= 0 && n != dof) {
-        throw py::value_error(name + " (" + s->name() + ") is for " + std::to_string(n) + " joints, expected " +
-                              std::to_string(dof));
-    }
-    return s;
-}
-
-std::vector<std::shared_ptr<nm::Task>> task_list(py::handle tasks, int dof) {
+//! The tasks argument (their number and sizes are checked by the core's NullSpaceController).
+std::vector<std::shared_ptr<nm::Task>> task_list(py::handle tasks) {
     if (!py::isinstance<py::iterable>(tasks) || py::isinstance<py::str>(tasks) || py::isinstance<nm::Task>(tasks)) {
         throw py::type_error("tasks must be a sequence of Task (highest priority first), got " + type_name(tasks));
     }
     std::vector<std::shared_ptr<nm::Task>> out;
     for (py::handle t : tasks) {
         const std::string name = "tasks[" + std::to_string(out.size()) + "]";
-        auto task = shared_arg<nm::Task>(t, name, "a Task");
-        if (auto* p = dynamic_cast<const nm::PostureTask*>(task.get()); p && p->dimension() != dof) {
-            throw py::value_error(name + " (PostureTask) has dof " + std::to_string(p->dimension()) +
-                                  ", but the robot has " + std::to_string(dof) + " joints");
-        }
-        out.push_back(std::move(task));
+        out.push_back(shared_arg<nm::Task>(t, name, "a Task"));
     }
-    if (out.empty()) throw py::value_error("tasks must hold at least one Task");
     return out;
 }
 
@@ -220,7 +195,7 @@ damping_ratio: zeta (finite, >= 0; default 0.1).
     fixed.def_property_readonly("target", [](const nm::FixedPostureStrategy& s) { return vector_out(s.target()); },
                                 "The posture q* (n,), in [rad].");
 
-    py::class_<PyElbowUpStrategy, nm::RedundancyStrategy, std::shared_ptr<PyElbowUpStrategy>> elbow(
+    py::class_<nm::ElbowUpStrategy, nm::RedundancyStrategy, std::shared_ptr<nm::ElbowUpStrategy>> elbow(
         m, "ElbowUpStrategy", R"doc(
 The 'elbow_up' strategy: keeps the elbow away from a work area below it by gradient descent (20)
 on c = -z_elbow(q), the negated height in [m] of the origin of the link frame after joint
@@ -236,7 +211,7 @@ elbow_joint: index of the elbow joint in [0, dof), or -1 for the middle joint (d
                       throw py::value_error("elbow_joint must be -1 (the middle joint) or in [0, " +
                                             std::to_string(r.dof()) + "), got " + std::to_string(elbow_joint));
                   }
-                  return std::make_shared<PyElbowUpStrategy>(r, gains_arg(g), elbow_joint);
+                  return std::make_shared<nm::ElbowUpStrategy>(r.model, gains_arg(g), elbow_joint);
               }),
               "robot"_a, "gains"_a = nm::SentisGains{}, "elbow_joint"_a = -1,
               "ElbowUpStrategy(robot, gains=SentisGains(), elbow_joint=-1).");
@@ -302,8 +277,7 @@ redundancy strategy.
 PostureTask(dof, strategy): dof joints (the robot's); strategy: a RedundancyStrategy for dof joints.
 )doc");
     posture.def(py::init([](int dof, py::object s) {
-                    check_dof(dof);
-                    return std::make_shared<nm::PostureTask>(dof, strategy_arg(s, dof));
+                    return std::make_shared<nm::PostureTask>(dof, strategy_arg(s));
                 }),
                 "dof"_a, "strategy"_a, "PostureTask(dof, strategy).");
     posture.def_property_readonly("strategy", &nm::PostureTask::strategy, "The RedundancyStrategy.");
@@ -326,7 +300,7 @@ compute() evaluates into the controller's own workspace; the quantities of the l
 )doc");
     controller.def(py::init([](py::object robot, py::object tasks, double threshold) {
                        const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
-                       auto list = task_list(tasks, r.dof());
+                       auto list = task_list(tasks);
                        return std::make_shared<PyController>(robot, r, std::move(list),
                                                              positive(threshold, "singular_threshold"));
                    }),
@@ -337,7 +311,7 @@ compute() evaluates into the controller's own workspace; the quantities of the l
         [](py::object robot, py::object s) {
             const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
             // The task list of the core's two_task, in a controller with its own workspace.
-            const auto core = nm::NullSpaceController::two_task(r.model, strategy_arg(s, r.dof()));
+            const auto core = nm::NullSpaceController::two_task(r.model, strategy_arg(s));
             return std::make_shared<PyController>(robot, r, core->tasks(), nm::kFullSingularThreshold);
         },
         "robot"_a, "strategy"_a,

@@ -23,12 +23,7 @@ struct OperationalSpace {
     bool damped_v = false, damped_w = false, damped = false;
 };
 
-OperationalSpace operational_space(Robot& r, py::handle q_obj) {
-    const Vector q = r.q(q_obj);
-    nm::compute_operational_space(*r.model, *r.data, q);
-    r.require_invertible_mass_matrix(q);
-    const nm::Data& d = *r.data;
-    OperationalSpace os;
+void copy_operational_space(const nm::Data& d, const Vector& q, OperationalSpace& os) {
     os.q = q;
     os.tool_pose = frame_matrix(d.tool_pose);
     os.jacobian = d.jacobian;
@@ -46,6 +41,18 @@ OperationalSpace operational_space(Robot& r, py::handle q_obj) {
     os.damped_v = d.lambda_v.damped();
     os.damped_w = d.lambda_w.damped();
     os.damped = d.lambda.damped();
+}
+
+OperationalSpace operational_space(const Robot& r, py::handle q_obj) {
+    const Vector q = r.q(q_obj);
+    const Robot::Workspace w(r);
+    OperationalSpace os;
+    {
+        py::gil_scoped_release release;  // touches no Python object: threads evaluate in parallel
+        nm::compute_operational_space(*r.model, *w, q);
+        copy_operational_space(*w, q, os);
+    }
+    w.require_invertible_mass_matrix(q);
     return os;
 }
 
@@ -126,23 +133,25 @@ damped flags).
 
     robot.def(
         "forward_kinematics",
-        [](Robot& r, py::handle q) {
-            nm::compute_kinematics(*r.model, *r.data, r.q(q));
-            return matrix_out(frame_matrix(r.data->tool_pose));
+        [](const Robot& r, py::handle q) {
+            const Robot::Workspace w(r);
+            nm::compute_kinematics(*r.model, *w, r.q(q));
+            return matrix_out(frame_matrix(w->tool_pose));
         },
         "q"_a, "Tool frame in the base frame at q: 4x4 homogeneous transform (position in [m]).");
     robot.def(
         "body_positions",
-        [](Robot& r, py::handle q) {
-            nm::compute_kinematics(*r.model, *r.data, r.q(q));
+        [](const Robot& r, py::handle q) {
+            const Robot::Workspace w(r);
+            nm::compute_kinematics(*r.model, *w, r.q(q));
             const int n = r.model->dof();
             Eigen::MatrixXd p(n + 2, 3);
             p.row(0).setZero();
             for (int i = 0; i < n; ++i) {
-                const KDL::Vector& v = r.data->body_frames[i].p;
+                const KDL::Vector& v = w->body_frames[i].p;
                 p.row(i + 1) << v.x(), v.y(), v.z();
             }
-            p.row(n + 1) << r.data->tool_pose.p.x(), r.data->tool_pose.p.y(), r.data->tool_pose.p.z();
+            p.row(n + 1) << w->tool_pose.p.x(), w->tool_pose.p.y(), w->tool_pose.p.z();
             return matrix_out(p);
         },
         "q"_a,
@@ -150,70 +159,86 @@ damped flags).
         "(for stick drawings).");
     robot.def(
         "jacobian",
-        [](Robot& r, py::handle q) {
-            nm::compute_kinematics(*r.model, *r.data, r.q(q));
-            return matrix_out(r.data->jacobian);
+        [](const Robot& r, py::handle q) {
+            const Robot::Workspace w(r);
+            nm::compute_kinematics(*r.model, *w, r.q(q));
+            return matrix_out(w->jacobian);
         },
         "q"_a,
         "Geometric Jacobian J = [Jv; Jw] of the tool point at q (6, n), linear rows first, in the base frame: "
         "[v; w] = J qd with v in [m/s], w in [rad/s].");
     robot.def(
         "mass_matrix",
-        [](Robot& r, py::handle q) {
-            nm::compute_mass_matrix(*r.model, *r.data, r.q(q));
-            return matrix_out(r.data->mass_matrix);
+        [](const Robot& r, py::handle q) {
+            const Robot::Workspace w(r);
+            nm::compute_mass_matrix(*r.model, *w, r.q(q));
+            return matrix_out(w->mass_matrix);
         },
         "q"_a, "Joint-space mass matrix A(q) (n, n), in [kg m^2] for revolute joints.");
     robot.def(
         "coriolis",
-        [](Robot& r, py::handle q, py::handle qd) {
+        [](const Robot& r, py::handle q, py::handle qd) {
             const Vector qv = r.q(q);
             const Vector qdv = r.qd(qd);
-            nm::compute_coriolis(*r.model, *r.data, qv, qdv);
-            return vector_out(r.data->coriolis);
+            const Robot::Workspace w(r);
+            nm::compute_coriolis(*r.model, *w, qv, qdv);
+            return vector_out(w->coriolis);
         },
         "q"_a, "qd"_a,
         "Coriolis and centrifugal torques b(q, qd) = C(q, qd) qd (n,), in [Nm]; qd in [rad/s].");
     robot.def(
         "gravity_torque",
-        [](Robot& r, py::handle q) {
-            nm::compute_gravity(*r.model, *r.data, r.q(q));
-            return vector_out(r.data->gravity_torque);
+        [](const Robot& r, py::handle q) {
+            const Robot::Workspace w(r);
+            nm::compute_gravity(*r.model, *w, r.q(q));
+            return vector_out(w->gravity_torque);
         },
         "q"_a, "Gravity torques g(q) (n,), in [Nm]: the torques that hold the arm still against gravity.");
     robot.def("operational_space", &operational_space, "q"_a,
               "Every operational-space quantity of the tool point at q (docs/method.md eqs. 2-5), as an "
-              "OperationalSpace.");
+              "OperationalSpace. Releases the GIL while it computes (threads may share the Robot).");
     robot.def(
         "mass_matrix_derivatives",
-        [](Robot& r, py::handle q) {
-            nm::compute_derivatives(*r.model, *r.data, r.q(q));
+        [](const Robot& r, py::handle q) {
+            const Vector qv = r.q(q);
+            const Robot::Workspace w(r);
+            {
+                py::gil_scoped_release release;
+                nm::compute_derivatives(*r.model, *w, qv);
+            }
             const int n = r.dof();
             py::array_t<double> out({n, n, n});
             auto o = out.mutable_unchecked<3>();
             for (int k = 0; k < n; ++k) {
                 for (int i = 0; i < n; ++i) {
-                    for (int j = 0; j < n; ++j) o(k, i, j) = r.data->dmass_dq[k](i, j);
+                    for (int j = 0; j < n; ++j) o(k, i, j) = w->dmass_dq[k](i, j);
                 }
             }
             return out;
         },
-        "q"_a, "Analytic partial derivatives of A(q): array (n, n, n) with [k] = dA/dq_k, in [kg m^2/rad].");
+        "q"_a, "Analytic partial derivatives of A(q): array (n, n, n) with [k] = dA/dq_k, in [kg m^2/rad]. Releases the "
+        "GIL while it computes.");
     robot.def(
         "jacobian_derivatives",
-        [](Robot& r, py::handle q) {
-            nm::compute_derivatives(*r.model, *r.data, r.q(q));
+        [](const Robot& r, py::handle q) {
+            const Vector qv = r.q(q);
+            const Robot::Workspace w(r);
+            {
+                py::gil_scoped_release release;
+                nm::compute_derivatives(*r.model, *w, qv);
+            }
             const int n = r.dof();
             py::array_t<double> out({n, 6, n});
             auto o = out.mutable_unchecked<3>();
             for (int k = 0; k < n; ++k) {
                 for (int i = 0; i < 6; ++i) {
-                    for (int j = 0; j < n; ++j) o(k, i, j) = r.data->djacobian_dq[k](i, j);
+                    for (int j = 0; j < n; ++j) o(k, i, j) = w->djacobian_dq[k](i, j);
                 }
             }
             return out;
         },
-        "q"_a, "Analytic partial derivatives of the tool Jacobian: array (n, 6, n) with [k] = dJ/dq_k.");
+        "q"_a, "Analytic partial derivatives of the tool Jacobian: array (n, 6, n) with [k] = dJ/dq_k. Releases the GIL "
+        "while it computes.");
 }
 
 }  // namespace natmotion_python

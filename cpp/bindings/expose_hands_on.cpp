@@ -125,7 +125,8 @@ tool_acceleration_compensation: it adds J^T (-Lambda dJ/dt qd) (robot_torque.hpp
         "'max_tool_speed' [m/s], 'mean_joint_speed' [rad/s], the self-motion qd_s = N qd of the arm: "
         "'mean_self_motion_speed', 'max_self_motion_speed' [rad/s], the step's commanded one: "
         "'mean_commanded_self_motion_speed', 'max_commanded_self_motion_speed' [rad/s], and the mean joint friction "
-        "power 'friction_power' = tau_f . qd and 'self_motion_friction_power' = tau_f . qd_s [W]}.");
+        "power 'friction_power' = tau_f . qd and 'self_motion_friction_power' = tau_f . qd_s [W]}. Releases the GIL "
+        "while it runs: meanwhile no other thread may use this HandsOnSimulation or its step.");
     hands_on.def_property_readonly("q", [](const nm::HandsOnSimulation& h) { return vector_out(h.q()); }, "Arm q [rad].");
     hands_on.def_property_readonly("qd", [](const nm::HandsOnSimulation& h) { return vector_out(h.qd()); }, "Arm qd [rad/s].");
     hands_on.def_property_readonly("q_desired", [](const nm::HandsOnSimulation& h) { return vector_out(h.q_desired()); },

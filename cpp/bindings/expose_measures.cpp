@@ -74,6 +74,13 @@ std::vector<nm::MeasureTerm> term_list(py::handle terms) {
     return out;
 }
 
+//! c(q) and dc/dq without the GIL, on a copy of the measure (normalize_at may change the Measure meanwhile).
+double value_and_gradient(const PyMeasure& pm, nm::Data& data, const Vector& q, Vector& gradient) {
+    const nm::Measure measure = pm.measure;
+    py::gil_scoped_release release;
+    return measure.value_and_gradient(*pm.robot->model, data, q, gradient);
+}
+
 }  // namespace
 
 void bind_measures(py::module_& m) {
@@ -194,8 +201,8 @@ A posture measure c(q) = sum_t weight_t * value_t(q) / scale_t (docs/method.md e
 minimised, with its exact gradient dc/dq.
 
 Measure(robot, terms, friction=None)
-robot: the Robot the measure is evaluated on (kept alive by the measure; evaluations use and
-    overwrite the robot's workspace).
+robot: the Robot the measure is evaluated on (kept alive by the measure; each evaluation uses a
+    workspace of the robot's, see Robot).
 terms: a MeasureTerm or a sequence of MeasureTerm (at least one).
 friction: a FrictionModel with robot.dof joints; required when a friction term is present.
 Raises ValueError for an empty or invalid term list or a missing or mis-sized friction model.
@@ -208,8 +215,9 @@ Raises ValueError for an empty or invalid term list or a missing or mis-sized fr
     measure.def(
         "value", [](const PyMeasure& pm, py::handle q) {
             const Vector qv = pm.robot->q(q);
-            const double c = pm.measure.value(*pm.robot->model, *pm.robot->data, qv);
-            pm.robot->require_invertible_mass_matrix(qv);
+            const Robot::Workspace w(*pm.robot);
+            const double c = pm.measure.value(*pm.robot->model, *w, qv);
+            w.require_invertible_mass_matrix(qv);
             return c;
         },
         "q"_a, "c(q), in the units of the terms divided by their scales.");
@@ -218,26 +226,29 @@ Raises ValueError for an empty or invalid term list or a missing or mis-sized fr
         [](const PyMeasure& pm, py::handle q) {
             const Vector qv = pm.robot->q(q);
             Vector g(pm.robot->dof());
-            const double c = pm.measure.value_and_gradient(*pm.robot->model, *pm.robot->data, qv, g);
-            pm.robot->require_invertible_mass_matrix(qv);
+            const Robot::Workspace w(*pm.robot);
+            const double c = value_and_gradient(pm, *w, qv, g);
+            w.require_invertible_mass_matrix(qv);
             return py::make_tuple(c, vector_out(g));
         },
-        "q"_a, "(c(q), dc/dq) with the exact analytic gradient (n,) per [rad].");
+        "q"_a, "(c(q), dc/dq) with the exact analytic gradient (n,) per [rad]. Releases the GIL while it computes.");
     measure.def(
         "gradient",
         [](const PyMeasure& pm, py::handle q) {
             const Vector qv = pm.robot->q(q);
             Vector g(pm.robot->dof());
-            pm.measure.value_and_gradient(*pm.robot->model, *pm.robot->data, qv, g);
+            const Robot::Workspace w(*pm.robot);
+            value_and_gradient(pm, *w, qv, g);
             return vector_out(g);
         },
-        "q"_a, "dc/dq (n,), the exact analytic gradient.");
+        "q"_a, "dc/dq (n,), the exact analytic gradient. Releases the GIL while it computes.");
     measure.def(
         "term_values",
         [](const PyMeasure& pm, py::handle q) {
             const Vector qv = pm.robot->q(q);
             Vector values(static_cast<Eigen::Index>(pm.measure.terms().size()));
-            pm.measure.value(*pm.robot->model, *pm.robot->data, qv, values.data());
+            const Robot::Workspace w(*pm.robot);
+            pm.measure.value(*pm.robot->model, *w, qv, values.data());
             return vector_out(values);
         },
         "q"_a, "The raw value of each term at q (unweighted, unscaled; SI units as in MeasureTerm).");
@@ -245,7 +256,8 @@ Raises ValueError for an empty or invalid term list or a missing or mis-sized fr
         "normalize_at",
         [](PyMeasure& pm, py::handle q) {
             const Vector qv = pm.robot->q(q);
-            pm.measure.normalize_at(*pm.robot->model, *pm.robot->data, qv);
+            const Robot::Workspace w(*pm.robot);
+            pm.measure.normalize_at(*pm.robot->model, *w, qv);
         },
         "q"_a,
         "Set every term's scale to |value_t(q)| (1 where that is zero or not finite; joint_limits keeps 1), so "

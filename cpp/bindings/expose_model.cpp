@@ -70,6 +70,48 @@ options, ValueError for malformed tool/gravity arrays)doc";
 
 }  // namespace
 
+Robot::Workspace::Workspace(const Robot& robot) : robot_(robot) {
+    std::lock_guard<std::mutex> lock(robot.mutex_);
+    if (robot.pool_.empty()) {
+        data_ = std::make_unique<nm::Data>(robot.model);
+    } else {
+        data_ = std::move(robot.pool_.back());
+        robot.pool_.pop_back();
+    }
+    if (data_->lambda_v.threshold() != robot.block_threshold_ || data_->lambda.threshold() != robot.full_threshold_) {
+        nm::set_singular_thresholds(*data_, robot.block_threshold_, robot.full_threshold_);
+    }
+}
+
+Robot::Workspace::~Workspace() {
+    std::lock_guard<std::mutex> lock(robot_.mutex_);
+    robot_.pool_.push_back(std::move(data_));
+}
+
+void Robot::Workspace::require_invertible_mass_matrix(const Vector& q) const {
+    if (data_->has_mass_matrix && data_->mass_q == q && !data_->mass_matrix_invertible) {
+        throw py::value_error("the mass matrix A(q) is not positive definite at this q (a joint moves no inertia)");
+    }
+}
+
+double Robot::block_singular_threshold() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return block_threshold_;
+}
+
+double Robot::full_singular_threshold() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return full_threshold_;
+}
+
+void Robot::set_singular_thresholds(double block, double full) {
+    nm::Data probe(model);
+    nm::set_singular_thresholds(probe, block, full);  // the core's validation
+    std::lock_guard<std::mutex> lock(mutex_);
+    block_threshold_ = block;
+    full_threshold_ = full;
+}
+
 py::class_<Robot> bind_model(py::module_& m) {
     py::class_<Robot> robot(m, "Robot", R"doc(
 A serial chain loaded from a URDF (base link to tip link, with an optional tool transform), with
@@ -77,8 +119,10 @@ its own preallocated workspace. Create one with Robot.from_urdf or Robot.from_ur
 natmotion.models.lwr4plus()).
 
 Every method takes the joint configuration q (dof entries, in [rad], or [m] for prismatic joints).
-A Robot is not thread-safe: its workspace is shared by its methods and by every Measure made
-for it.
+Threads may share a Robot: each evaluation on it (its methods, those of every Measure made for it)
+uses a workspace of its own, one per evaluation running at once. operational_space(), the
+derivatives, Measure.value_and_gradient() / gradient() and optimize_posture() release the GIL while
+they compute, so such calls from several threads run in parallel.
 )doc");
     robot.def_static(
         "from_urdf",
@@ -130,24 +174,14 @@ for it.
     robot.def_property_readonly("lumped_links", [](const Robot& r) { return r.model->lumped_links; },
                                 "Names of the off-chain links lumped into a chain link.");
     robot.def_property(
-        "block_singular_threshold", [](const Robot& r) { return r.data->lambda_v.threshold(); },
-        [](Robot& r, double t) {
-            if (!(std::isfinite(t) && t > 0.0)) {
-                throw py::value_error("block_singular_threshold must be finite and > 0, got " + number(t));
-            }
-            nm::set_singular_thresholds(*r.data, t, r.data->lambda.threshold());
-        },
+        "block_singular_threshold", &Robot::block_singular_threshold,
+        [](Robot& r, double t) { r.set_singular_thresholds(t, r.full_singular_threshold()); },
         "Eigenvalue of Lambda_v^-1 [1/kg] and of Lambda_w^-1 [1/(kg m^2)] below which Lambda_v and Lambda_w are "
         "damped (default 1e-3: an effective mass of 1000 kg, an inertia of 1000 kg m^2). Applies to everything "
         "evaluated on this Robot.");
     robot.def_property(
-        "full_singular_threshold", [](const Robot& r) { return r.data->lambda.threshold(); },
-        [](Robot& r, double t) {
-            if (!(std::isfinite(t) && t > 0.0)) {
-                throw py::value_error("full_singular_threshold must be finite and > 0, got " + number(t));
-            }
-            nm::set_singular_thresholds(*r.data, r.data->lambda_v.threshold(), t);
-        },
+        "full_singular_threshold", &Robot::full_singular_threshold,
+        [](Robot& r, double t) { r.set_singular_thresholds(r.block_singular_threshold(), t); },
         "Eigenvalue of the full 6x6 Lambda^-1 (SI units, mixed) below which Lambda, J_bar and N are damped "
         "(default 1e-6). Applies to everything evaluated on this Robot.");
 

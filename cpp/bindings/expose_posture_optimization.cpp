@@ -151,17 +151,18 @@ Result of optimize_posture(): the local optimum of the measure for the tool pose
                                       " joints, robot has " + std::to_string(r.dof()));
             }
             const Vector q = to_vector(q0, "q0", r.dof());
-            check_limits(*r.model, q, "q0");
             const auto o = object_arg<nm::PostureOptimizationOptions>(options, "options", "a PostureOptimizationOptions");
+            const nm::Measure measure_copy = pm.measure;  // normalize_at may change the Measure meanwhile
             py::gil_scoped_release release;  // long-running, touches no Python object: threads may run studies
-            return nm::optimize_posture(r.model, pm.measure, q, o);
+            return nm::optimize_posture(r.model, measure_copy, q, o);
         },
         "robot"_a, "measure"_a, "q0"_a, "options"_a = nm::PostureOptimizationOptions{},
         "Local optimum of the measure for the tool pose of q0 (docs/method.md eqs. 19-20). method simulation: the arm is "
         "simulated under the controller (22) with the active strategy while the real-time step holds the tool at "
         "the pose of q0, until it comes to rest (or max_time); method kinematic: steepest descent along the "
         "self-motion with pose correction. q0 in [rad], within the joint limits. Returns a "
-        "PostureOptimizationResult.");
+        "PostureOptimizationResult. Releases the GIL while it runs: threads may optimise on one Robot and Measure "
+        "in parallel.");
 }
 
 }  // namespace natmotion_python

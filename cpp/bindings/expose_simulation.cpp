@@ -58,9 +58,12 @@ The state starts at q = 0, qd = 0, time 0; use reset().
         "run",
         [](nm::Simulation& s, long long steps) {
             if (steps < 0) throw py::value_error("steps must be >= 0, got " + std::to_string(steps));
+            py::gil_scoped_release release;  // touches no Python object
             for (long long k = 0; k < steps; ++k) s.step();
         },
-        "steps"_a, "Advance `steps` control periods in one C++ loop (returns nothing; read q, qd, time after).");
+        "steps"_a,
+        "Advance `steps` control periods in one C++ loop (returns nothing; read q, qd, time after). Releases the "
+        "GIL while it runs: meanwhile no other thread may use this Simulation, its controller or their strategies.");
     simulation.def(
         "set_tool_wrench",
         [](nm::Simulation& s, py::handle w) { s.set_tool_wrench(to_vector(w, "wrench", 6)); }, "wrench"_a,

@@ -103,7 +103,6 @@ max_search_steps: steps of the search at most (default 400).
         "calibrate_descent",
         [](const Robot& r, const PyMeasure& measure, py::handle q0, double kd, const nm::DescentTiming& t) {
             const Vector q = r.q(q0, "q0");
-            check_limits(*r.model, q, "q0");
             return nm::calibrate_descent(r.model, measure.measure, q, positive(kd, "kd"), t);
         },
         "robot"_a, "measure"_a, "q0"_a, "kd"_a = nm::SentisGains{}.kd, "timing"_a = nm::DescentTiming{},
@@ -113,7 +112,6 @@ max_search_steps: steps of the search at most (default 400).
         "calibrate_elbow_descent",
         [](const Robot& r, py::handle q0, int elbow_joint, double kd, const nm::DescentTiming& t) {
             const Vector q = r.q(q0, "q0");
-            check_limits(*r.model, q, "q0");
             return nm::calibrate_elbow_descent(r.model, q, elbow_joint, positive(kd, "kd"), t);
         },
         "robot"_a, "q0"_a, "elbow_joint"_a = -1, "kd"_a = nm::SentisGains{}.kd, "timing"_a = nm::DescentTiming{},
@@ -270,9 +268,7 @@ or types raise (ValueError / TypeError).
         "reset",
         [](nm::RealtimeStep& r, py::handle q) {
             const nm::RobotModel& model = *r.simulation()->model();
-            const Vector qv = to_vector(q, "q", model.dof());
-            check_limits(model, qv, "q");
-            r.reset(qv);
+            r.reset(to_vector(q, "q", model.dof()));
         },
         "q"_a, "Start (or restart) at q in [rad], at rest: q_desired = q. ValueError for a bad q (size, NaN, limits).");
     realtime.def(

@@ -8,7 +8,11 @@
 // Each concept is bound in its own file (bindings.hpp lists them); conversions.hpp holds the
 // conversions and argument checks they share.
 //
-// The GIL is held throughout: a Robot's Data is shared by everything evaluated on that Robot.
+// Threads: the calls that run long release the GIL while they compute (optimize_posture,
+// Robot.operational_space and the derivatives, Measure.value_and_gradient / gradient, Simulation.run,
+// HandsOnSimulation.run); each says so in its docstring. A Robot is shared safely: its model is read-only
+// and every evaluation leases a workspace (nm::Data) of its own (types.hpp). Other objects (Simulation,
+// RealtimeStep, controllers, strategies) are used by one thread at a time.
 
 #include <pybind11/pybind11.h>
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -14,14 +15,17 @@
 #include "natmotion/friction.hpp"
 #include "natmotion/measures.hpp"
 #include "natmotion/model.hpp"
+#include "natmotion/operational_space.hpp"
 #include "natmotion/strategies.hpp"
 
 namespace natmotion_python {
 
-//! A loaded model and the workspace every evaluation on it uses.
+//! A loaded model and the workspaces the evaluations on it use. The model is shared by every thread;
+//! a workspace (nm::Data) serves one evaluation at a time: each evaluation leases one from the Robot's
+//! pool (made when none is free, so there are as many as evaluations run at once) and gives it back.
+//! Evaluations may so run without the GIL, from any number of threads, on one Robot.
 struct Robot {
-    explicit Robot(std::shared_ptr<const nm::RobotModel> m)
-        : model(std::move(m)), data(std::make_unique<nm::Data>(model)) {}
+    explicit Robot(std::shared_ptr<const nm::RobotModel> m) : model(std::move(m)) {}
 
     int dof() const { return model->dof(); }
     //! q within the magnitude bound of model.hpp (beyond it products overflow), qd likewise.
@@ -29,15 +33,36 @@ struct Robot {
         return within_bound(to_vector(obj, name, dof()), name, nm::kMaxJointPosition, "rad or m");
     }
     Vector qd(py::handle obj) const { return within_bound(to_vector(obj, "qd", dof()), "qd", nm::kMaxSpeed, "rad/s or m/s"); }
-    //! After an evaluation at q: A(q), if it was computed, was positive definite; else ValueError.
-    void require_invertible_mass_matrix(const Vector& q) const {
-        if (data->has_mass_matrix && data->mass_q == q && !data->mass_matrix_invertible) {
-            throw py::value_error("the mass matrix A(q) is not positive definite at this q (a joint moves no inertia)");
-        }
-    }
+
+    //! A workspace of this Robot for one evaluation, with the Robot's singular thresholds. Neither the
+    //! lease nor its end touches a Python object (either may run without the GIL).
+    class Workspace {
+    public:
+        explicit Workspace(const Robot& robot);
+        ~Workspace();
+        Workspace(const Workspace&) = delete;
+        Workspace& operator=(const Workspace&) = delete;
+        nm::Data& operator*() const { return *data_; }
+        nm::Data* operator->() const { return data_.get(); }
+        //! After an evaluation at q: A(q), if it was computed, was positive definite; else ValueError.
+        void require_invertible_mass_matrix(const Vector& q) const;
+
+    private:
+        const Robot& robot_;
+        std::unique_ptr<nm::Data> data_;
+    };
+
+    double block_singular_threshold() const;
+    double full_singular_threshold() const;
+    //! Both thresholds, validated by the core (std::invalid_argument naming the bad one), for every later evaluation.
+    void set_singular_thresholds(double block, double full);
 
     std::shared_ptr<const nm::RobotModel> model;
-    std::unique_ptr<nm::Data> data;
+
+private:
+    mutable std::mutex mutex_;  // guards the pool and the thresholds; held only to take or return a workspace
+    mutable std::vector<std::unique_ptr<nm::Data>> pool_;
+    double block_threshold_ = nm::kBlockSingularThreshold, full_threshold_ = nm::kFullSingularThreshold;
 };
 
 //! A Measure bound to the Robot it was made for (kept alive by py::keep_alive).

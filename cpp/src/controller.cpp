@@ -1,5 +1,6 @@
 #include "natmotion/controller.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "natmotion/dynamics.hpp"
@@ -37,12 +38,12 @@ void ToolTask::set_target(const KDL::Frame& pose, const Eigen::Matrix<double, 6,
 }
 
 PostureTask::PostureTask(int dof, std::shared_ptr<RedundancyStrategy> strategy)
-    : dof_(dof), strategy_(std::move(strategy)), posture_force_(Eigen::VectorXd::Zero(dof)) {
+    : dof_(dof), strategy_(std::move(strategy)), posture_force_(Eigen::VectorXd::Zero(std::max(dof, 0))) {
     if (!strategy_) throw std::invalid_argument("PostureTask needs a strategy");
-    if (dof < 1) throw std::invalid_argument("PostureTask needs dof >= 1");
+    if (dof < 1) throw std::invalid_argument("PostureTask: dof must be >= 1, got " + std::to_string(dof));
     if (strategy_->dof() >= 0 && strategy_->dof() != dof) {
-        throw std::invalid_argument("strategy " + strategy_->name() + " is sized for " + std::to_string(strategy_->dof()) +
-                                    " joints, the posture task for " + std::to_string(dof));
+        throw std::invalid_argument("PostureTask: strategy (" + strategy_->name() + ") is for " +
+                                    std::to_string(strategy_->dof()) + " joints, expected " + std::to_string(dof));
     }
 }
 
@@ -75,15 +76,17 @@ NullSpaceController::NullSpaceController(std::shared_ptr<const RobotModel> model
                                          std::vector<std::shared_ptr<Task>> tasks, double singular_threshold)
     : model_(std::move(model)), tasks_(std::move(tasks)) {
     const int n = model_->dof();
-    if (tasks_.empty()) throw std::invalid_argument("the controller needs at least one task");
+    if (tasks_.empty()) throw std::invalid_argument("tasks must hold at least one Task");
     if (!(singular_threshold > 0.0)) throw std::invalid_argument("singular_threshold must be > 0");
     levels_.reserve(tasks_.size());  // built in place: a Level holds solvers that must not be copied uncomputed
-    for (const auto& task : tasks_) {
-        if (!task) throw std::invalid_argument("a task is null");
-        if (task->dimension() < 1) throw std::invalid_argument("task " + task->name() + " has no rows");
+    for (std::size_t k = 0; k < tasks_.size(); ++k) {
+        const auto& task = tasks_[k];
+        const std::string entry = "tasks[" + std::to_string(k) + "]";
+        if (!task) throw std::invalid_argument(entry + " is null");
+        if (task->dimension() < 1) throw std::invalid_argument(entry + " (" + task->name() + ") has no rows");
         if (dynamic_cast<const PostureTask*>(task.get()) && task->dimension() != n) {
-            throw std::invalid_argument("posture task has " + std::to_string(task->dimension()) + " joints, the robot " +
-                                        std::to_string(n));
+            throw std::invalid_argument(entry + " (PostureTask) has dof " + std::to_string(task->dimension()) +
+                                        ", but the robot has " + std::to_string(n) + " joints");
         }
         levels_.emplace_back(task->dimension(), n, singular_threshold);
     }

@@ -490,7 +490,8 @@ void check_configuration(const RobotModel& model, const Eigen::VectorXd& q, cons
             throw std::invalid_argument(entry + " = " + number(q[i]) + " is beyond the bound " + number(kMaxJointPosition));
         }
         if (q[i] < model.lower_limits[i] || q[i] > model.upper_limits[i]) {
-            throw std::invalid_argument(entry + " is outside the joint limits");
+            throw std::invalid_argument(entry + " = " + number(q[i]) + " is outside the joint limits [" +
+                                        number(model.lower_limits[i]) + ", " + number(model.upper_limits[i]) + "]");
         }
     }
 }

@@ -1,7 +1,9 @@
 #include "natmotion/operational_space.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "natmotion/dynamics.hpp"
 
@@ -37,8 +39,13 @@ void compute_operational_blocks(Data& data, bool linear, bool angular, bool full
 }
 
 void set_singular_thresholds(Data& data, double block_threshold, double full_threshold) {
-    if (!(block_threshold > 0.0 && std::isfinite(block_threshold)) || !(full_threshold > 0.0 && std::isfinite(full_threshold))) {
-        throw std::invalid_argument("singular thresholds must be finite and > 0");
+    for (const auto& [name, threshold] : {std::pair<const char*, double>{"block_singular_threshold", block_threshold},
+                                          std::pair<const char*, double>{"full_singular_threshold", full_threshold}}) {
+        if (!(threshold > 0.0 && std::isfinite(threshold))) {
+            std::ostringstream message;
+            message << name << " must be finite and > 0, got " << threshold;
+            throw std::invalid_argument(message.str());
+        }
     }
     data.lambda_v.set_threshold(block_threshold);
     data.lambda_w.set_threshold(block_threshold);

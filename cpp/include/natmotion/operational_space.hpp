@@ -31,6 +31,7 @@ constexpr double kBlockSingularThreshold = 1e-3;  //!< for Lambda_v^-1 and Lambd
 constexpr double kFullSingularThreshold = 1e-6;   //!< for the 6 x 6 Lambda^-1, SI units
 
 //! Set the eigenvalue thresholds below which Lambda_v, Lambda_w (block) and Lambda (full) are damped (setup time).
+//! Throws std::invalid_argument naming the threshold and its value unless both are finite and > 0.
 void set_singular_thresholds(Data& data, double block_threshold, double full_threshold);
 
 }  // namespace natmotion

@@ -17,7 +17,7 @@ DEB_PACKAGES := build-essential cmake pkg-config libeigen3-dev liborocos-kdl-dev
 TEST_DEB_PACKAGES := chromium  # headless browser of the viewer's screenshot test (tests/python/test_view.py)
 PY_SOURCES := $(shell find cpp python models cmake -type f -not -path '*/__pycache__/*') CMakeLists.txt pyproject.toml
 
-.PHONY: demo results test deps cpp cpp-test python python-test downstream bench check-sanitizers fuzz bench-realtime clean
+.PHONY: demo results test deps cpp cpp-test python python-test downstream stubs bench check-sanitizers fuzz bench-realtime clean
 
 ## demo: install (the package and its plots extra only), build, run the main job: a reduced workspace study
 demo: deps $(VENV)/.extra-plots
@@ -103,6 +103,11 @@ $(VENV)/.extra-%: $(VENV)/.installed
 python-test: deps $(VENV)/.extra-test downstream
 	@$(MAKE) --no-print-directory deps DEB_PACKAGES="$(TEST_DEB_PACKAGES)"
 	NATMOTION_INSTALLED_PREFIX=$(MOVED_PREFIX) $(VENV)/bin/python -m pytest tests/python -q
+
+## stubs: regenerate python/natmotion/_core.pyi from the installed module (pybind11-stubgen, the test extra);
+## tests/python/test_stubs.py fails when the committed stub differs
+stubs: $(VENV)/.extra-test
+	$(VENV_PY) cpp/bindings/generate_stubs.py
 
 ## bench: every benchmark; figures in bench/results/latest.json
 bench: cpp $(VENV)/.extra-test

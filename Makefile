@@ -17,8 +17,8 @@ DEB_PACKAGES := build-essential cmake pkg-config libeigen3-dev liborocos-kdl-dev
 TEST_DEB_PACKAGES := chromium  # headless browser of the viewer's screenshot test (tests/python/test_view.py)
 PY_SOURCES := $(shell find cpp python models cmake -type f -not -path '*/__pycache__/*') CMakeLists.txt pyproject.toml
 
-.PHONY: demo results test deps cpp cpp-test python python-test downstream lint format bench check-sanitizers fuzz \
-        bench-realtime clean
+.PHONY: demo results test deps cpp cpp-test python python-test downstream lint format stubs bench check-sanitizers \
+        fuzz bench-realtime clean
 
 ## demo: install (the package and its plots extra only), build, run the main job: a reduced workspace study
 demo: deps $(VENV)/.extra-plots
@@ -122,6 +122,11 @@ format: $(VENV)/.lint-tools
 	$(VENV)/bin/clang-format -i $(CPP_SOURCES)
 	$(VENV)/bin/ruff format -q .
 	$(VENV)/bin/ruff check -q --fix .
+
+## stubs: regenerate python/natmotion/_core.pyi from the installed module (pybind11-stubgen, the test extra);
+## tests/python/test_stubs.py fails when the committed stub differs
+stubs: $(VENV)/.extra-test
+	$(VENV_PY) cpp/bindings/generate_stubs.py
 
 ## bench: every benchmark; figures in bench/results/latest.json
 bench: cpp $(VENV)/.extra-test

@@ -1,17 +1,21 @@
 #include "natmotion/derivatives.hpp"
 
+#include "natmotion/coupling.hpp"
 #include "natmotion/dynamics.hpp"
 
 namespace natmotion {
 
 void compute_derivatives(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
-    const int n = data.n;
+    const int n = data.n_chain;
     if (!data.has_mass_matrix || data.mass_q != q) compute_mass_matrix(model, data, q);
     const KDL::Vector tool = data.tool_pose.p;
+    // With coupled mimic followers: the chain's derivatives first, contracted below.
+    std::vector<Eigen::MatrixXd>& dmass = model.coupled ? data.chain_dmass_dq : data.dmass_dq;
+    std::vector<Matrix6Xd>& djacobian = model.coupled ? data.chain_djacobian_dq : data.djacobian_dq;
 
     for (int k = 0; k < n; ++k) {
         const KDL::Twist& sk = data.joint_axes[k];
-        Eigen::MatrixXd& da = data.dmass_dq[k];
+        Eigen::MatrixXd& da = dmass[k];
         da.setZero();
         for (int i = 0; i < k; ++i) {
             const KDL::Twist cross = data.joint_axes[i] * sk;
@@ -23,7 +27,7 @@ void compute_derivatives(const RobotModel& model, Data& data, const Eigen::Ref<c
             }
         }
         const KDL::Vector dtool = sk.vel + sk.rot * tool;  // velocity of the tool point for a unit qd_k
-        Matrix6Xd& dj = data.djacobian_dq[k];
+        Matrix6Xd& dj = djacobian[k];
         for (int i = 0; i < n; ++i) {
             const KDL::Twist& si = data.joint_axes[i];
             const KDL::Twist dsi = k < i ? sk * si : KDL::Twist::Zero();
@@ -33,6 +37,18 @@ void compute_derivatives(const RobotModel& model, Data& data, const Eigen::Ref<c
                 dj(r + 3, i) = dsi.rot[r];
             }
         }
+    }
+    if (!model.coupled) return;
+    // dX/dq_k = sum over the chain joints s of coordinate k of m_s dX_chain/dq_chain_s, contracted.
+    for (int k = 0; k < data.n; ++k) {
+        data.dmass_dq[k].setZero();
+        data.djacobian_dq[k].setZero();
+    }
+    for (int s = 0; s < n; ++s) {
+        const int k = model.chain_coordinate[s];
+        const double m = model.chain_multiplier[s];
+        add_contracted_matrix(model, m, data.chain_dmass_dq[s], data.dmass_dq[k]);
+        add_contracted_columns(model, m, data.chain_djacobian_dq[s], data.djacobian_dq[k]);
     }
 }
 

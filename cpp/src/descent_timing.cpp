@@ -167,7 +167,7 @@ DescentCalibration calibrate_elbow_descent(std::shared_ptr<const RobotModel> mod
         model,
         [&, data, elbow](const Eigen::VectorXd& q) {
             compute_kinematics(m, *data, q);
-            return -data->body_frames[elbow].p.z();
+            return -data->body_frames[m.coordinate_chain_joint[elbow]].p.z();
         },
         q0, kd, timing);
 }

@@ -1,45 +1,50 @@
 #include "natmotion/dynamics.hpp"
 
+#include "natmotion/coupling.hpp"
 #include "natmotion/damped_inverse.hpp"
 
 #include <kdl/chainfksolverpos_recursive.hpp>
 
 namespace natmotion {
 
-namespace {
-void load(KDL::JntArray& target, const Eigen::Ref<const Eigen::VectorXd>& source) { target.data = source; }
-}  // namespace
-
-void compute_kinematics(const RobotModel&, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+void compute_kinematics(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
     data.q = q;
+    expand_configuration(model, q, data.q_chain);
+    const Eigen::VectorXd& q_chain = data.q_chain;
     KDL::Frame frame = KDL::Frame::Identity();
-    for (int k = 0; k < data.n; ++k) {
+    for (int k = 0; k < data.n_chain; ++k) {
         const KDL::Segment& segment = data.chain.getSegment(k);  // the Data's copy: pose() writes a cache
         const KDL::Joint& joint = segment.getJoint();
         const KDL::Vector axis = frame.M * joint.JointAxis();
         const bool prismatic = joint.getType() >= KDL::Joint::TransAxis && joint.getType() <= KDL::Joint::TransZ;
         data.joint_axes[k] =
             prismatic ? KDL::Twist(axis, KDL::Vector::Zero()) : KDL::Twist((frame * joint.JointOrigin()) * axis, axis);
-        frame = frame * segment.pose(q[k]);
+        frame = frame * segment.pose(q_chain[k]);
         data.body_frames[k] = frame;
     }
     data.tool_pose = frame;
     data.has_kinematics = true;
-    for (int i = 0; i < data.n; ++i) {
+    Matrix6Xd& jacobian = model.coupled ? data.chain_jacobian : data.jacobian;
+    for (int i = 0; i < data.n_chain; ++i) {
         const KDL::Twist& s = data.joint_axes[i];
         const KDL::Vector linear = s.vel + s.rot * frame.p;
         for (int r = 0; r < 3; ++r) {
-            data.jacobian(r, i) = linear[r];
-            data.jacobian(r + 3, i) = s.rot[r];
+            jacobian(r, i) = linear[r];
+            jacobian(r + 3, i) = s.rot[r];
         }
+    }
+    if (model.coupled) {
+        data.jacobian.setZero();
+        add_contracted_columns(model, 1.0, data.chain_jacobian, data.jacobian);
     }
 }
 
 void compute_mass_matrix(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
     // Composite-rigid-body algorithm in the base frame: A_ij = S_i . (C_max(i,j) S_j), C_m the inertia
     // of bodies m..n (checked against KDL's ChainDynParam::JntToMass in the tests; about 4x cheaper).
-    const int n = data.n;
+    const int n = data.n_chain;
     if (!data.has_kinematics || data.q != q) compute_kinematics(model, data, q);
+    Eigen::MatrixXd& mass = model.coupled ? data.chain_mass_matrix : data.mass_matrix;
     for (int k = 0; k < n; ++k) data.composite[k] = data.body_frames[k] * model.chain.getSegment(k).getInertia();
     for (int k = n - 2; k >= 0; --k) data.composite[k] = data.composite[k] + data.composite[k + 1];
     for (int m = 0; m < n; ++m) {
@@ -48,9 +53,13 @@ void compute_mass_matrix(const RobotModel& model, Data& data, const Eigen::Ref<c
     for (int i = 0; i < n; ++i) {
         for (int j = 0; j <= i; ++j) {
             const double a = KDL::dot(data.joint_axes[i], data.composite_axis[i * n + j]);  // S_i . C_i S_j, j <= i
-            data.mass_matrix(i, j) = a;
-            data.mass_matrix(j, i) = a;
+            mass(i, j) = a;
+            mass(j, i) = a;
         }
+    }
+    if (model.coupled) {
+        data.mass_matrix.setZero();
+        add_contracted_matrix(model, 1.0, data.chain_mass_matrix, data.mass_matrix);
     }
     data.mass_llt.compute(data.mass_matrix);
     data.mass_matrix_invertible = data.mass_llt.info() == Eigen::Success && data.mass_matrix.allFinite();
@@ -63,35 +72,40 @@ void compute_mass_matrix(const RobotModel& model, Data& data, const Eigen::Ref<c
     data.has_mass_matrix = true;
 }
 
-void compute_coriolis(const RobotModel&, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+// KDL's solvers run on the chain: at q_chain = G q + o and qd_chain = G qd (the chain's qdd = G qdd = 0),
+// and their joint torques are contracted to the coordinates, tau = G^T tau_chain (coupling.hpp).
+
+void compute_coriolis(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                       const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
-    load(data.kdl_q, q);
-    load(data.kdl_qd, qd);
+    expand_configuration(model, q, data.kdl_q.data);
+    expand_velocity(model, qd, data.kdl_qd.data);
     data.dynamics_solver.JntToCoriolis(data.kdl_q, data.kdl_qd, data.kdl_torque);
-    data.coriolis = data.kdl_torque.data;
+    contract_force(model, data.kdl_torque.data, data.coriolis);
 }
 
-void compute_gravity(const RobotModel&, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
-    load(data.kdl_q, q);
+void compute_gravity(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+    expand_configuration(model, q, data.kdl_q.data);
     data.dynamics_solver.JntToGravity(data.kdl_q, data.kdl_torque);
-    data.gravity_torque = data.kdl_torque.data;
+    contract_force(model, data.kdl_torque.data, data.gravity_torque);
 }
 
-void compute_bias_torque(const RobotModel&, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+void compute_bias_torque(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                          const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
-    load(data.kdl_q, q);
-    load(data.kdl_qd, qd);
+    expand_configuration(model, q, data.kdl_q.data);
+    expand_velocity(model, qd, data.kdl_qd.data);
     data.kdl_qdd.data.setZero();
     data.newton_euler_solver.CartToJnt(data.kdl_q, data.kdl_qd, data.kdl_qdd, data.kdl_wrenches, data.kdl_torque);
-    data.bias_torque = data.kdl_torque.data;
+    contract_force(model, data.kdl_torque.data, data.bias_torque);
 }
 
-void compute_jacobian_dot_qdot(const RobotModel&, Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
-    // Spatial velocity v and bias acceleration a (qdd = 0) of the last body, base frame, base origin.
+void compute_jacobian_dot_qdot(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+    // Spatial velocity v and bias acceleration a (qdd = 0) of the last body, base frame, base origin;
+    // the chain's joints move at qd_chain = G qd (d/dt (J_chain G) qd = dJ_chain/dt qd_chain).
+    expand_velocity(model, qd, data.qd_chain);
     KDL::Twist v = KDL::Twist::Zero();
     KDL::Twist a = KDL::Twist::Zero();
-    for (int i = 0; i < data.n; ++i) {
-        const KDL::Twist joint_velocity = data.joint_axes[i] * qd[i];
+    for (int i = 0; i < data.n_chain; ++i) {
+        const KDL::Twist joint_velocity = data.joint_axes[i] * data.qd_chain[i];
         a = a + v * joint_velocity;  // d/dt S_i = v_{i-1} x S_i
         v = v + joint_velocity;
     }

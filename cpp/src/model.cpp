@@ -363,30 +363,95 @@ std::shared_ptr<const RobotModel> load_urdf_string(const std::string& xml, const
         const urdf::JointConstSharedPtr j = urdf->getJoint(name);
         return j && pinned_by_limits(*j) ? j->limits->lower : 0.0;
     };
+    // A mimic joint's root: its leader, followed through mimic joints until one that follows no other
+    // (or is locked), with the multipliers and offsets composed: q = multiplier * q_root + offset.
+    struct MimicRoot {
+        std::string joint;
+        double multiplier = 1.0;
+        double offset = 0.0;
+    };
+    auto mimic_root = [&](const urdf::Joint& follower) {
+        MimicRoot root{follower.name};
+        std::map<std::string, bool> seen{{follower.name, true}};
+        for (const urdf::Joint* at = &follower;
+             at->mimic && (at == &follower || (!options.locked_positions.count(at->name) && !pinned_by_limits(*at)));
+             at = urdf->getJoint(root.joint).get()) {
+            root.offset += root.multiplier * at->mimic->offset;
+            root.multiplier *= at->mimic->multiplier;
+            root.joint = at->mimic->joint_name;
+            if (seen[root.joint]) {
+                throw ModelError("joint '" + follower.name + "': its mimic leaders form a cycle (through '" + root.joint +
+                                 "'): no joint drives them");
+            }
+            seen[root.joint] = true;
+        }
+        if (std::abs(root.multiplier) > kMaxMimicFactor || std::abs(root.offset) > kMaxJointPosition) {
+            throw ModelError("joint '" + follower.name + "': its mimic chain gives q = " + number(root.multiplier) +
+                             " * q_" + root.joint + " + " + number(root.offset) + ", beyond the bounds " +
+                             number(kMaxMimicFactor) + " (multiplier) and " + number(kMaxJointPosition) + " (offset)");
+        }
+        return root;
+    };
+    for (const auto& entry : urdf->joints_) {
+        if (entry.second->mimic) mimic_root(*entry.second);  // a cycle is an error wherever it is
+    }
     // A locked joint sits at its named position (default 0); an unnamed mimic joint follows its
-    // leader's locked position: multiplier * leader + offset.
+    // root leader's locked position.
     auto locked_position = [&](const urdf::Joint& j) {
         if (j.mimic && !options.locked_positions.count(j.name)) {
-            return j.mimic->multiplier * named_position(j.mimic->joint_name) + j.mimic->offset;
+            const MimicRoot root = mimic_root(j);
+            return root.multiplier * named_position(root.joint) + root.offset;
         }
         return named_position(j.name);
     };
-    // Chain joints: movable path joints that are not mimic joints (those are locked).
-    std::map<std::string, int> chain_index;
-    std::vector<urdf::JointConstSharedPtr> chain_joints;
+    auto locked = [&](const urdf::Joint& j) { return options.locked_positions.count(j.name) || pinned_by_limits(j); };
+    // The model's coordinates: movable path joints that are neither locked nor mimic followers.
+    std::map<std::string, int> coordinate_index;
+    std::vector<std::string> coordinate_names;
     for (const auto& j : path) {
-        if (is_movable(*j) && !j->mimic && !options.locked_positions.count(j->name) && !pinned_by_limits(*j)) {
-            chain_index[j->name] = static_cast<int>(chain_joints.size()) + 1;
-            chain_joints.push_back(j);
+        if (is_movable(*j) && !j->mimic && !locked(*j)) {
+            coordinate_index[j->name] = static_cast<int>(coordinate_names.size());
+            coordinate_names.push_back(j->name);
         } else if (!is_movable(*j) && j->type != urdf::Joint::FIXED) {
             throw ModelError("joint '" + j->name + "' on the chain is floating or planar");
         }
     }
-    const int n = static_cast<int>(chain_joints.size());
+    // Chain joints (KDL segments), base to tip: the coordinates, and the mimic followers on the path whose
+    // root leader is a coordinate (coupled to it); every other follower on the path is locked.
+    struct ChainJoint {
+        urdf::JointConstSharedPtr joint;
+        int coordinate;
+        double multiplier;
+        double offset;
+    };
+    std::vector<ChainJoint> chain_joints;
+    std::map<std::string, int> chain_index;  // joint name -> body (segment index + 1)
+    for (const auto& j : path) {
+        if (coordinate_index.count(j->name)) {
+            chain_joints.push_back({j, coordinate_index.at(j->name), 1.0, 0.0});
+        } else if (is_movable(*j) && j->mimic && !locked(*j)) {
+            const MimicRoot root = mimic_root(*j);
+            const auto leader = coordinate_index.find(root.joint);
+            // multiplier 0: the follower stays at its offset, a locked joint.
+            if (leader == coordinate_index.end() || root.multiplier == 0.0) continue;
+            chain_joints.push_back({j, leader->second, root.multiplier, root.offset});
+        } else {
+            continue;
+        }
+        chain_index[j->name] = static_cast<int>(chain_joints.size());
+    }
+    std::vector<std::string> uncoupled_followers;
+    for (const auto& [name, joint] : urdf->joints_) {
+        if (!joint->mimic || !is_movable(*joint) || locked(*joint) || chain_index.count(name)) continue;
+        const MimicRoot root = mimic_root(*joint);
+        if (coordinate_index.count(root.joint) && root.multiplier != 0.0) uncoupled_followers.push_back(name);
+    }
+    const int n = static_cast<int>(coordinate_names.size());
+    const int n_chain = static_cast<int>(chain_joints.size());
     if (n == 0) throw ModelError("no movable joint between '" + base + "' and '" + tip + "'");
     // The Data's workspace grows as n^3 (dA/dq, ...): bounded so that a load cannot exhaust memory.
-    if (n > kMaxChainJoints) {
-        throw ModelError("the chain from '" + base + "' to '" + tip + "' has " + std::to_string(n) +
+    if (n_chain > kMaxChainJoints) {
+        throw ModelError("the chain from '" + base + "' to '" + tip + "' has " + std::to_string(n_chain) +
                          " movable joints, more than the bound " + std::to_string(kMaxChainJoints));
     }
     std::map<std::string, bool> on_path{{base, true}};
@@ -394,7 +459,7 @@ std::shared_ptr<const RobotModel> load_urdf_string(const std::string& xml, const
 
     // Walk the whole tree below the base, assigning every link to the body that carries it.
     Lumping lump;
-    lump.body_inertia.assign(n + 1, KDL::RigidBodyInertia::Zero());
+    lump.body_inertia.assign(n_chain + 1, KDL::RigidBodyInertia::Zero());
     lump.placement[base] = {0, KDL::Frame::Identity()};
     std::vector<urdf::LinkConstSharedPtr> stack{base_link};
     while (!stack.empty()) {
@@ -427,6 +492,7 @@ std::shared_ptr<const RobotModel> load_urdf_string(const std::string& xml, const
     model->tool = options.tool;
     model->moving_mass = lump.moving_mass;
     model->lumped_links = lump.lumped;
+    model->uncoupled_followers = uncoupled_followers;
     model->lower_limits.resize(n);
     model->upper_limits.resize(n);
     model->velocity_limits.resize(n);
@@ -434,9 +500,13 @@ std::shared_ptr<const RobotModel> load_urdf_string(const std::string& xml, const
     model->urdf_friction.resize(n);
     model->urdf_damping.resize(n);
 
-    const Lumping::Placement tip_placement = lump.placement.at(tip);
-    for (int k = 0; k < n; ++k) {
-        const urdf::Joint& j = *chain_joints[k];
+    // Per coordinate: its own joint's limits and dynamics, then each follower's, translated to the
+    // coordinate (q = (q_f - offset) / m, qd = qd_f / m) and intersected; the follower's friction is felt
+    // through the coordinate by virtual work (tau = m tau_f(m qd)): Coulomb |m| f, viscous m^2 d.
+    for (const ChainJoint& c : chain_joints) {
+        if (c.joint->mimic) continue;
+        const urdf::Joint& j = *c.joint;
+        const int k = c.coordinate;
         model->joint_names.push_back(j.name);
         const bool bounded = j.type != urdf::Joint::CONTINUOUS && j.limits;
         model->lower_limits[k] = bounded ? j.limits->lower : -kInf;
@@ -445,6 +515,47 @@ std::shared_ptr<const RobotModel> load_urdf_string(const std::string& xml, const
         model->effort_limits[k] = (j.limits && j.limits->effort > 0.0) ? j.limits->effort : kInf;
         model->urdf_friction[k] = j.dynamics ? j.dynamics->friction : 0.0;
         model->urdf_damping[k] = j.dynamics ? j.dynamics->damping : 0.0;
+    }
+    for (const ChainJoint& c : chain_joints) {
+        if (!c.joint->mimic) continue;
+        const urdf::Joint& j = *c.joint;
+        const int k = c.coordinate;
+        const double m = c.multiplier;
+        if (j.type != urdf::Joint::CONTINUOUS && j.limits) {
+            const double a = (j.limits->lower - c.offset) / m, b = (j.limits->upper - c.offset) / m;
+            const double lower = std::max(model->lower_limits[k], std::min(a, b));
+            const double upper = std::min(model->upper_limits[k], std::max(a, b));
+            if (lower > upper) {
+                throw ModelError("mimic joint '" + j.name + "' (q = " + number(m) + " * q_" + model->joint_names[k] +
+                                 " + " + number(c.offset) + "): its limits [" + number(j.limits->lower) + ", " +
+                                 number(j.limits->upper) + "] need " + model->joint_names[k] + " in [" +
+                                 number(std::min(a, b)) + ", " + number(std::max(a, b)) + "], outside its range [" +
+                                 number(model->lower_limits[k]) + ", " + number(model->upper_limits[k]) +
+                                 "] (its own limits and those of its other followers): no position satisfies both");
+            }
+            model->lower_limits[k] = lower;
+            model->upper_limits[k] = upper;
+        }
+        if (j.limits && j.limits->velocity > 0.0) {
+            model->velocity_limits[k] = std::min(model->velocity_limits[k], j.limits->velocity / std::abs(m));
+        }
+        if (j.dynamics) {
+            model->urdf_friction[k] += std::abs(m) * j.dynamics->friction;
+            model->urdf_damping[k] += m * m * j.dynamics->damping;
+        }
+    }
+    model->coupled = n_chain > n;
+    model->chain_multiplier.resize(n_chain);
+    model->chain_offset.resize(n_chain);
+
+    const Lumping::Placement tip_placement = lump.placement.at(tip);
+    for (int s = 0; s < n_chain; ++s) {
+        const urdf::Joint& j = *chain_joints[s].joint;
+        model->chain_joint_names.push_back(j.name);
+        model->chain_coordinate.push_back(chain_joints[s].coordinate);
+        model->chain_multiplier[s] = chain_joints[s].multiplier;
+        model->chain_offset[s] = chain_joints[s].offset;
+        if (!j.mimic) model->coordinate_chain_joint.push_back(s);
 
         // Joint frame in the frame of the previous body (the previous segment's tip).
         const Lumping::Placement parent = lump.placement.at(j.parent_link_name);
@@ -457,19 +568,24 @@ std::shared_ptr<const RobotModel> load_urdf_string(const std::string& xml, const
             j.type == urdf::Joint::PRISMATIC ? KDL::Joint::TransAxis : KDL::Joint::RotAxis;
         const KDL::Joint kdl_joint(j.name, joint_frame.p, joint_frame.M * axis, type);
         // The last segment ends at the tool frame; the others at their body (child link) frame.
-        const KDL::Frame body_to_tip = (k == n - 1) ? tip_placement.pose_in_body * options.tool : KDL::Frame::Identity();
+        const KDL::Frame body_to_tip =
+            (s == n_chain - 1) ? tip_placement.pose_in_body * options.tool : KDL::Frame::Identity();
         model->chain.addSegment(KDL::Segment(j.child_link_name, kdl_joint, joint_frame * body_to_tip,
-                                             body_to_tip.Inverse() * lump.body_inertia[k + 1]));
+                                             body_to_tip.Inverse() * lump.body_inertia[s + 1]));
     }
-    // Massless links are allowed (no <inertial>, or mass 0 with zero inertia); a joint that moves
-    // nothing at all would make A(q) singular at every q.
+    // Massless links are allowed (no <inertial>, or mass 0 with zero inertia); a coordinate none of whose
+    // chain joints moves anything would make A(q) singular at every q.
+    std::vector<bool> coordinate_moves(n, false);
     bool moves_inertia = false;
-    for (int k = n - 1; k >= 0; --k) {
-        const KDL::RigidBodyInertia& body = lump.body_inertia[k + 1];
+    for (int s = n_chain - 1; s >= 0; --s) {
+        const KDL::RigidBodyInertia& body = lump.body_inertia[s + 1];
         for (double v : body.getRotationalInertia().data) moves_inertia = moves_inertia || v != 0.0;
         moves_inertia = moves_inertia || body.getMass() > 0.0;
-        if (!moves_inertia) {
-            throw ModelError("joint '" + chain_joints[k]->name +
+        if (moves_inertia) coordinate_moves[chain_joints[s].coordinate] = true;
+    }
+    for (int k = n - 1; k >= 0; --k) {  // the joint nearest the tip first: the one the mass is missing after
+        if (!coordinate_moves[k]) {
+            throw ModelError("joint '" + model->joint_names[k] +
                              "' moves no mass (no inertial after it): the mass matrix would be singular");
         }
     }

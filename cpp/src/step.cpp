@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "natmotion/coupling.hpp"
 #include "natmotion/dynamics.hpp"
 #include "natmotion/operational_space.hpp"
 #include "natmotion/pose.hpp"
@@ -54,6 +55,8 @@ RealtimeStep::RealtimeStep(std::shared_ptr<Simulation> simulation, StepOptions o
       q_desired_(Eigen::VectorXd::Zero(n_)),
       saved_state_(Eigen::VectorXd::Zero(2 * n_)),
       measured_(Eigen::VectorXd::Zero(n_)),
+      measured_chain_(Eigen::VectorXd::Zero(data_.n_chain)),
+      chain_velocity_(Eigen::VectorXd::Zero(data_.n_chain)),
       correction_(Eigen::VectorXd::Zero(n_)),
       self_motion_(Eigen::VectorXd::Zero(n_)),
       saved_self_motion_(Eigen::VectorXd::Zero(n_)),
@@ -116,23 +119,24 @@ bool RealtimeStep::within_limits(const Eigen::Ref<const Eigen::VectorXd>& q) con
     return true;
 }
 
-double RealtimeStep::max_link_speed(const Eigen::VectorXd& v) const noexcept {
-    // Linear velocity of body k's origin p_k: sum over joints j <= k of (v_j + w_j x p_k) qd_j, with
-    // S_j = (v_j, w_j) the joint's unit twist at the base origin (compute_kinematics).
+double RealtimeStep::max_link_speed(const Eigen::VectorXd& v) noexcept {
+    // Linear velocity of body k's origin p_k: sum over the chain's joints j <= k of (v_j + w_j x p_k) qd_j,
+    // with S_j = (v_j, w_j) the joint's unit twist at the base origin (compute_kinematics), qd = G v.
+    expand_velocity(*simulation_->model(), v, chain_velocity_);
     double largest = 0.0;
-    for (int k = 0; k < n_; ++k) {
+    for (int k = 0; k < data_.n_chain; ++k) {
         const KDL::Vector& p = data_.body_frames[k].p;
         KDL::Vector velocity = KDL::Vector::Zero();
         for (int j = 0; j <= k; ++j) {
             const KDL::Twist& s = data_.joint_axes[j];
-            velocity += (s.vel + s.rot * p) * v[j];
+            velocity += (s.vel + s.rot * p) * chain_velocity_[j];
         }
         largest = std::max(largest, velocity.Norm());
     }
     return largest;
 }
 
-double RealtimeStep::speed_scale(const Eigen::VectorXd& v) const noexcept {
+double RealtimeStep::speed_scale(const Eigen::VectorXd& v) noexcept {
     const SelfMotionLimits& limits = options_.self_motion;
     double scale = 1.0;
     const double speed = v.norm();
@@ -237,7 +241,8 @@ StepStatus RealtimeStep::step(const Eigen::Vector3d& position, const Eigen::Vect
         }
         if (!initialized_ || last_rejected_) {
             // Start or resync from the robot when its measured q agrees with the measured pose.
-            const Eigen::Matrix<double, 6, 1> offset = pose_error(tool_pose(data_.chain, measured_), pose_);
+            expand_configuration(model, measured_, measured_chain_);
+            const Eigen::Matrix<double, 6, 1> offset = pose_error(tool_pose(data_.chain, measured_chain_), pose_);
             if (offset.head<3>().norm() < options_.resync_tolerance && offset.tail<3>().norm() < options_.resync_tolerance) {
                 start_from(measured_);
             }

@@ -1,5 +1,7 @@
 #include "natmotion/strategies.hpp"
 
+#include "natmotion/coupling.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -72,24 +74,28 @@ ElbowUpStrategy::ElbowUpStrategy(std::shared_ptr<const RobotModel> model, Sentis
       elbow_joint_(elbow_joint < 0 ? model_->dof() / 2 : elbow_joint),
       chain_(model_->chain),
       jacobian_solver_(chain_),
-      kdl_q_(model_->dof()),
-      jacobian_(model_->dof()),
+      kdl_q_(model_->chain_dof()),
+      jacobian_(model_->chain_dof()),
+      chain_gradient_(Eigen::VectorXd::Zero(model_->chain_dof())),
       gradient_(Eigen::VectorXd::Zero(model_->dof())) {
     check_gains(gains_);
     if (elbow_joint < -1 || elbow_joint_ >= model_->dof()) {
         throw std::invalid_argument("elbow_joint must be -1 (the middle joint) or a joint index below " +
                                     std::to_string(model_->dof()));
     }
+    elbow_segment_ = model_->coordinate_chain_joint[elbow_joint_];
 }
 
 void ElbowUpStrategy::posture_force(const Data&, const Eigen::Ref<const Eigen::VectorXd>& q,
                                     const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> force) noexcept {
-    kdl_q_.data = q;
-    // Jacobian of the elbow frame's origin (columns after the elbow are zero); c = -z, grad c = -Jv_z.
-    jacobian_solver_.JntToJac(kdl_q_, jacobian_, elbow_joint_ + 1);
-    gradient_ = -jacobian_.data.row(2).transpose();
+    expand_configuration(*model_, q, kdl_q_.data);
+    // Jacobian of the elbow frame's origin (columns after the elbow are zero); c = -z, grad c = -Jv_z,
+    // contracted to the coordinates (coupling.hpp).
+    jacobian_solver_.JntToJac(kdl_q_, jacobian_, elbow_segment_ + 1);
+    chain_gradient_ = -jacobian_.data.row(2).transpose();
+    contract_force(*model_, chain_gradient_, gradient_);
     KDL::Frame elbow = KDL::Frame::Identity();
-    for (int k = 0; k <= elbow_joint_; ++k) elbow = elbow * chain_.getSegment(k).pose(q[k]);
+    for (int k = 0; k <= elbow_segment_; ++k) elbow = elbow * chain_.getSegment(k).pose(kdl_q_(k));
     height_ = elbow.p.z();
     sentis_force(gains_, gradient_, qd, force);
 }

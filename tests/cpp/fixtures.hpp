@@ -1,6 +1,8 @@
 #pragma once
 // Shared test fixtures: the LWR 4+ from the source tree, random configurations, finite differences.
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include <Eigen/Core>
@@ -12,6 +14,38 @@ namespace fixtures {
 inline std::string lwr_path() { return std::string(NATMOTION_SOURCE_DIR) + "/models/kuka_lwr4plus.urdf"; }
 
 inline std::shared_ptr<const natmotion::RobotModel> lwr() { return natmotion::load_urdf_file(lwr_path()); }
+
+//! The LWR 4+ with a mimic follower inserted on the chain after A3 (between lwr_link_3 and lwr_link_4):
+//! joint lwr_a3_mimic about x, q = -0.5 q_E1 + 0.1, limits [-1, 1] (so E1 in [-1.8, 2.2]), with a
+//! 0.4 kg body. Seven coordinates, eight chain joints.
+inline std::string lwr_with_mimic_urdf() {
+    std::ifstream file(lwr_path());
+    std::ostringstream text;
+    text << file.rdbuf();
+    std::string urdf = text.str();
+    const std::string child = "<child link=\"lwr_link_4\"/>";
+    urdf.replace(urdf.find(child), child.size(), "<child link=\"lwr_link_3b\"/>");
+    const std::string follower = R"(
+  <link name="lwr_link_3b">
+    <inertial><origin xyz="0.01 0.02 0.03"/><mass value="0.4"/>
+      <inertia ixx="0.001" iyy="0.0012" izz="0.0008" ixy="0.0001" ixz="0" iyz="0.00005"/></inertial>
+  </link>
+  <joint name="lwr_a3_mimic" type="revolute">
+    <parent link="lwr_link_3b"/>
+    <child link="lwr_link_4"/>
+    <origin xyz="0 0.01 0.02" rpy="0.1 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="-1" upper="1" velocity="1" effort="10"/>
+    <dynamics damping="0.2" friction="0.4"/>
+    <mimic joint="lwr_e1" multiplier="-0.5" offset="0.1"/>
+  </joint>
+)";
+    urdf.insert(urdf.rfind("</robot>"), follower);
+    return urdf;
+}
+inline std::shared_ptr<const natmotion::RobotModel> lwr_with_mimic() {
+    return natmotion::load_urdf_string(lwr_with_mimic_urdf());
+}
 
 //! Uniform within the joint limits, shrunk by `margin` [rad] so finite differences stay inside.
 inline Eigen::VectorXd random_configuration(const natmotion::RobotModel& m, std::mt19937& rng, double margin = 0.05) {

@@ -170,9 +170,9 @@ inline void escape(const void* p) { asm volatile("" : : "g"(p) : "memory"); }
 constexpr int kRepetitions = 1000;
 
 struct Workload {
-    std::shared_ptr<const RobotModel> model = fixtures::lwr();
+    std::shared_ptr<const RobotModel> model;
     std::vector<Eigen::VectorXd> q, qd;
-    Workload() {
+    explicit Workload(std::shared_ptr<const RobotModel> m = fixtures::lwr()) : model(std::move(m)) {
         std::mt19937 rng(7);
         std::normal_distribution<double> n(0.0, 1.0);
         for (int i = 0; i < kRepetitions; ++i) {
@@ -251,8 +251,15 @@ TEST_CASE("the counter sees allocations: C allocator, operator new, and from ins
     CHECK(idle.total() == 0);
 }
 
+//! The LWR 4+, and the LWR 4+ with a coupled mimic follower on the chain (the contraction to the coordinates).
+std::vector<std::pair<const char*, std::shared_ptr<const RobotModel>>> models() {
+    return {{"LWR 4+", fixtures::lwr()}, {"LWR 4+ with a mimic follower", fixtures::lwr_with_mimic()}};
+}
+
 TEST_CASE("kinematics, dynamics, operational space and derivatives allocate nothing (1000 random q each)") {
-    Workload w;
+  for (const auto& [model_name, model] : models()) {
+    std::printf("  %s\n", model_name);
+    Workload w(model);
     const RobotModel& m = *w.model;
     Data d(w.model);
     RobotTorqueController torque_controller(w.model, NullSpaceImpedance{});
@@ -290,12 +297,15 @@ TEST_CASE("kinematics, dynamics, operational space and derivatives allocate noth
             for (int i = 0; i < kRepetitions; ++i) c.run(i);
         });
         std::printf("  %-42s x%d: %ld allocations, %ld releases\n", c.name, kRepetitions, n.allocations, n.releases);
-        CHECK_MSG(n.total() == 0, c.name);
+        CHECK_MSG(n.total() == 0, std::string(model_name) + ": " + c.name);
     }
+  }
 }
 
 TEST_CASE("Measure::value and value_and_gradient allocate nothing, every term kind and combined measures") {
-    Workload w;
+  for (const auto& [model_name, model] : models()) {
+    std::printf("  %s\n", model_name);
+    Workload w(model);
     const RobotModel& m = *w.model;
     Data d(w.model);
     auto atan_friction = std::make_shared<AtanFriction>(m.dof(), 1.5, 10.0);
@@ -347,6 +357,7 @@ TEST_CASE("Measure::value and value_and_gradient allocate nothing, every term ki
         CHECK_MSG(both.total() + plain.total() == 0, name + ": value_and_gradient");
     }
     CHECK(std::isfinite(sink));
+  }
 }
 
 TEST_CASE("DampedInverse allocates nothing on either path (Cholesky, and spectral at a singular matrix)") {
@@ -369,7 +380,9 @@ TEST_CASE("DampedInverse allocates nothing on either path (Cholesky, and spectra
 }
 
 TEST_CASE("the controller, every strategy, the simulation and 10,000 real-time steps allocate nothing") {
-    Workload w;
+  for (const auto& [model_name, model_in] : models()) {
+    std::printf("  %s\n", model_name);
+    Workload w(model_in);
     const std::shared_ptr<const RobotModel>& model = w.model;
     const int n = model->dof();
     Eigen::VectorXd q0(n);
@@ -449,6 +462,7 @@ TEST_CASE("the controller, every strategy, the simulation and 10,000 real-time s
         CHECK_MSG(step_counts.total() == 0, strategy->name() + ": the step allocated");
     }
     CHECK(std::isfinite(sink));
+  }
 }
 
 TEST_MAIN()

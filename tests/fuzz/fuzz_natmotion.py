@@ -3,8 +3,8 @@ the trial-file reader: ``make fuzz`` (FUZZ_SECONDS, default 180 s, split evenly 
 
 Properties:
 - loader: a mutated LWR 4+ URDF (attribute values replaced by random numbers and text, elements
-  duplicated or dropped, extra joints between random links) either loads, and then gives finite
-  dynamics at a random q, or raises ModelError/ValueError; nothing else, within 5 s.
+  duplicated or dropped, extra joints between random links, a mimic element added) either loads,
+  and then gives finite dynamics at a random q, or raises ModelError/ValueError; nothing else, within 5 s.
 - cli: ``natmotion inspect`` with random option values exits 0 or 2 with at most one stderr line.
 - step: random poses near the tool pose and random measured q give a StepStatus, and q_desired stays
   finite and within the joint limits.
@@ -71,6 +71,13 @@ def mutate_urdf(text: str, draw) -> str:
                  f'<child link="{child}"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>'
                  "</joint>")
         text = text.replace("</robot>", joint + "</robot>")
+    if draw(st.booleans()):  # a mimic joint: coupled on the chain, locked off it, or an error (cycle, limits)
+        joints = re.findall(r'<joint name="([^"]+)"', text)
+        follower, leader = draw(st.sampled_from(joints)), draw(st.sampled_from(joints))
+        factor = st.one_of(st.floats(-3.0, 3.0), NUMBERS)
+        mimic = f'<mimic joint="{leader}" multiplier="{draw(factor)}" offset="{draw(factor)}"/>'
+        at = text.find("</joint>", text.find(f'<joint name="{follower}"'))
+        text = text[:at] + mimic + text[at:]
     if draw(st.booleans()):
         elements = list(re.finditer(r"<(inertial|limit|dynamics|origin|mimic)[^>]*?(/>|>.*?</\1>)", text, re.S))
         if elements:

@@ -162,3 +162,154 @@ def test_locked_finger_position_against_pinocchio():
     reference.frame = reference.model.getFrameId("panda_link8")
     reference.data = reference.model.createData()
     compare(robot, reference, seed=404)
+
+
+# --- mimic joints on the chain ------------------------------------------------------------------
+# natmotion couples a mimic follower on the chain to its leader (q_f = multiplier q_leader + offset, the
+# leader's column carries the follower's contribution); Pinocchio's buildModelFromUrdf(..., mimic=True)
+# models the same follower as a JointModelMimic. Joints off our chain are locked at Pinocchio's neutral
+# pose with buildReducedModel, which for a mimic joint off the chain is multiplier * 0 + offset, the
+# position natmotion locks it at (Robot.uncoupled_followers).
+
+MIMIC_PROBE = """<?xml version="1.0"?>
+<robot name="mimic_probe">
+  <link name="base"/>
+  <joint name="j1" type="revolute">
+    <parent link="base"/><child link="l1"/><origin xyz="0 0 0.1" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-2" upper="2" effort="10" velocity="2"/>
+  </joint>
+  <link name="l1"><inertial><origin xyz="0.1 0 0.05"/><mass value="1.5"/>
+    <inertia ixx="0.01" iyy="0.02" izz="0.015" ixy="0.001" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j2" type="revolute">
+    <parent link="l1"/><child link="l2"/><origin xyz="0.2 0 0.1" rpy="0.3 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-1" upper="1.5" effort="5" velocity="1.5"/>
+    <mimic joint="j1" multiplier="-0.7" offset="0.2"/>
+  </joint>
+  <link name="l2"><inertial><origin xyz="0.15 0.01 0"/><mass value="0.8"/>
+    <inertia ixx="0.004" iyy="0.006" izz="0.005" ixy="0" ixz="0.0005" iyz="0"/></inertial></link>
+  <joint name="j3" type="revolute">
+    <parent link="l2"/><child link="l3"/><origin xyz="0.3 0 0" rpy="0 0.2 0"/><axis xyz="1 0 1"/>
+    <limit lower="-3" upper="3" effort="5" velocity="3"/>
+  </joint>
+  <link name="l3"><inertial><origin xyz="0.05 0 0.02"/><mass value="0.5"/>
+    <inertia ixx="0.002" iyy="0.002" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="tcp" type="fixed">
+    <parent link="l3"/><child link="tool"/><origin xyz="0.05 0 0.02" rpy="0.1 0.2 0.3"/>
+  </joint>
+  <link name="tool"/>
+</robot>
+"""
+
+
+def example_robot_data_urdf(relative):
+    for f in importlib.metadata.files("example-robot-data") or []:
+        if str(f).replace("\\", "/").endswith("robots/" + relative):
+            return Path(f.locate())
+    raise AssertionError("example-robot-data does not ship " + relative)
+
+
+class MimicReference:
+    """Pinocchio's mimic model of a URDF, every joint off the base-to-tip path locked at neutral.
+    Continuous joints (nq = 2) are handled; our coordinates map to Pinocchio's idx_q / idx_v by name."""
+
+    def __init__(self, urdf, robot, base, tip):
+        full = pin.buildModelFromUrdf(str(urdf), mimic=True)
+        path = []
+        joint = full.frames[full.getFrameId(tip)].parentJoint
+        base_joint = full.frames[full.getFrameId(base)].parentJoint
+        while joint != base_joint:
+            path.append(full.names[joint])
+            joint = full.parents[joint]
+        locked = [full.getJointId(n) for n in list(full.names)[1:] if n not in path]
+        self.model = pin.buildReducedModel(full, locked, pin.neutral(full)) if locked else full
+        self.mimic_followers = [self.model.names[i] for i in range(1, self.model.njoints)
+                                if self.model.joints[i].shortname() == "JointModelMimic"]
+        assert self.model.nv == robot.dof
+        self.joints = [self.model.joints[self.model.getJointId(n)] for n in robot.joint_names]
+        self.v_index = [j.idx_v for j in self.joints]
+        assert sorted(self.v_index) == list(range(robot.dof))
+        self.frame = self.model.getFrameId(tip)
+        self.base_frame = self.model.getFrameId(base)
+        self.data = self.model.createData()
+
+    def configuration(self, q):
+        out = pin.neutral(self.model)
+        for joint, value in zip(self.joints, q):
+            if joint.nq == 2:  # continuous: (cos, sin)
+                out[joint.idx_q:joint.idx_q + 2] = [np.cos(value), np.sin(value)]
+            else:
+                out[joint.idx_q] = value
+        return out
+
+    def evaluate(self, q, qd):
+        m, d, ix = self.model, self.data, self.v_index
+        qp = self.configuration(q)
+        vp = np.zeros(m.nv)
+        vp[ix] = qd
+        pin.forwardKinematics(m, d, qp)
+        pin.updateFramePlacements(m, d)
+        base = d.oMf[self.base_frame]
+        pose = (base.inverse() * d.oMf[self.frame]).homogeneous
+        jacobian = pin.computeFrameJacobian(m, d, qp, self.frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:, ix]
+        rotation = base.rotation.T  # our base frame is the chain's base link
+        jacobian = np.vstack([rotation @ jacobian[:3], rotation @ jacobian[3:]])
+        a = pin.crba(m, d, qp).copy()
+        a = (np.triu(a) + np.triu(a, 1).T)[np.ix_(ix, ix)]
+        g = pin.computeGeneralizedGravity(m, d, qp).copy()
+        b = pin.rnea(m, d, qp, vp, np.zeros(m.nv)).copy() - g
+        return {"pose": pose, "jacobian": jacobian, "mass_matrix": a, "gravity": g[ix], "coriolis": b[ix]}
+
+
+def finite_range(robot):
+    """Joint ranges to draw from: the limits, or [-pi, pi] for continuous joints."""
+    lower = np.where(np.isfinite(robot.lower_limits), robot.lower_limits, -np.pi)
+    upper = np.where(np.isfinite(robot.upper_limits), robot.upper_limits, np.pi)
+    return lower, upper
+
+
+def compare_mimic(robot, reference, seed):
+    rng = np.random.default_rng(seed)
+    lower, upper = finite_range(robot)
+    worst = {}
+    for i in range(CONFIGURATIONS):
+        q = rng.uniform(lower, upper)
+        qd = rng.uniform(-1.0, 1.0, robot.dof) * np.minimum(robot.velocity_limits, 3.0)
+        expected = reference.evaluate(q, qd)
+        ours = {"pose": robot.forward_kinematics(q), "jacobian": robot.jacobian(q), "mass_matrix": robot.mass_matrix(q),
+                "gravity": robot.gravity_torque(q), "coriolis": robot.coriolis(q, qd)}
+        for key, value in ours.items():
+            assert_close(value, expected[key], rtol=RTOL, what=f"{key} #{i}")
+            scale = max(1.0, float(np.max(np.abs(expected[key]))))
+            worst[key] = max(worst.get(key, 0.0), float(np.max(np.abs(value - expected[key]))) / scale)
+    print("worst relative error against Pinocchio's mimic model:",
+          ", ".join(f"{k} {v:.1e}" for k, v in worst.items()))
+
+
+def test_mimic_probe_against_pinocchio(tmp_path):
+    """Two coordinates (j1, j3) and a follower j2 = -0.7 j1 + 0.2 between them, a rotated tool frame."""
+    urdf = tmp_path / "mimic_probe.urdf"
+    urdf.write_text(MIMIC_PROBE)
+    robot = natmotion.Robot.from_urdf(urdf)
+    assert robot.joint_names == ["j1", "j3"]
+    reference = MimicReference(urdf, robot, "base", "tool")
+    assert reference.mimic_followers == ["j2"]
+    compare_mimic(robot, reference, seed=505)
+    # Pinocchio keeps the leader's limits; natmotion also keeps the follower in its limits:
+    # j2 = -0.7 j1 + 0.2 in [-1, 1.5] needs j1 in [-1.857, 1.714], inside j1's own [-2, 2].
+    assert_close(robot.lower_limits, [-1.3 / 0.7, -3.0], rtol=1e-15, what="lower limits")
+    assert_close(robot.upper_limits, [1.2 / 0.7, 3.0], rtol=1e-15, what="upper limits")
+    assert np.all(robot.lower_limits >= reference.model.lowerPositionLimit[reference.v_index])
+
+
+def test_pr2_gripper_finger_chain_against_pinocchio():
+    """example-robot-data's PR2 from the torso to the tip of the right gripper's left finger: eight arm and
+    finger joints, and the finger-tip joint, a mimic follower of the finger joint, on the chain. The
+    PR2's inertias fail the triangle inequality: strict=False."""
+    urdf = example_robot_data_urdf("pr2_description/urdf/pr2.urdf")
+    base, tip = "torso_lift_link", "r_gripper_l_finger_tip_link"
+    robot = natmotion.Robot.from_urdf(urdf, base=base, tip=tip, strict=False)
+    assert robot.joint_names[-1] == "r_gripper_l_finger_joint"
+    assert "r_gripper_l_finger_tip_joint" not in robot.joint_names
+    reference = MimicReference(urdf, robot, base, tip)
+    assert reference.mimic_followers == ["r_gripper_l_finger_tip_joint"]
+    compare_mimic(robot, reference, seed=606)

@@ -32,16 +32,19 @@ struct Data {
     Data& operator=(const Data&) = delete;
 
     std::shared_ptr<const RobotModel> model;
-    int n;
+    int n;        //!< model->dof(): the coordinates q, and every result below unless marked "chain"
+    int n_chain;  //!< model->chain_dof(): the chain's joints (n unless mimic followers are coupled)
 
     // --- kinematics and dynamics (dynamics.hpp) -------------------------------------------------
     Eigen::VectorXd q;                 //!< configuration the kinematic results belong to, in [rad]
     Eigen::VectorXd mass_q;            //!< configuration the mass matrix (and composites) belong to
     bool has_kinematics = false;
     bool has_mass_matrix = false;
+    Eigen::VectorXd q_chain;           //!< chain: the chain's joint positions at q (coupling.hpp)
+    Eigen::VectorXd qd_chain;          //!< chain: scratch for the chain's joint speeds
     KDL::Frame tool_pose;              //!< tool frame in the base frame
-    std::vector<KDL::Frame> body_frames;  //!< frame of each body (segment tip) in the base frame
-    std::vector<KDL::Twist> joint_axes;   //!< unit twist S_i of each joint, base frame, at the base origin
+    std::vector<KDL::Frame> body_frames;  //!< chain: frame of each body (segment tip) in the base frame
+    std::vector<KDL::Twist> joint_axes;   //!< chain: unit twist S_i of each joint, base frame, at the base origin
     Matrix6Xd jacobian;                //!< J = [Jv; Jw], tool point, base frame (6 x n)
     Eigen::MatrixXd mass_matrix;       //!< A(q), in [kg m^2]
     Eigen::LLT<Eigen::MatrixXd> mass_llt;
@@ -53,6 +56,10 @@ struct Data {
     Eigen::VectorXd gravity_torque;    //!< g(q), in [Nm]
     Eigen::VectorXd bias_torque;       //!< b(q, qd) + g(q) in one Newton-Euler pass, in [Nm]
     Eigen::Matrix<double, 6, 1> jdot_qdot;  //!< dJ/dt qd: tool acceleration at qdd = 0, [m/s^2; rad/s^2]
+    //! chain: J and A of the chain's joints before the contraction to the coordinates (coupling.hpp);
+    //! empty without coupled mimic followers, where the algorithms write the results directly.
+    Matrix6Xd chain_jacobian;
+    Eigen::MatrixXd chain_mass_matrix;
 
     // --- operational space (operational_space.hpp) ----------------------------------------------
     Eigen::Matrix<double, Eigen::Dynamic, 6> minv_jt;  //!< A^-1 J^T (n x 6)
@@ -68,10 +75,12 @@ struct Data {
     Eigen::MatrixXd nullspace;         //!< N = I - J_bar J (n x n)
 
     // --- derivatives with respect to q (derivatives.hpp) ----------------------------------------
-    std::vector<KDL::RigidBodyInertia> composite;       //!< C_k: inertia of bodies k..n, base frame (compute_mass_matrix)
-    std::vector<KDL::Wrench> composite_axis;            //!< C_m S_j for m >= j, at m * n + j (compute_mass_matrix)
+    std::vector<KDL::RigidBodyInertia> composite;       //!< chain: C_k, inertia of bodies k.., base frame (compute_mass_matrix)
+    std::vector<KDL::Wrench> composite_axis;            //!< chain: C_m S_j for m >= j, at m * n_chain + j (compute_mass_matrix)
     std::vector<Eigen::MatrixXd> dmass_dq;              //!< dA/dq_k (n of n x n)
     std::vector<Matrix6Xd> djacobian_dq;                //!< dJ/dq_k (n of 6 x n)
+    std::vector<Eigen::MatrixXd> chain_dmass_dq;        //!< chain: dA_chain/dq_chain_s (empty unless coupled)
+    std::vector<Matrix6Xd> chain_djacobian_dq;          //!< chain: dJ_chain/dq_chain_s (empty unless coupled)
     std::vector<Eigen::Matrix3d> dlambda_v_inv_dq;      //!< d Lambda_v^-1 / dq_k
     std::vector<Eigen::Matrix3d> dlambda_w_inv_dq;      //!< d Lambda_w^-1 / dq_k
     std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> djv_bar_dq;  //!< d Jv_bar / dq_k (n of n x 3)
@@ -86,6 +95,7 @@ struct Data {
     //! This Data's copy of model->chain: KDL joints cache their last pose in mutable members, so
     //! every pose (compute_kinematics, the solvers) is evaluated here, never on the shared model.
     KDL::Chain chain;
+    // chain-sized
     KDL::JntArray kdl_q, kdl_qd, kdl_qdd, kdl_torque;
     KDL::JntArrayVel kdl_qvel;
     KDL::Wrenches kdl_wrenches;

@@ -50,9 +50,15 @@ constexpr double kInertiaAbsoluteTolerance = 1e-12;
 //! graph that is not a tree (self-loop, a link with two parents, a cycle), non-finite values or
 //! values beyond the bounds above, negative mass, velocity, effort, friction or damping, an inertia
 //! that is not positive semi-definite or violates the triangle inequality, a massless link with an
-//! inertia, a mimic joint naming no other joint, lower > upper, and a chain joint that moves no mass. Massless links are allowed (no <inertial>, or mass 0 with zero
-//! inertia). Joints whose limits coincide (lower == upper) are locked there; floating and planar
-//! joints off the chain are locked at their neutral pose (child frame at the joint origin).
+//! inertia, a mimic joint naming no other joint (or mimic joints that follow each other in a cycle),
+//! lower > upper, and a chain joint that moves no mass. Massless links are allowed (no <inertial>, or
+//! mass 0 with zero inertia). Joints whose limits coincide (lower == upper) are locked there; floating
+//! and planar joints off the chain are locked at their neutral pose (child frame at the joint origin).
+//!
+//! Mimic joints: a follower on the chain whose leader (followed through any chain of mimic joints) is
+//! a movable chain joint moves with it, q_f = multiplier * q_leader + offset (see RobotModel's chain
+//! coupling); every other follower is locked at multiplier * (its leader's locked position) + offset,
+//! where a leader that is a coordinate counts as 0 (RobotModel::uncoupled_followers).
 struct ModelOptions {
     //! Base link of the chain; empty: the URDF's root link.
     std::string base;
@@ -63,8 +69,8 @@ struct ModelOptions {
     //! Gravity acceleration in the base frame, in [m/s^2].
     Eigen::Vector3d gravity{0.0, 0.0, -9.81};
     //! Positions of movable off-chain joints (fingers, ...) in [rad] or [m]; unnamed ones are locked at 0,
-    //! unnamed mimic joints at multiplier * (their leader's position) + offset. A chain joint named here
-    //! is locked too (it leaves the chain).
+    //! unnamed mimic joints at multiplier * (their leader's locked position) + offset. A chain joint named
+    //! here is locked too (it leaves the chain), and so are the mimic joints that follow it.
     std::map<std::string, double> locked_positions;
     //! false: skip the three inertia checks real files fail (of the 69 URDFs of example-robot-data
     //! 6.0, 19 do): the triangle inequality of the principal moments (allegro, anymal, go1, hyq, pr2,
@@ -85,25 +91,46 @@ public:
     RobotModel(RobotModel&&) = delete;
     RobotModel& operator=(RobotModel&&) = delete;
 
-    //! Number of movable joints on the chain.
+    //! Number of the model's coordinates q: the movable chain joints that follow no other joint.
     int dof() const { return static_cast<int>(joint_names.size()); }
+    //! Number of movable joints on the chain (KDL segments): dof() plus the coupled mimic followers.
+    int chain_dof() const { return static_cast<int>(chain_joint_names.size()); }
 
-    //! One KDL segment per movable joint, each carrying the lumped inertia of its rigid body,
-    //! expressed in the segment's tip frame. The last segment's tip is the tool frame.
+    //! One KDL segment per movable chain joint (coordinates and coupled followers, base to tip), each
+    //! carrying the lumped inertia of its rigid body, expressed in the segment's tip frame. The last
+    //! segment's tip is the tool frame. Evaluated at q_chain (coupling.hpp), not at q.
     KDL::Chain chain;
+
+    //! Chain coupling (the mimic-reduced model, as Pinocchio's mimic joints): chain joint s is at
+    //! q_chain[s] = chain_multiplier[s] * q[chain_coordinate[s]] + chain_offset[s], i.e. q_chain = G q + o
+    //! with G (chain_dof() x dof()) one entry per row. A coordinate's own joint has multiplier 1, offset 0.
+    //! Without coupled followers (coupled == false) G is the identity and every algorithm takes its
+    //! direct path.
+    std::vector<std::string> chain_joint_names;
+    std::vector<int> chain_coordinate;
+    std::vector<int> coordinate_chain_joint;  //!< chain joint (segment) of each coordinate's own joint
+    Eigen::VectorXd chain_multiplier;
+    Eigen::VectorXd chain_offset;
+    bool coupled = false;
 
     std::string robot_name;
     std::string base_link;
     std::string tip_link;
-    std::vector<std::string> joint_names;
+    std::vector<std::string> joint_names;  //!< the coordinates' joints (dof() entries)
+    // Per coordinate; a coupled follower f of multiplier m adds its own limits, translated to the
+    // coordinate (q = (q_f - offset) / m, qd = qd_f / m), and intersected with the leader's.
     //! Position limits in [rad] (or [m] for prismatic joints); +-inf for continuous joints.
     Eigen::VectorXd lower_limits;
     Eigen::VectorXd upper_limits;
     //! Velocity limits in [rad/s]; +inf where the URDF gives none.
     Eigen::VectorXd velocity_limits;
-    //! Effort limits in [Nm]; +inf where the URDF gives none.
+    //! Effort limits in [Nm]; +inf where the URDF gives none. The leader's: the coordinate's force is
+    //! the leader's actuator's; a follower's effort limit bounds what the coupling transmits, which is
+    //! no fixed bound on the coordinate, and is not represented.
     Eigen::VectorXd effort_limits;
-    //! URDF <dynamics friction> (Coulomb, [Nm]) and damping (viscous, [Nm s/rad]) per joint.
+    //! URDF <dynamics friction> (Coulomb, [Nm]) and damping (viscous, [Nm s/rad]) per coordinate. A
+    //! follower's friction acts at the follower and is felt through the coordinate by virtual work,
+    //! tau = m tau_f(m qd): Coulomb |m| friction_f and viscous m^2 damping_f add to the leader's.
     Eigen::VectorXd urdf_friction;
     Eigen::VectorXd urdf_damping;
     //! Gravity acceleration in the base frame, in [m/s^2].
@@ -114,6 +141,10 @@ public:
     double moving_mass = 0.0;
     //! Names of the off-chain links lumped into a chain link.
     std::vector<std::string> lumped_links;
+    //! Mimic joints off the chain whose leader is a coordinate (the other finger of a gripper whose
+    //! finger is the tip, ...): a branch the chain cannot carry, so they are locked where the leader at 0
+    //! puts them (their offset) and do not move with it. Listed so that a caller can tell.
+    std::vector<std::string> uncoupled_followers;
 
     friend std::shared_ptr<const RobotModel> load_urdf_string(const std::string&, const ModelOptions&);
 

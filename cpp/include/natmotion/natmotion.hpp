@@ -2,6 +2,7 @@
 //! natmotion: null-space mass and friction optimization for hands-on robotics (Petersen et al., T-RO 2015).
 
 #include "natmotion/controller.hpp"
+#include "natmotion/coupling.hpp"
 #include "natmotion/damped_inverse.hpp"
 #include "natmotion/data.hpp"
 #include "natmotion/derivatives.hpp"

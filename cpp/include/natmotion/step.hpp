@@ -119,9 +119,9 @@ private:
     void start_from(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
     bool within_limits(const Eigen::Ref<const Eigen::VectorXd>& q) const noexcept;
     //! Largest speed of a link frame origin at data_'s kinematics for joint velocity v, in [m/s].
-    double max_link_speed(const Eigen::VectorXd& v) const noexcept;
+    double max_link_speed(const Eigen::VectorXd& v) noexcept;
     //! Scale of v (<= 1) that meets the speed bounds at data_'s kinematics.
-    double speed_scale(const Eigen::VectorXd& v) const noexcept;
+    double speed_scale(const Eigen::VectorXd& v) noexcept;
     //! Applies SelfMotionLimits to the step from saved_state_ to the simulated state (see the header).
     void bound_self_motion() noexcept;
 
@@ -136,6 +136,7 @@ private:
     Eigen::VectorXd q_desired_;
     Eigen::VectorXd saved_state_;
     Eigen::VectorXd measured_;
+    Eigen::VectorXd measured_chain_, chain_velocity_;  // chain-sized (coupling.hpp)
     Eigen::VectorXd correction_;
     Eigen::VectorXd self_motion_, saved_self_motion_, raw_self_motion_, hand_motion_;
     Eigen::MatrixXd nullspace_;

@@ -112,10 +112,12 @@ private:
     std::shared_ptr<const RobotModel> model_;
     SentisGains gains_;
     int elbow_joint_;
+    int elbow_segment_;  // the chain joint of coordinate elbow_joint_ (RobotModel::coordinate_chain_joint)
     KDL::Chain chain_;  // own copy: KDL joints cache poses in mutable members (model.hpp)
     KDL::ChainJntToJacSolver jacobian_solver_;
-    KDL::JntArray kdl_q_;
-    KDL::Jacobian jacobian_;
+    KDL::JntArray kdl_q_;       // q_chain
+    KDL::Jacobian jacobian_;    // of the chain's joints
+    Eigen::VectorXd chain_gradient_;
     Eigen::VectorXd gradient_;
     double height_ = 0.0;
 };

@@ -6,6 +6,7 @@
 #include <string>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "natmotion/natmotion.hpp"
 
@@ -55,6 +56,21 @@ inline Eigen::VectorXd random_configuration(const natmotion::RobotModel& m, std:
         q[i] = u(rng);
     }
     return q;
+}
+
+//! A KDL frame as an Eigen isometry (the reference computations' pose type).
+inline Eigen::Isometry3d to_pose(const KDL::Frame& f) {
+    Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+    for (int i = 0; i < 3; ++i) {
+        p.translation()[i] = f.p[i];
+        for (int j = 0; j < 3; ++j) p.linear()(i, j) = f.M(i, j);
+    }
+    return p;
+}
+
+//! |translation difference| + |rotation matrix difference| (Frobenius).
+inline double pose_error(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+    return (a.translation() - b.translation()).norm() + (a.linear() - b.linear()).norm();
 }
 
 //! Sixth-order central difference of a scalar function along each coordinate.

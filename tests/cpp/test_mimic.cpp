@@ -17,20 +17,10 @@ using reference::Body;
 using reference::Pose;
 using reference::Vec3;
 
+using fixtures::pose_error;
+using fixtures::to_pose;
+
 namespace {
-
-Pose to_pose(const KDL::Frame& f) {
-    Pose p = Pose::Identity();
-    for (int i = 0; i < 3; ++i) {
-        p.translation()[i] = f.p[i];
-        for (int j = 0; j < 3; ++j) p.linear()(i, j) = f.M(i, j);
-    }
-    return p;
-}
-
-double pose_error(const Pose& a, const Pose& b) {
-    return (a.translation() - b.translation()).norm() + (a.linear() - b.linear()).norm();
-}
 
 Body body(double mass, const Vec3& com, double ixx, double iyy, double izz, double ixy) {
     Body b;

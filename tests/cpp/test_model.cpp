@@ -17,16 +17,10 @@ using reference::Mat3;
 using reference::Pose;
 using reference::Vec3;
 
-namespace {
+using fixtures::pose_error;
+using fixtures::to_pose;
 
-Pose to_pose(const KDL::Frame& f) {
-    Pose p = Pose::Identity();
-    for (int i = 0; i < 3; ++i) {
-        p.translation()[i] = f.p[i];
-        for (int j = 0; j < 3; ++j) p.linear()(i, j) = f.M(i, j);
-    }
-    return p;
-}
+namespace {
 
 KDL::Frame to_frame(const Pose& p) {
     const Mat3& r = p.linear();
@@ -45,10 +39,6 @@ Mat3 to_mat(const KDL::RotationalInertia& i) {
         m.col(c) = to_vec(col);
     }
     return m;
-}
-
-double pose_error(const Pose& a, const Pose& b) {
-    return (a.translation() - b.translation()).norm() + (a.linear() - b.linear()).norm();
 }
 
 std::string read_text(const std::string& path) {

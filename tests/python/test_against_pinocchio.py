@@ -6,6 +6,8 @@ tip frame), A(q) (crba), g(q) (computeGeneralizedGravity) and b(q, qd) = rnea(q,
 Pinocchio builds the model from the URDF itself; the joints off our chain (the Panda's two
 finger joints, one a mimic joint) are locked at 0 with buildReducedModel, so Pinocchio merges
 their inertias into the hand independently of natmotion's lumping. Joints are matched by name.
+Mimic joints on the chain (coupled to their leader) against Pinocchio's mimic=True model: a probe with a
+follower between two joints, and example-robot-data's PR2 gripper-finger chain.
 """
 
 import importlib.metadata
@@ -253,11 +255,17 @@ class MimicReference:
         jacobian = pin.computeFrameJacobian(m, d, qp, self.frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:, ix]
         rotation = base.rotation.T  # our base frame is the chain's base link
         jacobian = np.vstack([rotation @ jacobian[:3], rotation @ jacobian[3:]])
-        a = pin.crba(m, d, qp).copy()
-        a = (np.triu(a) + np.triu(a, 1).T)[np.ix_(ix, ix)]
+        # A fresh Data for crba: Pinocchio 4.1's crba adds a mimic joint's off-diagonal terms to data.M
+        # without clearing them, so a second call on the same Data returns them doubled.
+        a = pin.crba(m, m.createData(), qp).copy()
+        a = np.triu(a) + np.triu(a, 1).T
         g = pin.computeGeneralizedGravity(m, d, qp).copy()
         b = pin.rnea(m, d, qp, vp, np.zeros(m.nv)).copy() - g
-        return {"pose": pose, "jacobian": jacobian, "mass_matrix": a, "gravity": g[ix], "coriolis": b[ix]}
+        # Pinocchio's second route to A, column by column from rnea(q, 0, e_i) - g: the same to rounding.
+        columns = np.column_stack([pin.rnea(m, d, qp, np.zeros(m.nv), e) - g for e in np.eye(m.nv)])
+        assert_close(columns, a, rtol=1e-12, what="Pinocchio's crba vs its rnea columns")
+        return {"pose": pose, "jacobian": jacobian, "mass_matrix": a[np.ix_(ix, ix)], "gravity": g[ix],
+                "coriolis": b[ix]}
 
 
 def finite_range(robot):

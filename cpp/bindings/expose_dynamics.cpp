@@ -135,7 +135,7 @@ damped flags).
         "body_positions",
         [](Robot& r, py::handle q) {
             nm::compute_kinematics(*r.model, *r.data, r.q(q));
-            const int n = r.model->dof();
+            const int n = r.model->chain_dof();  // every chain body, coupled mimic joints' too
             Eigen::MatrixXd p(n + 2, 3);
             p.row(0).setZero();
             for (int i = 0; i < n; ++i) {
@@ -146,8 +146,8 @@ damped flags).
             return matrix_out(p);
         },
         "q"_a,
-        "Base origin, the origin of each moving body's frame and the tool point at q, (n + 2, 3) in [m] "
-        "(for stick drawings).");
+        "Base origin, the origin of each moving body's frame and the tool point at q, (len(chain_joint_names) + 2, 3) "
+        "in [m] (for stick drawings).");
     robot.def(
         "jacobian",
         [](Robot& r, py::handle q) {

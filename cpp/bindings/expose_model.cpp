@@ -60,7 +60,9 @@ tool: 4x4 homogeneous transform of the tool centre point in the tip link frame (
 gravity: gravity acceleration in the base frame, 3 entries in m/s^2; None: [0, 0, -9.81].
 locked: positions (rad or m) by joint name of movable joints off the chain (fingers, ...), which
     are then lumped at that position, or of chain joints, which are then removed from the chain.
-    Off-chain joints not named are locked at 0; mimic joints on the chain are always locked.
+    Off-chain joints not named are locked at 0. A mimic joint on the chain whose leader is a chain
+    joint moves with it (q_f = multiplier q_leader + offset, coupled: not one of the coordinates q);
+    every other mimic joint is locked at multiplier * (its leader's locked position) + offset.
 strict: False skips the inertia checks some real files fail: the triangle inequality of the
     principal moments, positive semi-definiteness, no inertia without mass. Every other check stays.
 
@@ -101,26 +103,40 @@ for it.
         "locked"_a = py::none(), "strict"_a = true,
         (std::string("Load a robot from URDF text.\n\nxml: the URDF document.\n") + kLoadArgs + ".").c_str());
 
-    robot.def_property_readonly("dof", &Robot::dof, "Number of movable joints on the chain (n).");
+    robot.def_property_readonly("dof", &Robot::dof,
+                                "Number of coordinates (n): the movable chain joints that follow no other joint.");
     robot.def_property_readonly("name", [](const Robot& r) { return r.model->robot_name; }, "The URDF robot name.");
     robot.def_property_readonly("joint_names", [](const Robot& r) { return r.model->joint_names; },
-                                "Names of the chain's movable joints, base to tip (the order of q).");
+                                "Names of the coordinates' joints, base to tip (the order of q).");
+    robot.def_property_readonly("chain_joint_names", [](const Robot& r) { return r.model->chain_joint_names; },
+                                "Names of every movable chain joint, base to tip: the coordinates and the mimic "
+                                "joints coupled to them (docs/robot-model.md 5.3).");
+    robot.def_property_readonly("chain_coordinates", [](const Robot& r) { return r.model->chain_coordinate; },
+                                "For each chain joint (chain_joint_names), the index in q of the coordinate it "
+                                "moves with: q_chain = multiplier * q[index] + offset.");
+    robot.def_property_readonly("uncoupled_followers", [](const Robot& r) { return r.model->uncoupled_followers; },
+                                "Mimic joints off the chain whose leader is a coordinate: locked at their offset (the "
+                                "leader at 0), they do not move with it (a branch the chain cannot carry).");
     robot.def_property_readonly("base_link", [](const Robot& r) { return r.model->base_link; },
                                 "Base link of the chain (the frame of every Cartesian quantity).");
     robot.def_property_readonly("tip_link", [](const Robot& r) { return r.model->tip_link; },
                                 "Tip link of the chain (the tool transform follows it).");
     robot.def_property_readonly("lower_limits", [](const Robot& r) { return vector_out(r.model->lower_limits); },
-                                "Lower position limits (n,), in [rad] ([m] for prismatic); -inf for continuous joints.");
+                                "Lower position limits (n,), in [rad] ([m] for prismatic); -inf for continuous joints. "
+                                "Coupled mimic joints' limits are translated to their leader and intersected.");
     robot.def_property_readonly("upper_limits", [](const Robot& r) { return vector_out(r.model->upper_limits); },
                                 "Upper position limits (n,), in [rad] ([m] for prismatic); +inf for continuous joints.");
     robot.def_property_readonly("velocity_limits", [](const Robot& r) { return vector_out(r.model->velocity_limits); },
-                                "Velocity limits (n,), in [rad/s]; +inf where the URDF gives none.");
+                                "Velocity limits (n,), in [rad/s]; +inf where the URDF gives none. A coupled mimic "
+                                "joint's limit / |multiplier| where smaller.");
     robot.def_property_readonly("effort_limits", [](const Robot& r) { return vector_out(r.model->effort_limits); },
                                 "Effort limits (n,), in [Nm]; +inf where the URDF gives none.");
     robot.def_property_readonly("urdf_friction", [](const Robot& r) { return vector_out(r.model->urdf_friction); },
-                                "URDF <dynamics friction> per joint (Coulomb), in [Nm]; 0 where absent.");
+                                "URDF <dynamics friction> per coordinate (Coulomb), in [Nm]; 0 where absent. A coupled "
+                                "mimic joint adds |multiplier| * its friction.");
     robot.def_property_readonly("urdf_damping", [](const Robot& r) { return vector_out(r.model->urdf_damping); },
-                                "URDF <dynamics damping> per joint (viscous), in [Nm s/rad]; 0 where absent.");
+                                "URDF <dynamics damping> per coordinate (viscous), in [Nm s/rad]; 0 where absent. A "
+                                "coupled mimic joint adds multiplier^2 * its damping.");
     robot.def_property_readonly("gravity", [](const Robot& r) { return vector_out(r.model->gravity); },
                                 "Gravity acceleration in the base frame (3,), in [m/s^2].");
     robot.def_property_readonly("tool", [](const Robot& r) { return matrix_out(frame_matrix(r.model->tool)); },

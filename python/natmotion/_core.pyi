@@ -103,13 +103,22 @@ class Robot:
         """Load a robot from URDF text (ModelError, ValueError)."""
     @property
     def dof(self) -> int:
-        """Number of movable joints on the chain (n)."""
+        """Number of coordinates (n): the movable chain joints that follow no other joint."""
     @property
     def name(self) -> str:
         """The URDF robot name."""
     @property
     def joint_names(self) -> List[str]:
-        """Names of the chain's movable joints, base to tip (the order of q)."""
+        """Names of the coordinates' joints, base to tip (the order of q)."""
+    @property
+    def chain_joint_names(self) -> List[str]:
+        """Every movable chain joint, base to tip: the coordinates and the mimic joints coupled to them."""
+    @property
+    def chain_coordinates(self) -> List[int]:
+        """For each chain joint, the index in q of the coordinate it moves with."""
+    @property
+    def uncoupled_followers(self) -> List[str]:
+        """Mimic joints off the chain whose leader is a coordinate: locked at their offset."""
     @property
     def base_link(self) -> str:
         """Base link of the chain."""
@@ -159,7 +168,7 @@ class Robot:
     def forward_kinematics(self, q: _ArrayLike) -> _FloatArray:
         """Tool frame in the base frame at q, 4x4."""
     def body_positions(self, q: _ArrayLike) -> _FloatArray:
-        """Base origin, each moving body's frame origin and the tool point at q, (n + 2, 3) in [m]."""
+        """Base origin, each moving body's frame origin and the tool point at q, (len(chain_joint_names) + 2, 3) in [m]."""
     def jacobian(self, q: _ArrayLike) -> _FloatArray:
         """J = [Jv; Jw] (6, n), linear rows first, base frame."""
     def mass_matrix(self, q: _ArrayLike) -> _FloatArray:

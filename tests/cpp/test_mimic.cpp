@@ -371,6 +371,63 @@ TEST_CASE("elbow_up on a coupled chain: the elbow's height gradient against cent
     }
 }
 
+//! A joint-space spring to a posture with gravity compensation: F = K (q_t - q) + g(q) (no Coriolis term).
+class SpringTask : public Task {
+public:
+    SpringTask(std::shared_ptr<const RobotModel> model, Eigen::VectorXd target, double stiffness)
+        : data_(model), target_(std::move(target)), stiffness_(stiffness) {}
+    int dimension() const override { return static_cast<int>(target_.size()); }
+    void jacobian(const Data&, const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::MatrixXd> j) noexcept override {
+        j.setIdentity();
+    }
+    bool needs_lambda() const override { return false; }
+    void force(const TaskContext& c, Eigen::Ref<Eigen::VectorXd> force) noexcept override {
+        compute_gravity(c.model, data_, c.q);
+        force = stiffness_ * (target_ - c.q) + data_.gravity_torque;
+    }
+    std::string name() const override { return "spring"; }
+
+private:
+    Data data_;
+    Eigen::VectorXd target_;
+    double stiffness_;
+};
+
+TEST_CASE("simulation of a coupled chain: a frictionless spring to a posture conserves its energy") {
+    // Gamma = K (q_t - q) + g, so the plant moves by A qdd + b = K (q_t - q), and
+    // E = 1/2 qd^T A(q) qd + 1/2 K |q - q_t|^2 is constant (qd^T (dA/dt / 2 - C) qd = 0). A forward
+    // dynamics that is not the coupled chain's (an uncoupled A^-1, b or g inconsistent with A) breaks it.
+    for (const auto& m : {fixtures::lwr(), fixtures::lwr_with_mimic()}) {
+        const Eigen::VectorXd q0 = (Eigen::VectorXd(7) << 0.3, -0.6, 0.2, 1.2, -0.4, 0.8, 0.1).finished();
+        const Eigen::VectorXd target = q0 + Eigen::VectorXd::Constant(7, 0.3);
+        const double stiffness = 2.0;  // [Nm/rad]
+        auto controller = std::make_shared<NullSpaceController>(
+            m, std::vector<std::shared_ptr<Task>>{std::make_shared<SpringTask>(m, target, stiffness)});
+        SimulationOptions options;
+        options.substeps = 4;  // the wrist's period is about 40 ms at this stiffness
+        Simulation simulation(m, controller, nullptr, options);
+        simulation.reset(q0, Eigen::VectorXd::Zero(7));
+        Data d(m);
+        auto energy = [&] {
+            compute_mass_matrix(*m, d, simulation.q());
+            const Eigen::VectorXd qd = simulation.qd();
+            return 0.5 * qd.dot(d.mass_matrix * qd) + 0.5 * stiffness * (simulation.q() - target).squaredNorm();
+        };
+        const double e0 = energy();
+        double worst = 0.0, travelled = 0.0;
+        for (int k = 0; k < 1000; ++k) {
+            const Eigen::VectorXd before = simulation.q();
+            simulation.step();
+            travelled += (simulation.q() - before).norm();
+            worst = std::max(worst, std::abs(energy() - e0) / e0);
+        }
+        std::printf("  %-14s 1 s, %.2f rad travelled: energy drift at most %.1e of %.3f J\n",
+                    m->coupled ? "coupled chain" : "LWR 4+", travelled, worst, e0);
+        CHECK(travelled > 0.5);
+        CHECK(worst < 1e-8);
+    }
+}
+
 TEST_CASE("the real-time step on a coupled chain: the tool follows, coordinates and followers stay in their limits") {
     const auto m = fixtures::lwr_with_mimic();
     CHECK(m->dof() == 7 && m->chain_dof() == 8);

@@ -18,7 +18,7 @@ import pinocchio as pin
 import pytest
 
 import natmotion
-from helpers import assert_close, random_configurations
+from helpers import MIMIC_PROBE, assert_close, random_configurations
 
 RTOL = 1e-9
 CONFIGURATIONS = 20
@@ -173,35 +173,6 @@ def test_locked_finger_position_against_pinocchio():
 # pose with buildReducedModel, which for a mimic joint off the chain is multiplier * 0 + offset, the
 # position natmotion locks it at (Robot.uncoupled_followers).
 
-MIMIC_PROBE = """<?xml version="1.0"?>
-<robot name="mimic_probe">
-  <link name="base"/>
-  <joint name="j1" type="revolute">
-    <parent link="base"/><child link="l1"/><origin xyz="0 0 0.1" rpy="0 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-2" upper="2" effort="10" velocity="2"/>
-  </joint>
-  <link name="l1"><inertial><origin xyz="0.1 0 0.05"/><mass value="1.5"/>
-    <inertia ixx="0.01" iyy="0.02" izz="0.015" ixy="0.001" ixz="0" iyz="0"/></inertial></link>
-  <joint name="j2" type="revolute">
-    <parent link="l1"/><child link="l2"/><origin xyz="0.2 0 0.1" rpy="0.3 0 0"/><axis xyz="0 1 0"/>
-    <limit lower="-1" upper="1.5" effort="5" velocity="1.5"/>
-    <mimic joint="j1" multiplier="-0.7" offset="0.2"/>
-  </joint>
-  <link name="l2"><inertial><origin xyz="0.15 0.01 0"/><mass value="0.8"/>
-    <inertia ixx="0.004" iyy="0.006" izz="0.005" ixy="0" ixz="0.0005" iyz="0"/></inertial></link>
-  <joint name="j3" type="revolute">
-    <parent link="l2"/><child link="l3"/><origin xyz="0.3 0 0" rpy="0 0.2 0"/><axis xyz="1 0 1"/>
-    <limit lower="-3" upper="3" effort="5" velocity="3"/>
-  </joint>
-  <link name="l3"><inertial><origin xyz="0.05 0 0.02"/><mass value="0.5"/>
-    <inertia ixx="0.002" iyy="0.002" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <joint name="tcp" type="fixed">
-    <parent link="l3"/><child link="tool"/><origin xyz="0.05 0 0.02" rpy="0.1 0.2 0.3"/>
-  </joint>
-  <link name="tool"/>
-</robot>
-"""
-
 
 def example_robot_data_urdf(relative):
     for f in importlib.metadata.files("example-robot-data") or []:
@@ -301,7 +272,16 @@ def test_mimic_probe_against_pinocchio(tmp_path):
     assert robot.joint_names == ["j1", "j3"]
     reference = MimicReference(urdf, robot, "base", "tool")
     assert reference.mimic_followers == ["j2"]
+    assert robot.chain_joint_names == ["j1", "j2", "j3"] and robot.chain_coordinates == [0, 0, 1]
     compare_mimic(robot, reference, seed=505)
+    # The chain bodies' frame origins, the follower's too, against Pinocchio's joint placements (the last
+    # body's frame is the tool frame).
+    q = np.array([0.7, -1.1])
+    pin.forwardKinematics(reference.model, reference.data, reference.configuration(q))
+    origins = [reference.data.oMi[reference.model.getJointId(n)].translation for n in robot.chain_joint_names]
+    points = robot.body_positions(q)
+    assert_close(points[1:-2], origins[:-1], rtol=1e-12, what="body positions")
+    assert_close(points[-2], points[-1], rtol=1e-15, what="last body frame at the tool point")
     # Pinocchio keeps the leader's limits; natmotion also keeps the follower in its limits:
     # j2 = -0.7 j1 + 0.2 in [-1, 1.5] needs j1 in [-1.857, 1.714], inside j1's own [-2, 2].
     assert_close(robot.lower_limits, [-1.3 / 0.7, -3.0], rtol=1e-15, what="lower limits")
@@ -320,4 +300,9 @@ def test_pr2_gripper_finger_chain_against_pinocchio():
     assert "r_gripper_l_finger_tip_joint" not in robot.joint_names
     reference = MimicReference(urdf, robot, base, tip)
     assert reference.mimic_followers == ["r_gripper_l_finger_tip_joint"]
+    assert robot.chain_joint_names == robot.joint_names + ["r_gripper_l_finger_tip_joint"]
+    # The right finger, the parallel links and the right finger tip follow the chain's finger joint off the
+    # chain: locked at their offset, in natmotion as in Pinocchio's reduced model.
+    assert sorted(robot.uncoupled_followers) == ["r_gripper_l_parallel_root_joint", "r_gripper_r_finger_joint",
+                                                 "r_gripper_r_finger_tip_joint", "r_gripper_r_parallel_root_joint"]
     compare_mimic(robot, reference, seed=606)

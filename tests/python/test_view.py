@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import natmotion
-from helpers import assert_close, random_configurations
+from helpers import MIMIC_PROBE, assert_close, random_configurations
 from test_cli import script
 
 viser = pytest.importorskip("viser", reason="the viewer extra is not installed (pip install 'natmotion[view]')")
@@ -78,6 +78,16 @@ def test_limit_fraction_and_colours(lwr):
     assert fraction[0] == pytest.approx(1.0) and fraction[3] == pytest.approx(0.0)
     assert scene.limit_color(0.0)[0] > 200 and scene.limit_color(0.0)[1] < 60  # red at a limit
     assert scene.limit_color(1.0)[1] > scene.limit_color(1.0)[0]  # green mid-range
+
+
+def test_readout_of_a_chain_with_a_coupled_mimic_joint():
+    """One sphere colour per chain point: a coupled mimic joint (j2, following j1) shows j1's limit colour."""
+    robot = natmotion.Robot.from_urdf_string(MIMIC_PROBE)
+    q = np.array([robot.upper_limits[0], 0.0])
+    r = scene.readout(robot, natmotion.AtanFriction(robot.dof), natmotion.MeasureTerm.DEFAULT_LINEAR_SPEED, q)
+    assert r.body_positions.shape == (len(robot.chain_joint_names) + 2, 3) == (5, 3)
+    assert len(r.limit_fraction) == len(r.body_positions) - 2
+    assert_close(r.limit_fraction, [0.0, 0.0, 1.0], atol=1e-12, what="limit fraction per chain joint")
 
 
 def test_hand_target_speed_is_bounded():

@@ -37,7 +37,7 @@ constexpr double kMaxSpeed = 1e4;            //!< |qd| and the measures' potenti
 constexpr double kMaxJointDynamics = 1e6;    //!< URDF friction [Nm] and damping [Nm s/rad]
 constexpr double kMaxMimicFactor = 1e3;      //!< |mimic multiplier|
 constexpr double kMaxGravity = 1e3;          //!< |gravity|, [m/s^2]
-constexpr int kMaxChainJoints = 64;          //!< movable chain joints (the Data grows as n^3)
+constexpr int kMaxChainJoints = 64;          //!< movable chain joints, coupled mimic joints included (the Data grows as n^3)
 constexpr int kMaxXmlDepth = 256;            //!< XML element nesting (TinyXML parses recursively)
 //! Tolerance of the inertia checks, for rounded entries: relative to the largest principal moment,
 //! plus an absolute floor in [kg m^2] (files carry 1e-20 noise on zero inertias).

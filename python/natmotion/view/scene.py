@@ -54,13 +54,14 @@ class Readout:
     """Everything drawn and reported at one configuration (units in the module docstring)."""
 
     q: np.ndarray
-    body_positions: np.ndarray  #: (n + 2, 3) base origin, joint frame origins, tool point [m]
+    body_positions: np.ndarray  #: (chain joints + 2, 3) base origin, joint frame origins, tool point [m]
     tool_pose: np.ndarray  #: 4x4
     masses: np.ndarray  #: (3,) principal effective masses, largest first [kg]
     mass_axes: np.ndarray  #: (3, 3) columns: the principal axes, right-handed
     friction_forces: np.ndarray  #: (3, 3) rows: F_i of eq. (15) [N]
     self_motion_speed: float  #: |N qd| [rad/s]
-    limit_fraction: np.ndarray  #: (n,) distance to the nearest limit / half range, in [0, 1]
+    #: per chain joint (a coupled mimic joint: its coordinate's), distance to the nearest limit / half range, in [0, 1]
+    limit_fraction: np.ndarray
 
     @property
     def largest_mass(self) -> float:
@@ -118,7 +119,7 @@ def readout(robot: Any, friction: Any, speed: float, q: Sequence[float],
         mass_axes=axes,
         friction_forces=friction_forces(ops, friction, speed),
         self_motion_speed=float(np.linalg.norm(np.asarray(ops.nullspace) @ qd)),
-        limit_fraction=limit_fraction(robot, q),
+        limit_fraction=limit_fraction(robot, q)[np.asarray(robot.chain_coordinates, dtype=int)],
     )
 
 

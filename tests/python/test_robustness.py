@@ -1,6 +1,7 @@
 """Hostile and careless input from Python: the URDF and trial-file corpora of tests/corpus (each
 with the error it must give), the CLI options that used to slip through, the magnitude bounds of
-the API, a singular mass matrix, and one Robot shared by threads."""
+the API, a singular mass matrix, every LWR joint made a mimic of every other, and one Robot shared by
+threads."""
 
 import contextlib
 import io
@@ -86,6 +87,37 @@ def test_deep_xml_is_refused_without_a_crash():
 
 
 # --- API bounds and a singular A --------------------------------------------------------------
+
+
+def test_every_lwr_joint_made_a_mimic_of_every_other_loads_coupled_or_names_the_limits():
+    """126 variants (each joint a follower of each other one, three couplings): either a coupled model
+    (six coordinates, seven chain joints, finite operational space at mid-range, every chain joint within
+    its URDF limits there) or a ModelError saying which limits leave no position."""
+    text = (REPO / "models" / "kuka_lwr4plus.urdf").read_text()
+    base = Robot.from_urdf_string(text)
+    names = base.joint_names
+    outcomes = {"coupled": 0, "limits": 0}
+    for follower in names:
+        for leader in (n for n in names if n != follower):
+            for multiplier, offset in ((0.5, 0.1), (-2.0, 0.0), (1.0, 5.0)):
+                at = text.find("</joint>", text.find(f'<joint name="{follower}"'))
+                urdf = text[:at] + f'<mimic joint="{leader}" multiplier="{multiplier}" offset="{offset}"/>' + text[at:]
+                try:
+                    robot = Robot.from_urdf_string(urdf)
+                except ModelError as error:
+                    assert f"mimic joint '{follower}'" in str(error) and "no position satisfies both" in str(error)
+                    outcomes["limits"] += 1
+                    continue
+                assert robot.dof == 6 and len(robot.chain_joint_names) == 7 and follower not in robot.joint_names
+                q = 0.5 * (robot.lower_limits + robot.upper_limits)
+                ops = robot.operational_space(q)
+                for name in ("mass_matrix", "jacobian", "lambda_v", "nullspace"):
+                    assert np.isfinite(getattr(ops, name)).all(), (follower, leader, name)
+                follower_q = multiplier * q[robot.joint_names.index(leader)] + offset
+                low, high = base.lower_limits[names.index(follower)], base.upper_limits[names.index(follower)]
+                assert low - 1e-12 <= follower_q <= high + 1e-12, (follower, leader, follower_q)
+                outcomes["coupled"] += 1
+    assert outcomes["coupled"] + outcomes["limits"] == 126 and outcomes["coupled"] > 100, outcomes
 
 
 def test_overflow_prone_inputs_are_refused_with_the_bound(lwr):

@@ -7,6 +7,9 @@
 //!     dX/dq_k = sum over the chain joints s of coordinate k of m_s dX_chain/dq_s.
 //! The one place where chain and coordinates meet. Real-time safe: noexcept, no allocation; sizes are
 //! the caller's (chain_dof() for chain quantities, dof() for the coordinates').
+//! A recursion that solves for accelerations joint by joint (the articulated-body algorithm) does not
+//! contract this way: the coupling constrains joints across the tree (Pinocchio's ABA refuses mimic
+//! joints too); with model.coupled, forward dynamics is A^-1 (tau - b - g) of the contracted A.
 
 #include <Eigen/Core>
 

@@ -144,7 +144,7 @@ damped flags).
         [](const Robot& r, py::handle q) {
             const Robot::Workspace w(r);
             nm::compute_kinematics(*r.model, *w, r.q(q));
-            const int n = r.model->dof();
+            const int n = r.model->chain_dof();  // every chain body, coupled mimic joints' too
             Eigen::MatrixXd p(n + 2, 3);
             p.row(0).setZero();
             for (int i = 0; i < n; ++i) {
@@ -155,8 +155,8 @@ damped flags).
             return matrix_out(p);
         },
         "q"_a,
-        "Base origin, the origin of each moving body's frame and the tool point at q, (n + 2, 3) in [m] "
-        "(for stick drawings).");
+        "Base origin, the origin of each moving body's frame and the tool point at q, (len(chain_joint_names) + 2, 3) "
+        "in [m] (for stick drawings).");
     robot.def(
         "jacobian",
         [](const Robot& r, py::handle q) {

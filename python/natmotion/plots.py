@@ -1,236 +1,61 @@
-"""PNG figures of the studies, in the spirit of the paper's Figs. 1-6 (matplotlib, Agg backend).
+"""How natmotion draws a figure: object-oriented matplotlib, a matplotlib.figure.Figure on its own
+Agg canvas. No pyplot and no matplotlib.use(): the caller's backend and pyplot state stay as they
+are, and nothing needs a display. One resolution (DPI) and one save() for every PNG.
 
-Every axis says exactly what it shows, with units; curves of per-trial values are sorted, as in the
-paper's Figs. 2, 4 and 6; every title names the friction slope beta and whether the optimizations
-respected the joint limits.
+The figures themselves: natmotion.studies.plots (the studies, the paper's Figs. 1-6) and
+natmotion.trials.plots (the trials, Figs. 9 and 10, and the sensitivity map). matplotlib (the
+``plots`` extra) is imported only when a figure is drawn; without it, new_figure() raises
+ModuleNotFoundError naming the extra to install.
 """
 
 from __future__ import annotations
 
 import os
-from typing import List, Optional, Sequence
+from pathlib import Path
+from typing import Any, Tuple, Union
 
-import numpy as np
+from ._cli_common import extra_providing
+
+#: Resolution of every PNG [dots per inch]; sizes are in inches, fonts in points.
+DPI = 110
+
+PathLike = Union[str, "os.PathLike[str]"]
 
 
-def _pyplot():
+def _require_matplotlib() -> None:
     try:
-        import matplotlib
-    except ImportError:
-        raise ValueError("plots: matplotlib is not installed (pip install 'natmotion[plots]')") from None
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+        import matplotlib  # noqa: F401
+    except ModuleNotFoundError as error:
+        if error.name != "matplotlib":
+            raise
+        extra = extra_providing("matplotlib")
+        raise ModuleNotFoundError(f"natmotion's figures need matplotlib, from the '{extra}' extra: "
+                                  f"pip install 'natmotion[{extra}]' (or write no figures)",
+                                  name="matplotlib") from None
 
-    return plt
+
+def new_figure(width: float, height: float) -> Any:
+    """An empty Figure of width x height [in] at DPI, attached to an Agg canvas."""
+    _require_matplotlib()
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=(width, height), dpi=DPI)
+    FigureCanvasAgg(figure)
+    return figure
 
 
-def _save(fig, path: str) -> str:
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    _pyplot().close(fig)
+def subplots(width: float, height: float, rows: int = 1, columns: int = 1, **options: Any) -> Tuple[Any, Any]:
+    """(figure, axes) as pyplot.subplots makes them (``options``: sharex, sharey, ...), on new_figure()."""
+    figure = new_figure(width, height)
+    return figure, figure.subplots(rows, columns, **options)
+
+
+def save(figure: Any, path: PathLike, tight_layout: bool = True) -> Path:
+    """Write ``figure`` as a PNG at DPI to ``path`` (str or os.PathLike), after tight_layout() unless
+    told not to (a figure that places its own axes); returns the path as a Path."""
+    if tight_layout:
+        figure.tight_layout()
+    path = Path(path)
+    figure.savefig(path, dpi=DPI)
     return path
-
-
-def run_label(config) -> str:
-    """What every title states about a run: method, beta, joint limits."""
-    limits = "joint limits respected" if config.respect_joint_limits else "joint limits ignored"
-    return f"{config.method}, beta {config.beta:g} s/rad, {limits}"
-
-
-def bulk_range(values: Sequence[float], share: float = 0.98, pad: float = 0.08) -> tuple:
-    """A y range holding the central ``share`` of the values and zero, padded by ``pad`` of its span."""
-    v = np.asarray([x for x in values if np.isfinite(x)], dtype=float)
-    if v.size == 0:
-        return -1.0, 1.0
-    tail = 50.0 * (1.0 - share)
-    low, high = min(np.percentile(v, tail), 0.0), max(np.percentile(v, 100.0 - tail), 0.0)
-    span = max(high - low, 1e-9)
-    return low - pad * span, high + pad * span
-
-
-def sorted_curves(path: str, curves: Sequence[tuple], ylabel: str, title: str, xlabel: str = "trial (sorted)",
-                  ylim: Optional[tuple] = None, ax=None, digits: int = 1) -> str:
-    """One sorted curve per (label, values); with ylim, values outside are clipped and counted on the plot."""
-    plt = _pyplot()
-    own = ax is None
-    if own:
-        fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    clipped = total = 0
-    for label, values in curves:
-        v = np.sort(np.asarray([x for x in values if np.isfinite(x)], dtype=float))
-        ax.plot(np.arange(1, v.size + 1), v, label=f"{label} (mean {v.mean():.{digits}f}, median {np.median(v):.{digits}f})"
-                if v.size else label)
-        if ylim is not None:
-            clipped += int(np.sum((v < ylim[0]) | (v > ylim[1])))
-            total += v.size
-    if ylim is not None:
-        ax.set_ylim(*ylim)
-        ax.text(0.99, 0.02, f"{clipped} of {total} values (poses x curves) outside the range shown", ha="right",
-                transform=ax.transAxes, va="bottom", fontsize=7, color="0.3")
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel, fontsize=8)
-    ax.set_title(title, fontsize=9)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
-    return _save(ax.figure, path) if own else path
-
-
-def posture_views(path: str, robot, postures: Sequence[tuple], title: str) -> str:
-    """Each (label, q, colour) posture as thick links through the joint frames, in two orthographic
-    views (front x-z, top x-y) with equal axis scales; the tool point (the same in all) is starred."""
-    plt = _pyplot()
-    fig, axes = plt.subplots(1, 2, figsize=(9.0, 4.8))
-    points = [(label, np.asarray(robot.body_positions(q)), colour) for label, q, colour in postures]
-    allp = np.vstack([p for _, p, _ in points])
-    centre = 0.5 * (allp.max(axis=0) + allp.min(axis=0))
-    half = 0.55 * max(np.ptp(allp, axis=0).max(), 0.2)
-    for ax, (i, j), view in zip(axes, ((0, 2), (0, 1)), ("front view (x-z)", "top view (x-y)")):
-        for k, (label, p, colour) in enumerate(points):
-            ax.plot(p[:, i], p[:, j], "-", color=colour, linewidth=7 - 1.5 * min(k, 2), alpha=0.85,
-                    solid_capstyle="round", label=label)
-            ax.plot(p[1:-1, i], p[1:-1, j], "o", color="k", markersize=3)
-        tool = points[0][1][-1]
-        ax.plot([tool[i]], [tool[j]], "*", color="k", markersize=12, label="tool point (fixed)")
-        ax.plot([0.0], [0.0], "s", color="0.2", markersize=8, label="base")
-        ax.set_xlim(centre[i] - half, centre[i] + half)
-        ax.set_ylim(centre[j] - half, centre[j] + half)
-        ax.set_aspect("equal", adjustable="box")
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel(("x", "y", "z")[j] + " [m]")
-        ax.set_title(view, fontsize=9)
-        ax.grid(True, alpha=0.3)
-    axes[0].legend(fontsize=7, loc="best")
-    fig.suptitle(title, fontsize=9)
-    return _save(fig, path)
-
-
-def _loop_line(angles: np.ndarray, values: np.ndarray):
-    """The loop in wrapped angles, broken (NaN) where it jumps across +-pi."""
-    x, y = [], []
-    for k, (a, v) in enumerate(zip(angles, values)):
-        if k and abs(a - angles[k - 1]) > np.pi:
-            x.append(np.nan)
-            y.append(np.nan)
-        x.append(a)
-        y.append(v)
-    return np.asarray(x), np.asarray(y)
-
-
-def sweep_plot(path: str, sweep, info, joint_name: str, config) -> str:
-    """Fig. 5b: the mass measure det(Lambda_v) and the friction measure c_f along the self-motion loop
-    of one pose, against the wrapped angle of one joint; joint range and optima marked."""
-    from .studies.self_motion import wrap_angle
-
-    plt = _pyplot()
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(6.4, 6.0), sharex=True)
-    angles = np.asarray([wrap_angle(a) for a in sweep["joint_value"]])
-    low, high = info["joint_range_rad"]
-    panels = ((top, "det_lambda_v", "mass_minima", "tab:blue", "mass measure det(Lambda_v) [kg^3]"),
-              (bottom, "c_friction", "friction_minima", "tab:red",
-               f"friction measure c_f (15) [N^2]\n(s = {100 * config.speed:g} cm/s, beta = {config.beta:g} s/rad)"))
-    for ax, key, minima, colour, label in panels:
-        x, y = _loop_line(angles, np.asarray(sweep[key]))
-        ax.plot(x, y, "-", color=colour, linewidth=1.2)
-        for m in info[minima]:
-            ax.plot(m["angle_rad"], m["value"], "*" if m["global"] else "v", color="k",
-                    markersize=10 if m["global"] else 5)
-        for name, marker, c in (("mass_optimum", "o", "tab:blue"), ("friction_optimum", "s", "tab:red")):
-            d = info["descents"][name]
-            ax.plot(d["angle_rad"], d[key], marker, markerfacecolor="none", markeredgecolor=c, markersize=10,
-                    markeredgewidth=2, label=f"{name.replace('_', ' ')} of the study's descent")
-        for side in ((-np.pi, low), (high, np.pi)):
-            ax.axvspan(*side, color="0.85", zorder=0)
-        ax.axvline(info["start_angle_rad"], color="0.4", linestyle=":", linewidth=1)
-        ax.set_ylabel(label, color=colour, fontsize=8)
-        ax.grid(True, alpha=0.3)
-    from matplotlib.patches import Patch
-
-    top.plot([], [], "k*", markersize=10, label="global minimum along the loop")
-    top.plot([], [], "kv", markersize=5, label="local minimum along the loop")
-    top.plot([], [], color="0.4", linestyle=":", label="start pose")
-    handles = top.get_legend_handles_labels()[0]
-    handles.append(Patch(color="0.85", label=f"outside the joint range [{low:.2f}, {high:.2f}] rad"))
-    top.legend(handles=handles, fontsize=6, loc="best")
-    bottom.set_xlim(-np.pi, np.pi)
-    bottom.set_xlabel(f"angle of joint {info['joint'] + 1} ({joint_name}) [rad], wrapped to (-pi, pi]")
-    top.set_title(f"Measures along the self-motion loop of trial {info['pose_trial']} (Fig. 5b), beta {config.beta:g} "
-                  f"s/rad\ndescents: {run_label(config)}; the loop ignores the limits", fontsize=9)
-    return _save(fig, path)
-
-
-def uncertainty_plot(path: str, kind: str, rows, summary, config) -> str:
-    """Fig. 6: the increase over the true-model optimum, all estimates beside those that stayed in the
-    true optimum's basin."""
-    plt = _pyplot()
-    values = [r["increase_pct"] for r in rows if r["kind"] == kind]
-    same = [r["increase_pct"] for r in rows if r["kind"] == kind and r["same_basin"]]
-    fig, (left, right) = plt.subplots(1, 2, figsize=(9.0, 4.2))
-    what = "true friction magnitude F [N]" if kind == "friction" else "true largest principal mass [kg]"
-    ylabel = f"increase of the {what}\nat the estimate's optimum over the true-model optimum [%]"
-    sorted_curves(path, [("all estimates", values)], ylabel,
-                  f"all {len(values)} estimates\n", xlabel="estimate (sorted)", ax=left, digits=3)
-    other = 100.0 * summary[f"{kind}_other_basin_fraction"]
-    sorted_curves(path, [("same basin", same)], ylabel,
-                  f"{len(same)} estimates in the true optimum's basin\n({other:.1f} % ended in another basin)",
-                  xlabel="estimate (sorted)", ax=right, digits=3)
-    paper = "(Fig. 6)" if kind == "friction" else "(no figure in the paper; its earlier work reports small effects)"
-    fig.suptitle(f"Optimizing with an estimated {kind} model, {100 * summary['relative_std']:g} % std {paper}\n"
-                 f"{summary['poses']} pose(s) x {summary['trials']} estimates, {run_label(config)}", fontsize=9)
-    return _save(fig, path)
-
-
-def study_figures(result, out_dir: str) -> List[str]:
-    """The figures of one StudyResult (workspace, tradeoff or uncertainty)."""
-    rows, name, s = result.rows, result.name, result.summary
-    join = lambda f: os.path.join(out_dir, f)  # noqa: E731
-    config = result.config
-    written: List[str] = []
-    if name == "workspace":
-        written.append(sorted_curves(
-            join("workspace_reductions.png"),
-            [("largest principal EE mass", [r["mass_reduction_pct"] for r in rows]),
-             ("friction force magnitude F", [r["friction_reduction_pct"] for r in rows])],
-            "reduction from local max to local min posture [%]",
-            f"Workspace study, {len(rows)} poses (Fig. 2)\n{run_label(config)}"))
-        robot = config.robot.load()
-        pose = s["figure_pose"]["trial"]
-        r = rows[pose]
-        written.append(posture_views(
-            join("workspace_postures.png"), robot,
-            [("start", r["q0"], "0.6"), ("local minimum mass", r["mass_min_q"], "tab:green"),
-             ("local maximum mass", r["mass_max_q"], "tab:red")],
-            f"Trial {pose} (median mass reduction, {r['mass_reduction_pct']:.1f} %): largest principal mass "
-            f"{r['mass_min_largest_mass']:.2f} kg at the minimum, {r['mass_max_largest_mass']:.2f} kg at the maximum "
-            f"(Fig. 1)\n{run_label(config)}"))
-    elif name == "tradeoff":
-        labels = result.extra["objectives"]
-        mixes = labels[1:-1]
-        for quantity, panel, x, what in (("mass", "4a", "m", "m: largest principal mass [kg]"),
-                                         ("friction", "4b", "F", "F: friction magnitude [N]")):
-            curves = [(label.replace("_", " / "), [r[f"{label}_{quantity}_change_pct"] for r in rows]) for label in mixes]
-            written.append(sorted_curves(
-                join(f"tradeoff_{quantity}.png"), curves,
-                f"change, weighted solution w vs pure {quantity} optimum\n100 ({x}_w - {x}_opt) / {x}_w [%], {what}",
-                f"Trade-off: {quantity} (Fig. {panel}), {len(rows)} poses\n{run_label(config)}",
-                ylim=bulk_range([v for _, values in curves for v in values])))
-        written.append(sorted_curves(
-            join("tradeoff_distance.png"), [("|q_mass_opt - q_friction_opt|", [r["mass_friction_joint_distance"] for r in rows])],
-            "L2 joint distance [rad]", f"Distance between mass and friction optima (Fig. 5a)\n{run_label(config)}",
-            digits=3))
-        robot = config.robot.load()
-        written.append(sweep_plot(join("tradeoff_sweep.png"), result.extra["sweep"], s["sweep"],
-                                  robot.joint_names[s["sweep"]["joint"]], config))
-        figure = s["postures_figure"]
-        o = result.raw[figure["pose_trial"]]
-        written.append(posture_views(
-            join("tradeoff_postures.png"), robot,
-            [("mass optimum", o[labels[0]]["q"], "tab:red"), ("friction optimum", o[labels[-1]]["q"], "tab:green"),
-             (figure["balanced_weighting"].replace("_", " / "), o[figure["balanced_weighting"]]["q"], "tab:blue")],
-            f"Trial {figure['pose_trial']} (median distance between the optima, "
-            f"{figure['mass_friction_joint_distance_rad']:.2f} rad): mass and friction optima and the trade-off "
-            f"(Fig. 3)\n{run_label(config)}"))
-    elif name == "uncertainty":
-        for kind in ("friction", "inertia"):
-            if any(r["kind"] == kind for r in rows):
-                written.append(uncertainty_plot(join(f"uncertainty_{kind}.png"), kind, rows, s, config))
-    return written

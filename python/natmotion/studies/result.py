@@ -34,9 +34,9 @@ class StudyResult:
         written = [write_json(os.path.join(out_dir, "summary.json"), self.summary),
                    write_rows(os.path.join(out_dir, "trials.csv"), self.rows)]
         if plots:
-            from .. import plots as plotting
+            from .plots import study_figures
 
-            figures = plotting.study_figures(self, out_dir)
+            figures = study_figures(self, out_dir)
             self.summary["figures"] = [os.path.basename(p) for p in figures]
             write_json(os.path.join(out_dir, "summary.json"), self.summary)
             written += figures

@@ -11,18 +11,22 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Any, Dict, Iterable, List, Optional, Tuple, Union
+from typing import Any, Dict, Iterable, List, Optional, Union
 
 import numpy as np
 import pandas as pd
-import scikit_posthocs
 from scipy import stats as scipy_stats
-from scipy.spatial.transform import Rotation
 
-from .format import METADATA_COLUMNS, read_trials, validate_trial
+from .format import read_trials
+from .work import (  # noqa: F401  (CONTROLLER_ORDER and cumulative_work: part of this module's API)
+    CONTROLLER_ORDER,
+    WORK_DEFINITION,
+    check_one_trial,
+    cumulative_work,
+    order_controllers,
+    work_increments,
+)
 
-#: Controllers listed first, in this order, when present; any others follow alphabetically.
-CONTROLLER_ORDER = ("active", "fixed_posture", "elbow_up", "damped")
 #: Tool speed [m/s] above which a sample interval counts as moving (orthogonal torque).
 MOVING_SPEED = 1e-3
 #: The per-subject normalised columns (eq. 24) and the metric each one normalises.
@@ -48,59 +52,6 @@ SIMULATION_SUMMARY = ("tool_path_ratio", "max_hand_lag", "mean_joint_speed", "me
                       "max_self_motion_speed", "mean_commanded_self_motion_speed", "friction_power",
                       "self_motion_friction_power")
 
-WORK_DEFINITION = (
-    "sum over sample intervals k of |F_k . dp_k| + |tau_k . dphi_k|, dp_k = p_{k+1} - p_k, dphi_k = "
-    "rotation vector of q_{k+1} q_k^-1 (base frame), F_k and tau_k the mean of the hand's wrench "
-    "at samples k and k+1 (midpoint rule)")
-
-
-def order_controllers(names: Iterable[str]) -> List[str]:
-    """The distinct controller names of ``names``: CONTROLLER_ORDER first, then the rest sorted."""
-    distinct = set(str(n) for n in names)
-    return [c for c in CONTROLLER_ORDER if c in distinct] + sorted(distinct - set(CONTROLLER_ORDER))
-
-
-def _work_increments(trial: pd.DataFrame) -> Tuple[np.ndarray, np.ndarray]:
-    """Per sample interval k (N-1 values): |F_k . dp_k| [J] and |tau_k . dphi_k| [J], with the
-    midpoint wrench F_k = (F(k) + F(k+1))/2, tau_k likewise."""
-    position = trial[["px", "py", "pz"]].to_numpy(dtype=float)
-    rotation = Rotation.from_quat(trial[["qw", "qx", "qy", "qz"]].to_numpy(dtype=float), scalar_first=True)
-    force = trial[["fx", "fy", "fz"]].to_numpy(dtype=float)
-    torque = trial[["tx", "ty", "tz"]].to_numpy(dtype=float)
-    displacement = np.diff(position, axis=0)
-    rotation_vector = (rotation[1:] * rotation[:-1].inv()).as_rotvec()
-    force_mid = 0.5 * (force[1:] + force[:-1])
-    torque_mid = 0.5 * (torque[1:] + torque[:-1])
-    return (np.abs(np.einsum("ij,ij->i", force_mid, displacement)),
-            np.abs(np.einsum("ij,ij->i", torque_mid, rotation_vector)))
-
-
-def _describe_trial(trial: pd.DataFrame) -> str:
-    """A name for error messages: the ``trial`` column if present, else the metadata."""
-    if "trial" in trial.columns:
-        return f"trial {trial['trial'].iloc[0]!r}"
-    if all(c in trial.columns for c in METADATA_COLUMNS) and len(trial):
-        return "trial " + ", ".join(f"{c}={trial[c].iloc[0]!r}" for c in METADATA_COLUMNS)
-    return "trial"
-
-
-def _check_one_trial(trial: pd.DataFrame) -> str:
-    """validate_trial() plus a single ``trial`` name; returns the trial's description."""
-    if "trial" in trial.columns and trial["trial"].nunique() > 1:
-        raise ValueError(f"expected one trial, got {trial['trial'].nunique()} (use metrics_table)")
-    source = _describe_trial(trial)
-    validate_trial(trial, source)
-    return source
-
-
-def cumulative_work(trial: pd.DataFrame) -> Tuple[np.ndarray, np.ndarray]:
-    """(time [s], cumulative absolute work [J]) of one trial, both of length N, the work 0 at the
-    first sample (WORK_DEFINITION)."""
-    _check_one_trial(trial)
-    force_part, torque_part = _work_increments(trial)
-    work = np.concatenate([[0.0], np.cumsum(force_part + torque_part)])
-    return trial["time"].to_numpy(dtype=float), work
-
 
 def trial_metrics(trial: pd.DataFrame, moving_speed: float = MOVING_SPEED) -> Dict[str, Any]:
     """The metrics of one trial (a DataFrame in the trial file format, e.g. from read_trial):
@@ -122,7 +73,7 @@ def trial_metrics(trial: pd.DataFrame, moving_speed: float = MOVING_SPEED) -> Di
       and ``trial`` if the DataFrame has that column; ``samples``, the number of samples.
 
     ValueError for invalid data or a trial in which the tool never moves faster than ``moving_speed``."""
-    source = _check_one_trial(trial)
+    source = check_one_trial(trial)
     time = trial["time"].to_numpy(dtype=float)
     interval = np.diff(time)
     displacement = np.diff(trial[["px", "py", "pz"]].to_numpy(dtype=float), axis=0)
@@ -136,7 +87,7 @@ def trial_metrics(trial: pd.DataFrame, moving_speed: float = MOVING_SPEED) -> Di
     direction = displacement[moving] / distance[moving, None]
     along = np.einsum("ij,ij->i", torque_mid, direction)
     orthogonal = np.linalg.norm(torque_mid - along[:, None] * direction, axis=1)
-    force_part, torque_part = _work_increments(trial)
+    force_part, torque_part = work_increments(trial)
     work_force, work_torque = float(force_part.sum()), float(torque_part.sum())
     path_length = float(distance.sum())
     metrics: Dict[str, Any] = {}
@@ -262,6 +213,7 @@ def statistics(table: pd.DataFrame, column: str, alpha: float = 0.01) -> Dict[st
     groups = {c: data.loc[data["controller"] == c, "value"].to_numpy() for c in controllers}
     normality = {c: _ks_normality(groups[c], alpha) for c in controllers}
     kruskal = scipy_stats.kruskal(*groups.values())
+    import scikit_posthocs  # here, not at import: it loads seaborn, and with it matplotlib.pyplot
 
     def matrix(p_adjust: Optional[str]) -> pd.DataFrame:
         with np.errstate(divide="ignore"):  # Sidak of p = 1 takes log(0) on the way to 1
@@ -370,7 +322,7 @@ def analyze(path: Union[str, Path], out_dir: Union[str, Path], alpha: float = 0.
     files = {"metrics": str(out_dir / "metrics.csv"), "analysis": str(out_dir / "analysis.json"), "figures": []}
     table.to_csv(files["metrics"], index=False, float_format="%.9g")
     if make_plots:
-        from . import plots  # plots imports this module; matplotlib only when figures are wanted
+        from . import plots  # matplotlib only when figures are wanted
         files["figures"] = [str(plots.plot_cumulative_work(trials, out_dir / "cumulative_work.png")),
                             str(plots.plot_boxplots(table, out_dir / "boxplots.png"))]
     summary = {

@@ -1,31 +1,22 @@
 """The trial figures of Petersen et al. 2015: Fig. 9 (cumulative work of one trial per controller)
-and Fig. 10 (box plots of the per-subject relative work and orthogonal torque). PNG files drawn
-with matplotlib's Agg canvas (no display, no global pyplot state); matplotlib is imported only
-when a figure is drawn.
+and Fig. 10 (box plots of the per-subject relative work and orthogonal torque), and the sensitivity
+map. PNG files drawn through natmotion.plots (Agg figures, no pyplot); each plot_* function writes
+``out_png`` (str or os.PathLike) and returns its Path.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Dict, Optional, Union
+from typing import Any, Dict, Optional
 
 import numpy as np
 import pandas as pd
 
-from .analysis import cumulative_work, order_controllers
+from ..plots import PathLike, new_figure, save
+from .work import cumulative_work, order_controllers
 
 
-def _figure(width: float, height: float) -> Any:
-    """A matplotlib Figure attached to an Agg canvas."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    figure = Figure(figsize=(width, height), dpi=120)
-    FigureCanvasAgg(figure)
-    return figure
-
-
-def plot_cumulative_work(trials: pd.DataFrame, out_png: Union[str, Path], subject: Optional[Any] = None,
+def plot_cumulative_work(trials: pd.DataFrame, out_png: PathLike, subject: Optional[Any] = None,
                          path: Optional[int] = None, repetition: Optional[int] = None) -> Path:
     """Fig. 9: cumulative absolute work [J] of the hand on the tool over the time since the trial's
     first sample [s], one line per trial of the chosen subject, path and repetition (one per
@@ -43,7 +34,7 @@ def plot_cumulative_work(trials: pd.DataFrame, out_png: Union[str, Path], subjec
         if selected.empty:
             raise ValueError("plot_cumulative_work: no trial with "
                              + ", ".join(f"{k}={v!r}" for k, v in chosen.items()))
-    figure = _figure(12.0, 4.5)
+    figure = new_figure(12.0, 4.5)
     axes = figure.add_subplot(1, 2, 1)
     top = figure.add_subplot(1, 2, 2)
     order = order_controllers(selected["controller"])
@@ -64,13 +55,10 @@ def plot_cumulative_work(trials: pd.DataFrame, out_png: Union[str, Path], subjec
     top.set_aspect("equal", adjustable="datalim")
     top.set_title("(b) tool path from above, one hand reference for all", fontsize=10)
     top.grid(True, alpha=0.3)
-    figure.tight_layout()
-    out_png = Path(out_png)
-    figure.savefig(out_png)
-    return out_png
+    return save(figure, out_png)
 
 
-def plot_boxplots(table: pd.DataFrame, out_png: Union[str, Path]) -> Path:
+def plot_boxplots(table: pd.DataFrame, out_png: PathLike) -> Path:
     """Fig. 10: two panels of box plots per controller (boxes: median and interquartile range;
     whiskers: the furthest values within 1.5 IQR; circles: values beyond), (a) relative_work and
     (b) relative_orthogonal_torque of ``table`` (from normalize_per_subject), one value per trial.
@@ -85,7 +73,7 @@ def plot_boxplots(table: pd.DataFrame, out_png: Union[str, Path]) -> Path:
         ("relative_orthogonal_torque", "(b) mean torque orthogonal to the motion /\nsubject's highest "
          "controller mean", "relative orthogonal torque [-]"),
     )
-    figure = _figure(10.0, 4.8)
+    figure = new_figure(10.0, 4.8)
     for index, (column, title, label) in enumerate(panels):
         axes = figure.add_subplot(1, 2, index + 1)
         samples = []
@@ -106,13 +94,10 @@ def plot_boxplots(table: pd.DataFrame, out_png: Union[str, Path]) -> Path:
     figure.suptitle("Per-subject relative work and orthogonal torque of every trial, by controller; "
                     "box: median and IQR, whiskers: 1.5 IQR, circles: outliers",
                     fontsize=10)
-    figure.tight_layout()
-    out_png = Path(out_png)
-    figure.savefig(out_png)
-    return out_png
+    return save(figure, out_png)
 
 
-def plot_sensitivity(result: Dict[str, Any], out_png: Union[str, Path]) -> Path:
+def plot_sensitivity(result: Dict[str, Any], out_png: PathLike) -> Path:
     """The sensitivity map (trials/sensitivity.py): one heatmap per beta (rows) and other controller
     (columns) of active's paired work ratio over the self-motion speed bound (y) x the null-space
     damping ratio (x); the value in each cell, '*' where the paper's Table I pattern holds.
@@ -127,7 +112,7 @@ def plot_sensitivity(result: Dict[str, Any], out_png: Union[str, Path]) -> Path:
     values = [v for c in result["cells"] for v in c["active_over"].values() if v is not None]
     spread = max([abs(v - 1.0) for v in values] + [0.05])
     norm = TwoSlopeNorm(vcenter=1.0, vmin=1.0 - spread, vmax=1.0 + spread)
-    figure = _figure(4.0 * len(others), 3.2 * len(betas) + 0.6)
+    figure = new_figure(4.0 * len(others), 3.2 * len(betas) + 0.6)
     image = None
     for row, beta in enumerate(betas):
         for col, other in enumerate(others):
@@ -152,6 +137,4 @@ def plot_sensitivity(result: Dict[str, Any], out_png: Union[str, Path]) -> Path:
     p = result["protocol_per_cell"]
     figure.suptitle(f"Work of active against the others per cell ({p['trials']} paired trials each); "
                     "* = the paper's Table I pattern holds", fontsize=10)
-    out_png = Path(out_png)
-    figure.savefig(out_png)
-    return out_png
+    return save(figure, out_png, tight_layout=False)  # subplots_adjust above leaves room for the colour bar

@@ -3,25 +3,32 @@ one fails here whether or not a test happens to import the modules in the order 
 
 Two graphs over natmotion's own modules: the imports that run when a module is imported (module
 level, including class bodies and if/try blocks) must have no cycle at all; every import, those
-inside functions too, may have only the cycles listed in KNOWN_FUNCTION_LEVEL_CYCLES. An import of a
-package (``from . import x``) is an edge to the submodule x when there is one, else to the package.
+inside functions too, may have only the cycles listed in KNOWN_FUNCTION_LEVEL_CYCLES (none). An
+import of a package (``from . import x``) is an edge to the submodule x when there is one, else to
+the package. Importing ``a.b.c`` runs the packages ``a`` and ``a.b`` first, so it is an edge to them
+as well (except to the importer's own packages, which are being imported already). A module that
+imports by name at run time (importlib.import_module: cli.py's command registry, the package's lazy
+exports) has a function-level edge to every natmotion module one of its string constants names.
 """
 
 import ast
+import shutil
 from pathlib import Path
-from typing import Dict, List, Set
+from typing import Dict, List, Optional, Set
+
+import pytest
 
 PACKAGE = Path(__file__).resolve().parents[2] / "python" / "natmotion"
 
 #: Cycles through an import inside a function (harmless at import time), each as a sorted tuple of
-#: modules. trials.analysis draws its figures with trials.plots, which uses analysis's helpers.
-KNOWN_FUNCTION_LEVEL_CYCLES = {("natmotion.trials.analysis", "natmotion.trials.plots")}
+#: modules. None: trials.plots draws from what trials.analysis hands it and imports no analysis.
+KNOWN_FUNCTION_LEVEL_CYCLES: Set[tuple] = set()
 
 
-def modules() -> Dict[str, Path]:
+def modules(package: Path = PACKAGE) -> Dict[str, Path]:
     found = {}
-    for path in PACKAGE.rglob("*.py"):
-        parts = list(path.relative_to(PACKAGE.parent).with_suffix("").parts)
+    for path in package.rglob("*.py"):
+        parts = list(path.relative_to(package.parent).with_suffix("").parts)
         if parts[-1] == "__init__":
             parts.pop()
         found[".".join(parts)] = path
@@ -42,22 +49,62 @@ def _imports(node: ast.AST, top_level_only: bool):
         yield from _imports(child, top_level_only)
 
 
-def import_graph(top_level_only: bool) -> Dict[str, Set[str]]:
-    known = modules()
+def _imports_by_name(tree: ast.AST) -> bool:
+    """Whether the module calls importlib.import_module (or __import__)."""
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Call):
+            f = node.func
+            name = f.attr if isinstance(f, ast.Attribute) else f.id if isinstance(f, ast.Name) else ""
+            if name in ("import_module", "__import__"):
+                return True
+    return False
+
+
+def _named_module(text: str, package: List[str], known: Dict[str, Path]) -> Optional[str]:
+    """The natmotion module a string names: 'natmotion.x.y[:function]', '.x' or 'x' relative to `package`."""
+    text = text.split(":")[0]
+    if not text or not all(part.isidentifier() for part in text.lstrip(".").split(".")):
+        return None
+    for candidate in (text, ".".join(package + [text.lstrip(".")])):
+        if candidate in known:
+            return candidate
+    return None
+
+
+def _with_packages(target: str, importer: str, known: Dict[str, Path]) -> Set[str]:
+    """`target` and the packages above it that importing it runs (not the importer's own)."""
+    parts = target.split(".")
+    own = {".".join(importer.split(".")[:k]) for k in range(1, importer.count(".") + 2)}
+    above = {".".join(parts[:k]) for k in range(1, len(parts))}
+    return {target} | {p for p in above if p in known and p not in own}
+
+
+def import_graph(top_level_only: bool, package_dir: Path = PACKAGE) -> Dict[str, Set[str]]:
+    known = modules(package_dir)
     graph: Dict[str, Set[str]] = {}
     for name, path in known.items():
         package = _package_of(name, path)
-        edges: Set[str] = set()
-        for node in _imports(ast.parse(path.read_text(), str(path)), top_level_only):
+        tree = ast.parse(path.read_text(), str(path))
+        targets: Set[str] = set()
+        for node in _imports(tree, top_level_only):
             if isinstance(node, ast.Import):
-                targets = [alias.name for alias in node.names]
+                targets.update(alias.name for alias in node.names)
             else:
                 base = package[:len(package) - node.level + 1] if node.level else []
                 module = ".".join(base + ([node.module] if node.module else []))
-                targets = [f"{module}.{alias.name}" if f"{module}.{alias.name}" in known else module
-                           for alias in node.names]
-            edges.update(t for t in targets if t in known and t != name)
-        graph[name] = edges
+                targets.update(f"{module}.{alias.name}" if f"{module}.{alias.name}" in known else module
+                               for alias in node.names)
+        if not top_level_only and _imports_by_name(tree):
+            for node in ast.walk(tree):
+                if isinstance(node, ast.Constant) and isinstance(node.value, str):
+                    named = _named_module(node.value, package, known)
+                    if named:
+                        targets.add(named)
+        edges: Set[str] = set()
+        for t in targets:
+            if t in known:
+                edges |= _with_packages(t, name, known)
+        graph[name] = edges - {name}
     return graph
 
 
@@ -103,9 +150,39 @@ def test_the_analysis_sees_the_modules_and_their_imports():
     assert "natmotion.studies.workspace" in graph["natmotion.studies"]
 
 
+def test_the_analysis_sees_imports_by_name_and_the_packages_an_import_runs():
+    graph = import_graph(top_level_only=False)
+    # cli.py's registry ("natmotion.studies.command:setup") and the package's lazy exports
+    assert {"natmotion.studies.command", "natmotion.trials.command", "natmotion.report"} <= graph["natmotion.cli"]
+    assert {"natmotion.controllers", "natmotion.measures", "natmotion.models"} <= graph["natmotion"]
+    # trials.simulate imports natmotion.studies.config, which runs natmotion.studies (its __init__) first
+    assert {"natmotion.studies.config", "natmotion.studies"} <= graph["natmotion.trials.simulate"]
+    assert "natmotion" not in graph["natmotion.trials.simulate"]  # its own package: already running
+
+
 def test_the_cycle_finder_finds_a_cycle():
     assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == {("a", "b", "c")}
     assert cycles({"a": {"b"}, "b": set()}) == set()
+
+
+#: The cycles issue 13 found (each by one import back), to show that the analysis would see them again.
+ISSUE_13_CYCLES = [
+    ("natmotion/studies/command.py", "from .. import cli", ("natmotion.cli", "natmotion.studies.command")),
+    ("natmotion/trials/command.py", "from ..cli import main", ("natmotion.cli", "natmotion.trials.command")),
+    ("natmotion/report.py", "from . import cli", ("natmotion.cli", "natmotion.report")),
+    ("natmotion/trials/plots.py", "from .analysis import cumulative_work",
+     ("natmotion.trials.analysis", "natmotion.trials.plots")),
+]
+
+
+@pytest.mark.parametrize("module, line, cycle", ISSUE_13_CYCLES, ids=[c[2][1] for c in ISSUE_13_CYCLES])
+def test_a_cycle_issue_13_named_fails_the_check_when_brought_back(tmp_path, module, line, cycle):
+    copy = tmp_path / "natmotion"
+    shutil.copytree(PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__", "*.so", "*.pyi"))
+    source = copy.parent / module
+    source.write_text(source.read_text() + f"\n\ndef _brought_back():\n    {line}\n")
+    assert cycle in cycles(import_graph(top_level_only=False, package_dir=copy))
+    assert cycles(import_graph(top_level_only=True, package_dir=copy)) == set()  # inside a function
 
 
 def test_no_import_cycle_at_import_time():
@@ -118,8 +195,8 @@ def test_no_new_import_cycle_through_functions():
 
 def test_the_command_line_imports_its_commands_only_through_the_registry():
     """cli.py names its command modules in COMMANDS (imported lazily) and imports none of them."""
-    graph = import_graph(top_level_only=False)
+    graph = import_graph(top_level_only=True)
     assert graph["natmotion.cli"] <= {"natmotion", "natmotion._cli_common"}
-    assert graph["natmotion._cli_common"] <= {"natmotion.models"}
-    for name, edges in graph.items():
+    assert import_graph(top_level_only=False)["natmotion._cli_common"] <= {"natmotion.models"}
+    for name, edges in import_graph(top_level_only=False).items():
         assert "natmotion.cli" not in edges, f"{name} imports natmotion.cli: use natmotion._cli_common"

@@ -11,6 +11,7 @@ add_library(natmotion
   src/controller.cpp
   src/simulation.cpp
   src/step.cpp
+  src/pose_projection.cpp
   src/posture_optimization.cpp
   src/descent_timing.cpp
   src/robot_torque.cpp

@@ -10,7 +10,7 @@
 
 #include "natmotion/data.hpp"
 #include "natmotion/dynamics.hpp"
-#include "natmotion/pose.hpp"
+#include "natmotion/pose_projection.hpp"
 
 namespace natmotion {
 namespace {
@@ -34,20 +34,11 @@ public:
 
     //! q + h t put back on the tool pose by Newton steps; false if that fails or leaves the limits.
     bool move(const Eigen::VectorXd& q, const Eigen::VectorXd& t, double h, Eigen::VectorXd& out) {
-        out = q + h * t;
-        for (int it = 0; it < 30; ++it) {
-            compute_kinematics(*model_, data_, out);
-            const Eigen::Matrix<double, 6, 1> e = pose_error(data_.tool_pose, pose_);
-            if (e.norm() < 1e-12) break;
-            const Eigen::MatrixXd j = data_.jacobian;
-            out += j.transpose() * (j * j.transpose()).ldlt().solve(e);
-        }
-        compute_kinematics(*model_, data_, out);
-        if (pose_error(data_.tool_pose, pose_).norm() > 1e-9 || !out.allFinite()) return false;
-        for (int i = 0; i < model_->dof(); ++i) {
-            if (out[i] < model_->lower_limits[i] || out[i] > model_->upper_limits[i]) return false;
-        }
-        return true;
+        PoseProjectionOptions options;
+        options.joint_limits = JointLimitHandling::reject;
+        PoseProjectionResult projected = project_to_pose(*model_, data_, pose_, q + h * t, options);
+        out = std::move(projected.q);
+        return projected.converged();
     }
 
 private:

@@ -5,12 +5,14 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <Eigen/Cholesky>
 
 #include "natmotion/controller.hpp"
 #include "natmotion/dynamics.hpp"
 #include "natmotion/pose.hpp"
+#include "natmotion/pose_projection.hpp"
 #include "natmotion/simulation.hpp"
 #include "natmotion/step.hpp"
 
@@ -89,20 +91,18 @@ void simulate(const std::shared_ptr<const RobotModel>& model, const Measure& mea
     result.iterations = static_cast<int>(k);
 }
 
-//! Puts q back on the tool pose by Newton steps along the minimum-norm inverse of J.
+//! Puts q back on the tool pose by exact Newton steps (project_to_pose): to 1e-13, or 1e-10 after 20 steps.
 bool correct_pose(const RobotModel& model, Data& data, const KDL::Frame& pose, Eigen::VectorXd& q) {
-    Eigen::LDLT<Eigen::Matrix<double, 6, 6>> jjt;
-    for (int iteration = 0; iteration < 20; ++iteration) {
-        compute_kinematics(model, data, q);
-        const Eigen::Matrix<double, 6, 1> e = pose_error(data.tool_pose, pose);
-        if (e.norm() < 1e-13) return true;
-        jjt.compute(data.jacobian * data.jacobian.transpose());
-        if (jjt.info() != Eigen::Success) return false;
-        q.noalias() += data.jacobian.transpose() * jjt.solve(e);
-        if (!q.allFinite()) return false;
-    }
-    compute_kinematics(model, data, q);
-    return pose_error(data.tool_pose, pose).norm() < 1e-10;
+    static const PoseProjectionOptions options = [] {
+        PoseProjectionOptions o;
+        o.tolerance = 1e-13;
+        o.acceptance = 1e-10;
+        o.max_iterations = 20;
+        return o;
+    }();
+    PoseProjectionResult projected = project_to_pose(model, data, pose, q, options);
+    q = std::move(projected.q);
+    return projected.converged();
 }
 
 void descend(const std::shared_ptr<const RobotModel>& model_ptr, const Measure& measure, const Eigen::VectorXd& q0, const KDL::Frame& pose,

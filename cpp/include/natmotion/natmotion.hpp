@@ -12,6 +12,7 @@
 #include "natmotion/model.hpp"
 #include "natmotion/operational_space.hpp"
 #include "natmotion/pose.hpp"
+#include "natmotion/pose_projection.hpp"
 #include "natmotion/hands_on.hpp"
 #include "natmotion/make_step.hpp"
 #include "natmotion/posture_optimization.hpp"

@@ -9,6 +9,7 @@ pybind11_add_module(_core
   expose_errors.cpp
   expose_model.cpp
   expose_dynamics.cpp
+  expose_pose.cpp
   expose_friction.cpp
   expose_measures.cpp
   expose_controller.cpp

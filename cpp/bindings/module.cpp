@@ -39,6 +39,7 @@ PYBIND11_MODULE(_core, m) {
     bind_errors(m);
     py::class_<Robot> robot = bind_model(m);
     bind_dynamics(m, robot);
+    bind_pose(m);
     bind_friction(m);
     bind_measures(m);
     bind_controller(m);

@@ -761,6 +761,98 @@ def optimize_posture(
 ) -> PostureOptimizationResult:
     """Local optimum of the measure for the tool pose of q0 (eqs. 19-20)."""
 
+def pose_error(from_pose: _ArrayLike, to_pose: _ArrayLike) -> _FloatArray:
+    """The twist carrying from_pose onto to_pose (4x4, base frame) in unit time, (6,): [p_to - p_from;
+    rotation vector of R_to R_from^T], in [m] and [rad]; exact down to rounding at any angle."""
+
+class PoseConstraint:
+    """Which part of the target pose project_to_pose reaches: full_pose, or tool_axis (position and
+    the tool z axis; the rotation about it free)."""
+
+    full_pose: ClassVar[PoseConstraint]
+    tool_axis: ClassVar[PoseConstraint]
+    def __init__(self, value: int) -> None: ...
+    def __int__(self) -> int: ...
+    def __index__(self) -> int: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def value(self) -> int: ...
+
+class JointLimitHandling:
+    """What project_to_pose does with the joint limits: ignore, clamp (after every step) or reject."""
+
+    ignore: ClassVar[JointLimitHandling]
+    clamp: ClassVar[JointLimitHandling]
+    reject: ClassVar[JointLimitHandling]
+    def __init__(self, value: int) -> None: ...
+    def __int__(self) -> int: ...
+    def __index__(self) -> int: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def value(self) -> int: ...
+
+class PoseProjectionStatus:
+    """How project_to_pose ended."""
+
+    converged: ClassVar[PoseProjectionStatus]
+    not_converged: ClassVar[PoseProjectionStatus]
+    singular: ClassVar[PoseProjectionStatus]
+    outside_joint_limits: ClassVar[PoseProjectionStatus]
+    def __init__(self, value: int) -> None: ...
+    def __int__(self) -> int: ...
+    def __index__(self) -> int: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def value(self) -> int: ...
+
+class PoseProjectionOptions:
+    """Options of project_to_pose(), as keywords; validated by the core (validate())."""
+
+    def __init__(self, **fields: Any) -> None: ...
+    constraint: PoseConstraint
+    joint_limits: JointLimitHandling
+    limit_tolerance: float
+    damping: float
+    tolerance: float
+    acceptance: float
+    max_iterations: int
+    def validate(self) -> None:
+        """ValueError naming the field, its value and the bound when an option is out of range."""
+
+class PoseProjectionResult:
+    """Result of project_to_pose()."""
+
+    @property
+    def status(self) -> PoseProjectionStatus: ...
+    @property
+    def converged(self) -> bool: ...
+    @property
+    def q(self) -> _FloatArray:
+        """The projected configuration (n,), in [rad]."""
+    @property
+    def position_error(self) -> float:
+        """In [m]."""
+    @property
+    def rotation_error(self) -> float:
+        """In [rad]."""
+    @property
+    def iterations(self) -> int: ...
+
+def project_to_pose(
+    robot: Robot, target: _ArrayLike, q0: _ArrayLike, options: PoseProjectionOptions = ...
+) -> PoseProjectionResult:
+    """q0 carried onto the tool pose target (4x4, base frame) by Newton steps along the (damped)
+    minimum-norm inverse of the tool Jacobian."""
+
 class HandsOnSimulation:
     """A hands-on trial in simulation: arm, torque controller, redundancy controller, hand."""
 

@@ -13,7 +13,8 @@ from natmotion.cli import main
 from natmotion.report import write_report
 from natmotion.studies import StudyConfig, run_tradeoff, run_uncertainty, run_workspace
 from natmotion.studies.optimize import typical_trial
-from natmotion.studies.self_motion import rotation_vector, sweep
+from natmotion import pose_error
+from natmotion.studies.self_motion import sweep
 from natmotion.studies.self_motion import wrap_angle
 from natmotion.studies.tradeoff import loop_minima, paper_change_pct
 
@@ -83,6 +84,13 @@ def test_wrap_and_loop_minima():
     open_minima = loop_minima(angles[50:150], np.cos(2 * angles[50:150]), closed=False)
     assert len(open_minima) == 1 and open_minima[0]["angle_rad"] == pytest.approx(0.5 * np.pi)
     assert not loop_minima(angles[:100], np.cos(2 * angles[:100]), closed=False)  # the end points do not count
+
+
+def rotation_vector(r):
+    """Axis times angle [rad] of a rotation matrix, from the one pose error (natmotion.pose_error)."""
+    pose = np.eye(4)
+    pose[:3, :3] = r
+    return pose_error(np.eye(4), pose)[3:]
 
 
 def test_rotation_vector_is_accurate_near_zero():

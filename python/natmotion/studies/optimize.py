@@ -14,7 +14,6 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from .config import StudyConfig
-from .self_motion import rotation_vector
 
 
 @dataclass(frozen=True)
@@ -104,7 +103,7 @@ def run_job(job: Dict[str, Any]) -> Dict[str, Any]:
     job: {"config": StudyConfig, "q0": sequence, "objectives": [Objective], "methods": [str] (optional,
     default [config.method]), "index": int}.
     """
-    from .._core import optimize_posture
+    from .._core import optimize_posture, pose_error
 
     config: StudyConfig = job["config"]
     q0 = np.asarray(job["q0"], dtype=float)
@@ -121,7 +120,7 @@ def run_job(job: Dict[str, Any]) -> Dict[str, Any]:
             weighted = measure(config, robot, objective, q0)
             result = optimize_posture(robot, weighted, q0, options)
             q = np.asarray(result.q)
-            pose = truth.forward_kinematics(q)
+            drift = pose_error(start_pose, truth.forward_kinematics(q))  # [m; rad], base frame
             record = evaluate(config, truth, q, measures)
             record.update(
                 q=q.tolist(),
@@ -131,8 +130,8 @@ def run_job(job: Dict[str, Any]) -> Dict[str, Any]:
                 at_joint_limit=bool(result.at_joint_limit),
                 time=result.time,
                 iterations=result.iterations,
-                tool_position_error=float(np.linalg.norm(pose[:3, 3] - start_pose[:3, 3])),
-                tool_rotation_error=_rotation_angle(start_pose[:3, :3].T @ pose[:3, :3]),
+                tool_position_error=float(np.linalg.norm(drift[:3])),
+                tool_rotation_error=float(np.linalg.norm(drift[3:])),
                 within_limits=bool(np.all(q >= truth.lower_limits - 1e-9) and np.all(q <= truth.upper_limits + 1e-9)),
             )
             key = objective.label if method == (job.get("methods") or [config.method])[0] else f"{objective.label}@{method}"
@@ -154,11 +153,6 @@ def same_basin(record: Dict[str, Any], reference: Dict[str, Any]) -> bool:
     another local optimum, or whose model loses or gains the optimum, does not."""
     return bool(np.linalg.norm(np.subtract(record["basin_q"], record["q"])) < SAME_OPTIMUM_TOLERANCE and
                 np.linalg.norm(np.subtract(record["reference_basin_q"], reference["q"])) < SAME_OPTIMUM_TOLERANCE)
-
-
-def _rotation_angle(r: np.ndarray) -> float:
-    """Angle of a rotation matrix [rad]."""
-    return float(np.linalg.norm(rotation_vector(r)))
 
 
 def sample_start_configurations(config: StudyConfig, count: int, rng: np.random.Generator) -> List[np.ndarray]:

@@ -7,20 +7,6 @@ from typing import Dict, List
 import numpy as np
 
 
-def rotation_vector(r: np.ndarray) -> np.ndarray:
-    """Axis times angle [rad] of a rotation matrix, accurate near zero (atan2 of sine and cosine: the
-    arccos of the trace loses half the digits there and would stall a Newton correction at 1e-8)."""
-    axis = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
-    twice_sine = np.linalg.norm(axis)
-    angle = np.arctan2(0.5 * twice_sine, 0.5 * (np.trace(r) - 1.0))
-    return 0.5 * axis if twice_sine < 1e-300 else axis * (angle / twice_sine)
-
-
-def _pose_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:
-    """[p_target - p; rotation vector of R_target R^T] (base frame)."""
-    return np.concatenate([target[:3, 3] - current[:3, 3], rotation_vector(target[:3, :3] @ current[:3, :3].T)])
-
-
 def sweep(robot, q0: np.ndarray, joint: int, samples: int = 361, step: float = 0.02) -> Dict[str, List[float]]:
     """Trace the whole self-motion of the tool pose of q0 by predictor-corrector continuation: steps of
     ``step`` [rad] along the null space of J, each put back on the pose by Newton steps (halving the
@@ -69,17 +55,13 @@ def _wrapped(d: np.ndarray) -> np.ndarray:
     return (d + np.pi) % (2 * np.pi) - np.pi
 
 
-def _correct(robot, pose: np.ndarray, q: np.ndarray, iterations: int = 30):
-    for _ in range(iterations):
-        e = _pose_error(pose, robot.forward_kinematics(q))
-        if np.linalg.norm(e) < 1e-12:
-            return q
-        j = robot.jacobian(q)
-        try:
-            q = q + j.T @ np.linalg.solve(j @ j.T, e)
-        except np.linalg.LinAlgError:  # singular J J^T: this step cannot be corrected
-            return None
-    return q if np.linalg.norm(_pose_error(pose, robot.forward_kinematics(q))) < 1e-9 else None
+def _correct(robot, pose: np.ndarray, q: np.ndarray):
+    """q put back on ``pose`` by exact Newton steps (project_to_pose: 1e-12, or 1e-9 after 30
+    steps, limits ignored); None where that fails (a singularity)."""
+    from .._core import PoseProjectionOptions, project_to_pose
+
+    result = project_to_pose(robot, pose, q, PoseProjectionOptions(tolerance=1e-12, acceptance=1e-9, max_iterations=30))
+    return np.asarray(result.q) if result.converged else None
 
 
 def wrap_angle(angle: float) -> float:

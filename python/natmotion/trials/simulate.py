@@ -131,43 +131,40 @@ def tool_pose_target(position: np.ndarray) -> np.ndarray:
     return pose
 
 
-def inverse_kinematics(robot, pose: np.ndarray, q_seed: np.ndarray, iterations: int = 200) -> np.ndarray:
-    """Damped least-squares Newton from q_seed onto pose (position and full orientation)."""
-    from ..studies.self_motion import _pose_error
+def inverse_kinematics(robot, pose: np.ndarray, q_seed: np.ndarray, iterations: int = 200,
+                       tool_axis_only: bool = False) -> np.ndarray:
+    """Damped least-squares Newton from q_seed onto pose (position and full orientation; with
+    tool_axis_only, position and the tool z axis, the rotation about it free), every iterate clamped
+    into the joint limits (project_to_pose: damping 1e-8, to 1e-12, or 1e-8 after ``iterations`` steps)."""
+    from .._core import JointLimitHandling, PoseConstraint, PoseProjectionOptions, project_to_pose
 
-    q = np.array(q_seed, dtype=float)
-    for _ in range(iterations):
-        e = _pose_error(pose, robot.forward_kinematics(q))
-        if np.linalg.norm(e) < 1e-12:
-            break
-        j = robot.jacobian(q)
-        q += j.T @ np.linalg.solve(j @ j.T + 1e-8 * np.eye(6), e)
-        q = np.clip(q, robot.lower_limits, robot.upper_limits)
-    if np.linalg.norm(_pose_error(pose, robot.forward_kinematics(q))) > 1e-8:
-        raise ValueError("inverse kinematics did not reach the target pose")
-    return q
+    options = PoseProjectionOptions(constraint=PoseConstraint.tool_axis if tool_axis_only else PoseConstraint.full_pose,
+                                    damping=1e-8, joint_limits=JointLimitHandling.clamp, tolerance=1e-12,
+                                    acceptance=1e-8, max_iterations=iterations)
+    result = project_to_pose(robot, pose, q_seed, options)
+    if not result.converged:
+        raise ValueError(f"inverse kinematics did not reach the target pose ({result.status.name}: "
+                         f"{result.position_error:.3g} m, {result.rotation_error:.3g} rad left)")
+    return np.asarray(result.q)
 
 
 def _moved(robot, q: np.ndarray, start: np.ndarray, end: np.ndarray, steps: int = 20) -> np.ndarray:
     """q carried along the straight tool path from start to end with the tool axis kept along
     TOOL_NORMAL and the rotation about it free (as for the hand): minimum-norm Newton steps on the
-    five constraints, so the posture stays on q's branch."""
+    five constraints (project_to_pose, tool_axis), so the posture stays on q's branch."""
+    from .._core import (JointLimitHandling, PoseConstraint, PoseProjectionOptions, PoseProjectionStatus,
+                         project_to_pose)
+
+    options = PoseProjectionOptions(constraint=PoseConstraint.tool_axis, joint_limits=JointLimitHandling.reject,
+                                    tolerance=1e-12, acceptance=1e-9, max_iterations=50)
     q = np.array(q, dtype=float)
     for s in np.linspace(0.0, 1.0, steps + 1)[1:]:
-        target = start + s * (end - start)
-        for _ in range(50):
-            pose = robot.forward_kinematics(q)
-            axis = pose[:3, 2]
-            error = np.concatenate([target - pose[:3, 3], np.cross(axis, TOOL_NORMAL)])
-            if np.linalg.norm(error) < 1e-12:
-                break
-            j = robot.jacobian(q)
-            rows = np.vstack([j[:3], (np.eye(3) - np.outer(axis, axis)) @ j[3:]])
-            q += np.linalg.lstsq(rows, error, rcond=1e-10)[0]
-        if np.linalg.norm(error) > 1e-9:
+        result = project_to_pose(robot, tool_pose_target(start + s * (end - start)), q, options)
+        if result.status == PoseProjectionStatus.outside_joint_limits:
+            raise ValueError("the start configuration of a reference point is outside the joint limits")
+        if not result.converged:
             raise ValueError("could not move the tool to the reference point")
-    if np.any(q < robot.lower_limits) or np.any(q > robot.upper_limits):
-        raise ValueError("the start configuration of a reference point is outside the joint limits")
+        q = np.asarray(result.q)
     return q
 
 
@@ -224,7 +221,9 @@ def prepare(beta: float = 100.0, tau_max: float = 1.5, friction: bool = True, nu
     from ..controllers import default_active_measure, descent_gains
 
     robot = models.lwr4plus()
-    q_centre = inverse_kinematics(robot, tool_pose_target(TARGET_CENTRE), NOMINAL_POSTURE)
+    # The tool axis along TOOL_NORMAL, the rotation about it free, as for the hand (NOMINAL_POSTURE's
+    # tool frame is turned by pi about that axis from tool_pose_target's).
+    q_centre = inverse_kinematics(robot, tool_pose_target(TARGET_CENTRE), NOMINAL_POSTURE, tool_axis_only=True)
     measure = default_active_measure(robot, q_centre, beta=beta, tau_max=tau_max)
     q_fixed = np.asarray(optimize_posture(robot, measure, q_centre, PostureOptimizationOptions()).q)
     q_starts = tuple(tuple(_moved(robot, q_centre, TARGET_CENTRE, p)) for p in reference_points())

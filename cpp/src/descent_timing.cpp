@@ -11,6 +11,7 @@
 #include "natmotion/data.hpp"
 #include "natmotion/dynamics.hpp"
 #include "natmotion/pose.hpp"
+#include "validation.hpp"
 
 namespace natmotion {
 namespace {
@@ -58,18 +59,19 @@ private:
 
 }  // namespace
 
+void DescentTiming::validate() const {
+    validation::positive("DescentTiming.time_constant", time_constant, "s");
+    validation::positive("DescentTiming.probe_step", probe_step, "rad");
+    validation::positive("DescentTiming.search_step", search_step, "rad");
+    validation::at_least("DescentTiming.max_search_steps", max_search_steps, 1);
+}
+
 DescentCalibration calibrate_descent(std::shared_ptr<const RobotModel> model, const PostureCost& cost,
                                      const Eigen::VectorXd& q0, double kd, const DescentTiming& timing) {
     if (!model) throw std::invalid_argument("calibrate_descent needs a model");
     check_configuration(*model, q0, "q0");
     if (!(kd > 0.0 && std::isfinite(kd))) throw std::invalid_argument("kd must be finite and > 0");
-    if (!(timing.time_constant > 0.0 && std::isfinite(timing.time_constant))) {
-        throw std::invalid_argument("DescentTiming.time_constant must be finite and > 0, got " +
-                                    std::to_string(timing.time_constant));
-    }
-    if (!(timing.probe_step > 0.0 && timing.search_step > 0.0 && timing.max_search_steps >= 1)) {
-        throw std::invalid_argument("DescentTiming: probe_step and search_step must be > 0, max_search_steps >= 1");
-    }
+    timing.validate();
     SelfMotionPath path(model, q0);
     DescentCalibration result;
     Eigen::VectorXd q = q0, next;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "natmotion/dynamics.hpp"
+#include "validation.hpp"
 
 namespace natmotion {
 namespace {
@@ -16,6 +17,16 @@ void require(bool ok, const std::string& what) {
 bool finite_nonnegative(double v) { return std::isfinite(v) && v >= 0.0; }
 
 }  // namespace
+
+void HandsOnOptions::validate() const {
+    namespace v = validation;
+    v::positive("HandsOnOptions.dt", dt, "s");
+    v::at_least("HandsOnOptions.substeps", substeps, 1);
+    v::at_least("HandsOnOptions.record_every", record_every, 1);
+    if (!(tool_axis.allFinite() && std::abs(tool_axis.norm() - 1.0) < 1e-9)) {
+        v::fail("HandsOnOptions.tool_axis", "a unit vector (|axis| = 1 within 1e-9)", "norm " + v::number(tool_axis.norm()));
+    }
+}
 
 void hand_wrench(const HandImpedance& hand, const Eigen::Vector3d& tool_position, const Eigen::Vector3d& tool_axis,
                  const Eigen::Matrix<double, 6, 1>& tool_twist, const Eigen::Vector3d& hand_position,
@@ -48,10 +59,7 @@ HandsOnSimulation::HandsOnSimulation(std::shared_ptr<const RobotModel> model, st
     require(finite_nonnegative(hand_.stiffness) && finite_nonnegative(hand_.damping) &&
                 finite_nonnegative(hand_.tilt_stiffness) && finite_nonnegative(hand_.tilt_damping),
             "hand impedance parameters must be finite and >= 0");
-    require(std::isfinite(options_.dt) && options_.dt > 0.0, "dt must be finite and > 0");
-    require(options_.substeps >= 1, "substeps must be >= 1");
-    require(options_.record_every >= 1, "record_every must be >= 1");
-    require(options_.tool_axis.allFinite() && std::abs(options_.tool_axis.norm() - 1.0) < 1e-9, "tool_axis must be a unit vector");
+    options_.validate();
     q_.setZero(n_);
     qd_.setZero(n_);
     q_desired_.setZero(n_);

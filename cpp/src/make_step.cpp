@@ -8,8 +8,26 @@
 #include "natmotion/controller.hpp"
 #include "natmotion/data.hpp"
 #include "natmotion/simulation.hpp"
+#include "validation.hpp"
 
 namespace natmotion {
+
+void ActiveStepOptions::validate() const {
+    namespace v = validation;
+    const std::string where = "ActiveStepOptions.";
+    if (!std::isfinite(mass_weight)) v::fail(where + "mass_weight", "finite", v::number(mass_weight));
+    if (!std::isfinite(friction_weight)) v::fail(where + "friction_weight", "finite", v::number(friction_weight));
+    if (!std::isfinite(joint_limit_weight)) v::fail(where + "joint_limit_weight", "finite", v::number(joint_limit_weight));
+    const MeasureParameter& s = traits(MeasureTerm::Kind::friction_force).speed;
+    v::positive_at_most(where + "speed", speed, s.upper, s.unit);
+    const MeasureParameter& m = traits(MeasureTerm::Kind::joint_limits).margin;
+    v::in_half_open(where + "joint_limit_margin", joint_limit_margin, m.lower, m.upper, m.unit);
+    v::non_negative(where + "tau_max", tau_max, "Nm");
+    v::positive(where + "beta", beta, "s/rad");
+    v::non_negative(where + "time_constant", time_constant, "s");
+    gains.validate();
+    step.validate();
+}
 
 std::vector<MeasureTerm> default_active_terms(const ActiveStepOptions& options) {
     return {MeasureTerm::mass(options.mass_weight), MeasureTerm::friction_force(options.speed, options.friction_weight),
@@ -29,10 +47,7 @@ Measure default_active_measure(const std::shared_ptr<const RobotModel>& model, c
 
 std::unique_ptr<RealtimeStep> make_active_step(const std::shared_ptr<const RobotModel>& model,
                                                const Eigen::VectorXd& q0, const ActiveStepOptions& options) {
-    if (!(std::isfinite(options.time_constant) && options.time_constant >= 0.0)) {
-        throw std::invalid_argument("ActiveStepOptions.time_constant must be finite and >= 0 (in s), got " +
-                                    std::to_string(options.time_constant));
-    }
+    options.validate();
     Measure measure = default_active_measure(model, q0, options);
     SentisGains gains = options.gains;
     if (options.time_constant > 0.0 && gains.kd > 0.0 && std::isfinite(gains.kd)) {  // a bad kd: ActiveStrategy names it

@@ -6,6 +6,7 @@
 #include "natmotion/derivatives.hpp"
 #include "natmotion/dynamics.hpp"
 #include "natmotion/operational_space.hpp"
+#include "validation.hpp"
 
 namespace natmotion {
 namespace {
@@ -113,97 +114,77 @@ double joint_limit_term(const RobotModel& model, const Eigen::Ref<const Eigen::V
     return value;
 }
 
-void check_term(const MeasureTerm& t, std::size_t index) {
-    const std::string where = "measure term " + std::to_string(index) + " (" + t.name() + "): ";
-    if (!std::isfinite(t.weight)) throw std::invalid_argument(where + "weight must be finite");
-    if (!(t.scale > 0.0) || !std::isfinite(t.scale)) throw std::invalid_argument(where + "scale must be finite and > 0");
-    const bool directional = t.kind == Kind::directional_mass || t.kind == Kind::directional_inertia ||
-                             t.kind == Kind::directional_friction_force || t.kind == Kind::directional_friction_torque;
-    if (directional && !(std::abs(t.direction.norm() - 1.0) < 1e-9)) {
-        throw std::invalid_argument(where + "direction must be a unit vector");
-    }
-    if ((t.kind == Kind::directional_mass || t.kind == Kind::directional_inertia) && t.exponent != 1 &&
-        t.exponent != -1) {
-        throw std::invalid_argument(where + "exponent must be +1 or -1");
-    }
-    if (t.uses_friction() && !(t.speed > 0.0 && t.speed <= kMaxSpeed)) {
-        throw std::invalid_argument(where + "speed must be finite and > 0 (at most " +
-                                    std::to_string(static_cast<int>(kMaxSpeed)) + " m/s or rad/s)");
-    }
-    if (t.kind == Kind::joint_limits && !(t.margin > 0.0 && t.margin <= 0.5)) {
-        throw std::invalid_argument(where + "margin must be in (0, 0.5]");
-    }
-}
-
 }  // namespace
 
-MeasureTerm MeasureTerm::mass(double weight) { return MeasureTerm{Kind::mass, weight}; }
-MeasureTerm MeasureTerm::inertia(double weight) { return MeasureTerm{Kind::inertia, weight}; }
+void MeasureTerm::validate() const {
+    namespace v = validation;
+    const MeasureKindTraits& k = traits(kind);
+    if (!std::isfinite(weight)) v::fail("weight", "finite", v::number(weight));
+    v::positive("scale", scale);
+    if (k.direction && !(std::abs(direction.norm() - 1.0) < kUnitDirectionTolerance)) {
+        v::fail("direction u", "a unit vector", "norm " + v::number(direction.norm()) + " (|u| must be 1 within " +
+                                                    v::number(kUnitDirectionTolerance) + ")");
+    }
+    if (k.exponent && exponent != 1 && exponent != -1) v::fail("exponent", "+1 or -1", std::to_string(exponent));
+    if (k.speed.used) v::positive_at_most("speed", speed, k.speed.upper, k.speed.unit);
+    if (k.margin.used) v::in_half_open("margin", margin, k.margin.lower, k.margin.upper, k.margin.unit);
+}
+
+MeasureTerm MeasureTerm::of_kind(Kind kind, double weight) {
+    const MeasureKindTraits& k = traits(kind);
+    MeasureTerm t;
+    t.kind = kind;
+    t.weight = weight;
+    if (k.speed.used) t.speed = k.speed.default_value;
+    if (k.margin.used) t.margin = k.margin.default_value;
+    return t;
+}
+MeasureTerm MeasureTerm::mass(double weight) { return of_kind(Kind::mass, weight); }
+MeasureTerm MeasureTerm::inertia(double weight) { return of_kind(Kind::inertia, weight); }
 MeasureTerm MeasureTerm::directional_mass(const Eigen::Vector3d& u, int exponent, double weight) {
-    MeasureTerm t{Kind::directional_mass, weight};
+    MeasureTerm t = of_kind(Kind::directional_mass, weight);
     t.direction = u;
     t.exponent = exponent;
     return t;
 }
 MeasureTerm MeasureTerm::directional_inertia(const Eigen::Vector3d& u, int exponent, double weight) {
-    MeasureTerm t = directional_mass(u, exponent, weight);
-    t.kind = Kind::directional_inertia;
+    MeasureTerm t = of_kind(Kind::directional_inertia, weight);
+    t.direction = u;
+    t.exponent = exponent;
     return t;
 }
 MeasureTerm MeasureTerm::friction_force(double speed, double weight) {
-    MeasureTerm t{Kind::friction_force, weight};
+    MeasureTerm t = of_kind(Kind::friction_force, weight);
     t.speed = speed;
     return t;
 }
 MeasureTerm MeasureTerm::friction_torque(double speed, double weight) {
-    MeasureTerm t{Kind::friction_torque, weight};
+    MeasureTerm t = of_kind(Kind::friction_torque, weight);
     t.speed = speed;
     return t;
 }
 MeasureTerm MeasureTerm::directional_friction_force(const Eigen::Vector3d& u, double speed, double weight) {
-    MeasureTerm t{Kind::directional_friction_force, weight};
+    MeasureTerm t = of_kind(Kind::directional_friction_force, weight);
     t.direction = u;
     t.speed = speed;
     return t;
 }
 MeasureTerm MeasureTerm::directional_friction_torque(const Eigen::Vector3d& u, double speed, double weight) {
-    MeasureTerm t = directional_friction_force(u, speed, weight);
-    t.kind = Kind::directional_friction_torque;
+    MeasureTerm t = of_kind(Kind::directional_friction_torque, weight);
+    t.direction = u;
+    t.speed = speed;
     return t;
 }
 MeasureTerm MeasureTerm::joint_limits(double margin, double weight) {
-    MeasureTerm t{Kind::joint_limits, weight};
+    MeasureTerm t = of_kind(Kind::joint_limits, weight);
     t.margin = margin;
     return t;
 }
 
-bool MeasureTerm::uses_friction() const {
-    return kind == Kind::friction_force || kind == Kind::friction_torque || kind == Kind::directional_friction_force ||
-           kind == Kind::directional_friction_torque;
-}
-bool MeasureTerm::uses_linear_block() const {
-    return kind == Kind::mass || kind == Kind::directional_mass || kind == Kind::friction_force ||
-           kind == Kind::directional_friction_force;
-}
-bool MeasureTerm::uses_angular_block() const {
-    return kind == Kind::inertia || kind == Kind::directional_inertia || kind == Kind::friction_torque ||
-           kind == Kind::directional_friction_torque;
-}
-
-std::string MeasureTerm::name() const {
-    switch (kind) {
-        case Kind::mass: return "mass";
-        case Kind::inertia: return "inertia";
-        case Kind::directional_mass: return "directional_mass";
-        case Kind::directional_inertia: return "directional_inertia";
-        case Kind::friction_force: return "friction_force";
-        case Kind::friction_torque: return "friction_torque";
-        case Kind::directional_friction_force: return "directional_friction_force";
-        case Kind::directional_friction_torque: return "directional_friction_torque";
-        case Kind::joint_limits: return "joint_limits";
-    }
-    return "unknown";
-}
+bool MeasureTerm::uses_friction() const { return traits(kind).uses_friction(); }
+bool MeasureTerm::uses_linear_block() const { return traits(kind).block == MeasureBlock::linear; }
+bool MeasureTerm::uses_angular_block() const { return traits(kind).block == MeasureBlock::angular; }
+std::string MeasureTerm::name() const { return traits(kind).name; }
 
 void compute_operational_space_derivatives(Data& data, bool linear, bool angular) noexcept {
     if (linear) block_derivatives(data, 0, data.lambda_v, data.dlambda_v_inv_dq, data.djv_bar_dq);
@@ -214,7 +195,11 @@ Measure::Measure(const RobotModel& model, std::vector<MeasureTerm> terms, std::s
     : terms_(std::move(terms)), friction_(std::move(friction)) {
     if (terms_.empty()) throw std::invalid_argument("a measure needs at least one term");
     for (std::size_t i = 0; i < terms_.size(); ++i) {
-        check_term(terms_[i], i);
+        try {
+            terms_[i].validate();
+        } catch (const std::invalid_argument& e) {
+            throw std::invalid_argument("measure term " + std::to_string(i) + " (" + terms_[i].name() + "): " + e.what());
+        }
         needs_linear_ = needs_linear_ || terms_[i].uses_linear_block();
         needs_angular_ = needs_angular_ || terms_[i].uses_angular_block();
         if (terms_[i].uses_friction()) {
@@ -246,29 +231,25 @@ double Measure::evaluate(const RobotModel& model, Data& data, const Eigen::Ref<c
             data.gradient_term.setZero();
             g = data.gradient_term.data();
         }
+        const MeasureKindTraits& kind = traits(term.kind);
+        const bool linear = kind.block == MeasureBlock::linear;
+        const Eigen::Matrix3d& lambda_inv = linear ? data.lambda_v_inv : data.lambda_w_inv;
+        const std::vector<Eigen::Matrix3d>& dlambda_inv = linear ? data.dlambda_v_inv_dq : data.dlambda_w_inv_dq;
+        const MatrixN3& j_bar = linear ? data.jv_bar : data.jw_bar;
+        const std::vector<MatrixN3>& dj_bar = linear ? data.djv_bar_dq : data.djw_bar_dq;
         double value = 0.0;
-        switch (term.kind) {
-            case Kind::mass: value = determinant_term(data.lambda_v_inv, data.dlambda_v_inv_dq, n, g); break;
-            case Kind::inertia: value = determinant_term(data.lambda_w_inv, data.dlambda_w_inv_dq, n, g); break;
-            case Kind::directional_mass:
-                value = directional_term(data.lambda_v_inv, data.dlambda_v_inv_dq, n, term.direction, term.exponent, g);
+        switch (kind.form) {
+            case MeasureForm::determinant: value = determinant_term(lambda_inv, dlambda_inv, n, g); break;
+            case MeasureForm::directional:
+                value = directional_term(lambda_inv, dlambda_inv, n, term.direction, term.exponent, g);
                 break;
-            case Kind::directional_inertia:
-                value = directional_term(data.lambda_w_inv, data.dlambda_w_inv_dq, n, term.direction, term.exponent, g);
+            case MeasureForm::friction:
+                value = friction_term(*friction_, data, j_bar, dj_bar, term.speed, nullptr, g);
                 break;
-            case Kind::friction_force:
-                value = friction_term(*friction_, data, data.jv_bar, data.djv_bar_dq, term.speed, nullptr, g);
+            case MeasureForm::directional_friction:
+                value = friction_term(*friction_, data, j_bar, dj_bar, term.speed, &term.direction, g);
                 break;
-            case Kind::friction_torque:
-                value = friction_term(*friction_, data, data.jw_bar, data.djw_bar_dq, term.speed, nullptr, g);
-                break;
-            case Kind::directional_friction_force:
-                value = friction_term(*friction_, data, data.jv_bar, data.djv_bar_dq, term.speed, &term.direction, g);
-                break;
-            case Kind::directional_friction_torque:
-                value = friction_term(*friction_, data, data.jw_bar, data.djw_bar_dq, term.speed, &term.direction, g);
-                break;
-            case Kind::joint_limits: value = joint_limit_term(model, q, term.margin, g); break;
+            case MeasureForm::joint_limits: value = joint_limit_term(model, q, term.margin, g); break;
         }
         if (term_values) term_values[t] = value;
         const double factor = term.weight / term.scale;
@@ -294,7 +275,7 @@ void Measure::normalize_at(const RobotModel& model, Data& data, const Eigen::Ref
     std::vector<double> values(terms_.size());
     value(model, data, q, values.data());
     for (std::size_t t = 0; t < terms_.size(); ++t) {
-        if (terms_[t].kind == Kind::joint_limits) continue;
+        if (traits(terms_[t].kind).form == MeasureForm::joint_limits) continue;
         const double magnitude = std::abs(values[t]);
         terms_[t].scale = (magnitude > 0.0 && std::isfinite(magnitude)) ? magnitude : 1.0;
     }

@@ -13,40 +13,25 @@
 #include "natmotion/pose.hpp"
 #include "natmotion/simulation.hpp"
 #include "natmotion/step.hpp"
+#include "validation.hpp"
 
 namespace natmotion {
 namespace {
 
-void check_options(const PostureOptimizationOptions& o) {
-    const auto positive = [](double v, const char* name) {
-        if (!(v > 0.0 && std::isfinite(v))) {
-            throw std::invalid_argument(std::string("PostureOptimizationOptions: ") + name + " must be finite and > 0");
-        }
-    };
-    positive(o.dt, "dt");
-    positive(o.max_time, "max_time");
-    positive(o.speed_tolerance, "speed_tolerance");
-    positive(o.initial_step, "initial_step");
-    positive(o.max_step, "max_step");
-    positive(o.min_step, "min_step");
-    positive(o.gradient_tolerance, "gradient_tolerance");
-    if (!(o.settle_time >= 0.0 && std::isfinite(o.settle_time))) {
-        throw std::invalid_argument("PostureOptimizationOptions: settle_time must be finite and >= 0");
-    }
-    if (!(o.limit_margin >= 0.0 && std::isfinite(o.limit_margin))) {
-        throw std::invalid_argument("PostureOptimizationOptions: limit_margin must be finite and >= 0");
-    }
-    if (o.max_iterations < 1) throw std::invalid_argument("PostureOptimizationOptions: max_iterations must be >= 1");
-    if (o.min_step > o.initial_step || o.initial_step > o.max_step) {
-        throw std::invalid_argument("PostureOptimizationOptions: need min_step <= initial_step <= max_step");
-    }
-}
+using Status = PostureOptimizationStatus;
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
 
 bool near_limit(const RobotModel& model, const Eigen::VectorXd& q, double margin) {
     for (int i = 0; i < model.dof(); ++i) {
         if (q[i] - model.lower_limits[i] < margin || model.upper_limits[i] - q[i] < margin) return true;
     }
     return false;
+}
+
+//! out = N v = v - J^T (J J^T)^-1 J v, the kinematic null-space part of v (jjt factorises J J^T of J).
+void null_space_part(const Eigen::MatrixXd& jacobian, const Eigen::LDLT<Matrix6>& jjt, const Eigen::VectorXd& v,
+                     Eigen::VectorXd& out) {
+    out = v - jacobian.transpose() * jjt.solve(jacobian * v);
 }
 
 void simulate(const std::shared_ptr<const RobotModel>& model, const Measure& measure, const Eigen::VectorXd& q0,
@@ -68,18 +53,34 @@ void simulate(const std::shared_ptr<const RobotModel>& model, const Measure& mea
     const Eigen::Vector4d quaternion(w, x, y, z);
     const long max_steps = static_cast<long>(std::ceil(options.max_time / options.dt));
     const long settle_steps = std::max(1L, static_cast<long>(std::ceil(options.settle_time / options.dt)));
+    const bool test_gradient = std::isfinite(options.rest_gradient_tolerance);
+    Data data(model);  // the tool's J at the simulated q, for N
+    Eigen::LDLT<Matrix6> jjt;
+    Eigen::VectorXd projected(model->dof());
     long resting = 0, k = 0;
+    result.status = Status::time_limit;
     for (; k < max_steps; ++k) {
-        const StepStatus status = step.step(position, quaternion);
-        if (status == StepStatus::joint_limit_reached) {  // cannot happen with the tool at rest; kept as a stop
-            result.converged = true;
+        const StepStatus step_status = step.step(position, quaternion);
+        if (step_status != StepStatus::ok) {
+            result.status = Status::step_rejected;
+            result.step_status = step_status;
             ++k;
             break;
         }
-        if (status != StepStatus::ok) break;
-        resting = step.qd().norm() < options.speed_tolerance ? resting + 1 : 0;
+        compute_kinematics(*model, data, step.q());
+        jjt.compute(data.jacobian * data.jacobian.transpose());
+        null_space_part(data.jacobian, jjt, step.qd(), projected);
+        const bool still = projected.norm() < options.speed_tolerance;
+        const bool blocked = still && step.limited();  // the step dropped the self-motion at a joint limit
+        bool small_gradient = true;
+        if (still && !blocked && test_gradient) {
+            // The gradient the strategy used in this step (at its start with zero-order hold, 1 ms ago).
+            null_space_part(data.jacobian, jjt, strategy->last_gradient(), projected);
+            small_gradient = projected.norm() < options.rest_gradient_tolerance;
+        }
+        resting = still && small_gradient ? resting + 1 : 0;
         if (resting >= settle_steps) {
-            result.converged = true;
+            result.status = blocked ? Status::joint_limit : test_gradient ? Status::converged : Status::stationary;
             ++k;
             break;
         }
@@ -112,10 +113,11 @@ void descend(const std::shared_ptr<const RobotModel>& model_ptr, const Measure& 
     const double inf = std::numeric_limits<double>::infinity();
     Data data(model_ptr);
     Eigen::VectorXd q = q0, gradient(n), direction(n), trial(n);
-    Eigen::LDLT<Eigen::Matrix<double, 6, 6>> jjt;
+    Eigen::LDLT<Matrix6> jjt;
     double c = measure.value_and_gradient(model, data, q, gradient);
     double h = options.initial_step;
     int iteration = 0;
+    result.status = Status::iteration_limit;
     bool fresh_gradient = true;  // gradient (and data) belong to q
     bool data_at_q = true;       // false after a rejected trial overwrote data's kinematics
     for (; iteration < options.max_iterations; ++iteration) {
@@ -128,13 +130,17 @@ void descend(const std::shared_ptr<const RobotModel>& model_ptr, const Measure& 
         }
         // Steepest descent within the self-motion: -(I - J^T (J J^T)^-1 J) grad c.
         jjt.compute(data.jacobian * data.jacobian.transpose());
-        direction = -(gradient - data.jacobian.transpose() * jjt.solve(data.jacobian * gradient));
+        null_space_part(data.jacobian, jjt, gradient, direction);
         const double slope = direction.norm();
-        if (!(slope >= options.gradient_tolerance)) {
-            result.converged = std::isfinite(slope);
+        if (!std::isfinite(slope)) {
+            result.status = Status::not_finite;
             break;
         }
-        direction /= slope;
+        if (slope < options.gradient_tolerance) {
+            result.status = Status::converged;
+            break;
+        }
+        direction /= -slope;
         // Longest step before a joint crosses its limit.
         double reach = inf;
         if (options.respect_joint_limits) {
@@ -143,7 +149,7 @@ void descend(const std::shared_ptr<const RobotModel>& model_ptr, const Measure& 
                 if (direction[i] < 0.0) reach = std::min(reach, (model.lower_limits[i] - q[i]) / direction[i]);
             }
             if (reach < options.min_step) {  // blocked by a joint at its limit
-                result.converged = true;
+                result.status = Status::joint_limit;
                 break;
             }
         }
@@ -174,7 +180,7 @@ void descend(const std::shared_ptr<const RobotModel>& model_ptr, const Measure& 
         } else {
             h = 0.5 * length;
             if (h < options.min_step) {  // no decrease along the manifold at any resolvable step
-                result.converged = true;
+                result.status = Status::no_descent;
                 break;
             }
         }
@@ -188,10 +194,48 @@ void descend(const std::shared_ptr<const RobotModel>& model_ptr, const Measure& 
 
 }  // namespace
 
+const char* to_string(PostureOptimizationStatus status) noexcept {
+    switch (status) {
+        case Status::converged: return "converged";
+        case Status::stationary: return "stationary";
+        case Status::no_descent: return "no_descent";
+        case Status::joint_limit: return "joint_limit";
+        case Status::step_rejected: return "step_rejected";
+        case Status::time_limit: return "time_limit";
+        case Status::iteration_limit: return "iteration_limit";
+        case Status::not_finite: return "not_finite";
+    }
+    return "unknown";
+}
+
+bool ended_at_rest(PostureOptimizationStatus status) noexcept {
+    return status == Status::converged || status == Status::stationary || status == Status::no_descent ||
+           status == Status::joint_limit;
+}
+
+void PostureOptimizationOptions::validate() const {
+    namespace v = validation;
+    const std::string where = "PostureOptimizationOptions.";
+    gains.validate();
+    v::positive(where + "dt", dt, "s");
+    v::positive(where + "max_time", max_time, "s");
+    v::positive(where + "speed_tolerance", speed_tolerance, "rad/s");
+    v::non_negative(where + "settle_time", settle_time, "s");
+    v::positive_or_infinite(where + "rest_gradient_tolerance", rest_gradient_tolerance, "(units of c)/rad");
+    v::non_negative(where + "limit_margin", limit_margin, "rad");
+    v::positive(where + "initial_step", initial_step, "rad");
+    v::positive(where + "max_step", max_step, "rad");
+    v::positive(where + "min_step", min_step, "rad");
+    v::positive(where + "gradient_tolerance", gradient_tolerance, "(units of c)/rad");
+    v::at_least(where + "max_iterations", max_iterations, 1);
+    if (min_step > initial_step) v::fail(where + "min_step", "<= initial_step (" + v::number(initial_step) + " rad)", v::number(min_step), "rad");
+    if (initial_step > max_step) v::fail(where + "initial_step", "<= max_step (" + v::number(max_step) + " rad)", v::number(initial_step), "rad");
+}
+
 PostureOptimizationResult optimize_posture(std::shared_ptr<const RobotModel> model, const Measure& measure,
                                            const Eigen::VectorXd& q0, const PostureOptimizationOptions& options) {
     if (!model) throw std::invalid_argument("optimize_posture needs a model");
-    check_options(options);
+    options.validate();
     check_configuration(*model, q0, "q0");
 
     Data data(model);
@@ -205,7 +249,11 @@ PostureOptimizationResult optimize_posture(std::shared_ptr<const RobotModel> mod
     } else {
         descend(model, measure, q0, pose, options, result);
     }
-    result.value = measure.value(*model, data, result.q);
+    Eigen::VectorXd gradient(model->dof()), projected(model->dof());
+    result.value = measure.value_and_gradient(*model, data, result.q, gradient);
+    null_space_part(data.jacobian, Eigen::LDLT<Matrix6>(data.jacobian * data.jacobian.transpose()), gradient, projected);
+    result.gradient_norm = projected.norm();
+    result.converged = ended_at_rest(result.status);
     const Eigen::Matrix<double, 6, 1> e = pose_error(data.tool_pose, pose);
     result.tool_position_error = e.head<3>().norm();
     result.tool_rotation_error = e.tail<3>().norm();

@@ -8,6 +8,8 @@
 #include <boost/numeric/odeint.hpp>
 #include <boost/numeric/odeint/external/eigen/eigen.hpp>
 
+#include "validation.hpp"
+
 namespace natmotion {
 
 namespace odeint = boost::numeric::odeint;
@@ -47,8 +49,7 @@ Simulation::Simulation(std::shared_ptr<const RobotModel> model, std::shared_ptr<
     if (!controller_) throw std::invalid_argument("Simulation needs a controller");
     if (controller_->model()->dof() != n_) throw std::invalid_argument("controller and model differ in joints");
     if (friction_ && friction_->dof() != n_) throw std::invalid_argument("friction model and model differ in joints");
-    if (!(options_.dt > 0.0 && std::isfinite(options_.dt))) throw std::invalid_argument("dt must be finite and > 0");
-    if (options_.substeps < 1) throw std::invalid_argument("substeps must be >= 1");
+    options_.validate();
     stepper_->rk.adjust_size(state_);  // size the stage buffers now, not in the first step
     // The controller's model is the plant's: its b + g compensation and the plant's b + g cancel exactly,
     // so neither is computed (saves one Newton-Euler pass per stage). A different plant model keeps both.
@@ -87,6 +88,11 @@ void Simulation::step() noexcept {
         stepper_->rk.do_step(std::ref(*this), state_, time_, h);
         time_ += h;
     }
+}
+
+void SimulationOptions::validate() const {
+    validation::positive("SimulationOptions.dt", dt, "s");
+    validation::at_least("SimulationOptions.substeps", substeps, 1);
 }
 
 }  // namespace natmotion

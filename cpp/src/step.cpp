@@ -9,6 +9,7 @@
 #include "natmotion/dynamics.hpp"
 #include "natmotion/operational_space.hpp"
 #include "natmotion/pose.hpp"
+#include "validation.hpp"
 
 namespace natmotion {
 namespace {
@@ -19,9 +20,26 @@ KDL::Frame tool_pose(const KDL::Chain& chain, const Eigen::Ref<const Eigen::Vect
     return pose;
 }
 
-bool positive_or_infinite(double v) { return v > 0.0 && !std::isnan(v); }
-
 }  // namespace
+
+void SelfMotionLimits::validate(const std::string& owner) const {
+    validation::positive_or_infinite(owner + ".joint_speed", joint_speed, "rad/s");
+    validation::positive_or_infinite(owner + ".link_speed", link_speed, "m/s");
+    validation::positive_or_infinite(owner + ".joint_acceleration", joint_acceleration, "rad/s^2");
+}
+
+void StepOptions::validate() const {
+    namespace v = validation;
+    v::positive("StepOptions.max_position_jump", max_position_jump, "m");
+    v::positive("StepOptions.max_rotation_jump", max_rotation_jump, "rad");
+    v::positive("StepOptions.quaternion_tolerance", quaternion_tolerance);
+    if (!(quaternion_tolerance < 1.0)) v::fail("StepOptions.quaternion_tolerance", "< 1", v::number(quaternion_tolerance));
+    v::non_negative("StepOptions.limit_tolerance", limit_tolerance, "rad");
+    v::at_least("StepOptions.projection_iterations", projection_iterations, 1);
+    v::positive("StepOptions.projection_tolerance", projection_tolerance, "m and rad");
+    v::positive("StepOptions.resync_tolerance", resync_tolerance, "m and rad");
+    self_motion.validate("StepOptions.self_motion");
+}
 
 SelfMotionLimits SelfMotionLimits::unbounded() {
     const double inf = std::numeric_limits<double>::infinity();
@@ -62,26 +80,8 @@ RealtimeStep::RealtimeStep(std::shared_ptr<Simulation> simulation, StepOptions o
       nullspace_(Eigen::MatrixXd::Zero(n_, n_)),
       error_(Eigen::Matrix<double, 6, 1>::Zero()),
       tool_twist_(Eigen::Matrix<double, 6, 1>::Zero()) {
-    const StepOptions& o = options_;
-    const double positive[] = {o.max_position_jump, o.max_rotation_jump, o.quaternion_tolerance, o.projection_tolerance,
-                               o.resync_tolerance};
-    for (double v : positive) {
-        if (!(v > 0.0 && std::isfinite(v))) throw std::invalid_argument("StepOptions: thresholds must be finite and > 0");
-    }
-    if (!(o.quaternion_tolerance < 1.0)) throw std::invalid_argument("StepOptions: quaternion_tolerance must be < 1");
-    if (!(o.limit_tolerance >= 0.0 && std::isfinite(o.limit_tolerance))) {
-        throw std::invalid_argument("StepOptions: limit_tolerance must be finite and >= 0");
-    }
-    if (o.projection_iterations < 1) throw std::invalid_argument("StepOptions: projection_iterations must be >= 1");
-    const SelfMotionLimits& m = o.self_motion;
-    const std::pair<const char*, double> bounds[] = {{"joint_speed", m.joint_speed}, {"link_speed", m.link_speed},
-                                                     {"joint_acceleration", m.joint_acceleration}};
-    for (const auto& [name, value] : bounds) {
-        if (!positive_or_infinite(value)) {
-            throw std::invalid_argument(std::string("StepOptions.self_motion.") + name + " must be > 0 (infinity: no bound), got " +
-                                        std::to_string(value));
-        }
-    }
+    options_.validate();
+    const SelfMotionLimits& m = options_.self_motion;
     bounds_active_ = std::isfinite(m.joint_speed) || std::isfinite(m.link_speed) || std::isfinite(m.joint_acceleration);
 }
 

@@ -3,14 +3,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "validation.hpp"
+
 namespace natmotion {
 namespace {
-
-void check_gains(const SentisGains& g) {
-    if (!(g.kp > 0.0 && std::isfinite(g.kp))) throw std::invalid_argument("kp must be finite and > 0");
-    if (!(g.kd > 0.0 && std::isfinite(g.kd))) throw std::invalid_argument("kd must be finite and > 0");
-    if (!(g.w_max > 0.0)) throw std::invalid_argument("w_max must be > 0 (inf: no saturation)");
-}
 
 //! Damping of a joint impedance of stiffness K and damping ratio zeta on inertia A_ii: 2 zeta sqrt(K A_ii).
 double joint_damping(double stiffness, double damping_ratio, double inertia) {
@@ -18,6 +14,12 @@ double joint_damping(double stiffness, double damping_ratio, double inertia) {
 }
 
 }  // namespace
+
+void SentisGains::validate() const {
+    validation::positive("SentisGains.kp", kp);
+    validation::positive("SentisGains.kd", kd, "Nm s/rad");
+    validation::positive_or_infinite("SentisGains.w_max", w_max, "rad/s");
+}
 
 void sentis_force(const SentisGains& gains, const Eigen::Ref<const Eigen::VectorXd>& gradient,
                   const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> force) noexcept {
@@ -35,7 +37,7 @@ ActiveStrategy::ActiveStrategy(std::shared_ptr<const RobotModel> model, Measure 
       timing_(timing),
       data_(model_),
       gradient_(Eigen::VectorXd::Zero(model_->dof())) {
-    check_gains(gains_);
+    gains_.validate();
 }
 
 void ActiveStrategy::begin_step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>&) noexcept {
@@ -75,7 +77,7 @@ ElbowUpStrategy::ElbowUpStrategy(std::shared_ptr<const RobotModel> model, Sentis
       kdl_q_(model_->dof()),
       jacobian_(model_->dof()),
       gradient_(Eigen::VectorXd::Zero(model_->dof())) {
-    check_gains(gains_);
+    gains_.validate();
     if (elbow_joint < -1 || elbow_joint_ >= model_->dof()) {
         throw std::invalid_argument("elbow_joint must be -1 (the middle joint) or a joint index below " +
                                     std::to_string(model_->dof()));

@@ -33,6 +33,8 @@ struct DescentTiming {
     double probe_step = 0.02;    //!< arc length of the curvature probes about q*, in [rad]
     double search_step = 0.05;   //!< first step of the search for q* along the self-motion, in [rad]
     int max_search_steps = 400;  //!< steps of the search before giving up
+    //! Throws std::invalid_argument naming the field, its value and the bound.
+    void validate() const;
 };
 
 struct DescentCalibration {

@@ -47,6 +47,8 @@ struct HandsOnOptions {
     //! What the robot's torque law adds for the step's commanded self-motion (robot_torque.hpp); its
     //! friction model is the plant's (a perfectly identified robot).
     TorqueCompensation robot_compensation;
+    //! Throws std::invalid_argument naming the field, its value and the bound (HandsOnSimulation's constructor calls it).
+    void validate() const;
 };
 
 struct HandsOnRecord {

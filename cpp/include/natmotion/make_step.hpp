@@ -41,8 +41,8 @@ struct ActiveStepOptions {
     double time_constant = DescentTiming{}.time_constant;
     GradientTiming timing = GradientTiming::zero_order_hold;
     StepOptions step{};
-    // No validate(): Measure, AtanFriction, ActiveStrategy and RealtimeStep check these fields when
-    // make_active_step builds them, and throw std::invalid_argument naming the field.
+    //! Throws std::invalid_argument naming the field, its value and the bound (make_active_step calls it).
+    void validate() const;
 };
 
 //! The terms of the default measure (weights and speed from options, scales 1: normalise at q0).

@@ -28,10 +28,12 @@
 
 #include "natmotion/data.hpp"
 #include "natmotion/friction.hpp"
+#include "natmotion/model.hpp"
 
 namespace natmotion {
 
 struct MeasureTerm {
+    //! One entry of kMeasureKinds per kind, in this order.
     enum class Kind {
         mass,
         inertia,
@@ -53,7 +55,10 @@ struct MeasureTerm {
 
     static constexpr double kDefaultLinearSpeed = 0.05;   //!< in [m/s], Petersen 2015
     static constexpr double kDefaultAngularSpeed = 0.05;  //!< in [rad/s]
+    static constexpr double kDefaultMargin = 0.1;         //!< joint_limits, fraction of each joint's range
 
+    //! A term of any kind with that kind's default parameters (kMeasureKinds).
+    static MeasureTerm of_kind(Kind kind, double weight = 1.0);
     static MeasureTerm mass(double weight = 1.0);
     static MeasureTerm inertia(double weight = 1.0);
     static MeasureTerm directional_mass(const Eigen::Vector3d& u, int exponent = 1, double weight = 1.0);
@@ -64,13 +69,102 @@ struct MeasureTerm {
                                                   double weight = 1.0);
     static MeasureTerm directional_friction_torque(const Eigen::Vector3d& u, double speed = kDefaultAngularSpeed,
                                                    double weight = 1.0);
-    static MeasureTerm joint_limits(double margin = 0.1, double weight = 1.0);
+    static MeasureTerm joint_limits(double margin = kDefaultMargin, double weight = 1.0);
 
     bool uses_friction() const;
     bool uses_linear_block() const;
     bool uses_angular_block() const;
     std::string name() const;
+    //! Throws std::invalid_argument naming the field, its value and its bound (kMeasureKinds) when a
+    //! parameter this kind uses is out of bounds (setup time; Measure's constructor calls it).
+    void validate() const;
 };
+
+//! Which operational-space block (docs/method.md eq. 6) a term reads.
+enum class MeasureBlock { none, linear, angular };
+//! How a term's value is formed from its block.
+enum class MeasureForm {
+    determinant,          //!< -det(Lambda^-1) of the block, (8)
+    directional,          //!< (u^T Lambda^-1 u)^e, (10)-(12)
+    friction,             //!< friction felt at the tool for potential speeds s e_i, (15)-(16)
+    directional_friction, //!< the same for one direction u, (13)-(14)
+    joint_limits,         //!< the barrier of the joint limits (no block)
+};
+
+//! Bounds of one parameter of a kind: lower < value <= upper, in unit (used: the kind reads it).
+struct MeasureParameter {
+    bool used = false;
+    double default_value = 0.0;
+    double lower = 0.0;  //!< exclusive
+    double upper = 0.0;  //!< inclusive
+    const char* unit = "";
+};
+
+//! Everything that depends on a term's kind, in one place: the factories, name(), the uses_* flags,
+//! validate() and Measure's evaluation read it; the Python bindings expose it (natmotion.MEASURE_KINDS).
+struct MeasureKindTraits {
+    MeasureTerm::Kind kind;
+    const char* name;
+    const char* equation;    //!< in docs/method.md
+    const char* value_unit;  //!< unit of the raw term value
+    MeasureForm form;
+    MeasureBlock block;
+    bool direction;          //!< reads a unit direction u (|u| = 1 within kUnitDirectionTolerance), [1]
+    bool exponent;           //!< reads an exponent e in {+1, -1}
+    MeasureParameter speed;  //!< potential speed s of the friction forms
+    MeasureParameter margin; //!< joint_limits: the barrier's width as a fraction of each joint's range
+    constexpr bool uses_friction() const { return form == MeasureForm::friction || form == MeasureForm::directional_friction; }
+};
+
+//! How far |u| of a directional term may be from 1.
+constexpr double kUnitDirectionTolerance = 1e-9;
+
+namespace measure_kinds_detail {
+constexpr MeasureParameter none{};
+constexpr MeasureParameter linear_speed{true, MeasureTerm::kDefaultLinearSpeed, 0.0, kMaxSpeed, "m/s"};
+constexpr MeasureParameter angular_speed{true, MeasureTerm::kDefaultAngularSpeed, 0.0, kMaxSpeed, "rad/s"};
+// At most half of the range: the two margins of a joint then never overlap.
+constexpr MeasureParameter margin{true, MeasureTerm::kDefaultMargin, 0.0, 0.5, "(fraction of the joint's range)"};
+}  // namespace measure_kinds_detail
+
+inline constexpr MeasureKindTraits kMeasureKinds[] = {
+    {MeasureTerm::Kind::mass, "mass", "(8)", "kg^-3", MeasureForm::determinant, MeasureBlock::linear, false, false,
+     measure_kinds_detail::none, measure_kinds_detail::none},
+    {MeasureTerm::Kind::inertia, "inertia", "(8)", "(kg m^2)^-3", MeasureForm::determinant, MeasureBlock::angular,
+     false, false, measure_kinds_detail::none, measure_kinds_detail::none},
+    {MeasureTerm::Kind::directional_mass, "directional_mass", "(10)-(12)", "1/kg (e = +1) or kg (e = -1)",
+     MeasureForm::directional, MeasureBlock::linear, true, true, measure_kinds_detail::none,
+     measure_kinds_detail::none},
+    {MeasureTerm::Kind::directional_inertia, "directional_inertia", "(10)-(12)",
+     "1/(kg m^2) (e = +1) or kg m^2 (e = -1)", MeasureForm::directional, MeasureBlock::angular, true, true,
+     measure_kinds_detail::none, measure_kinds_detail::none},
+    {MeasureTerm::Kind::friction_force, "friction_force", "(15)", "N^2", MeasureForm::friction, MeasureBlock::linear,
+     false, false, measure_kinds_detail::linear_speed, measure_kinds_detail::none},
+    {MeasureTerm::Kind::friction_torque, "friction_torque", "(16)", "(Nm)^2", MeasureForm::friction,
+     MeasureBlock::angular, false, false, measure_kinds_detail::angular_speed, measure_kinds_detail::none},
+    {MeasureTerm::Kind::directional_friction_force, "directional_friction_force", "(13)-(14)", "N^2",
+     MeasureForm::directional_friction, MeasureBlock::linear, true, false, measure_kinds_detail::linear_speed,
+     measure_kinds_detail::none},
+    {MeasureTerm::Kind::directional_friction_torque, "directional_friction_torque", "(13)-(14)", "(Nm)^2",
+     MeasureForm::directional_friction, MeasureBlock::angular, true, false, measure_kinds_detail::angular_speed,
+     measure_kinds_detail::none},
+    {MeasureTerm::Kind::joint_limits, "joint_limits", "barrier", "1", MeasureForm::joint_limits, MeasureBlock::none,
+     false, false, measure_kinds_detail::none, measure_kinds_detail::margin},
+};
+inline constexpr int kMeasureKindCount = static_cast<int>(sizeof kMeasureKinds / sizeof kMeasureKinds[0]);
+
+//! The traits of a kind.
+constexpr const MeasureKindTraits& traits(MeasureTerm::Kind kind) { return kMeasureKinds[static_cast<int>(kind)]; }
+
+namespace measure_kinds_detail {
+constexpr bool indexed_by_kind() {
+    for (int i = 0; i < kMeasureKindCount; ++i) {
+        if (static_cast<int>(kMeasureKinds[i].kind) != i) return false;
+    }
+    return static_cast<int>(MeasureTerm::Kind::joint_limits) == kMeasureKindCount - 1;
+}
+}  // namespace measure_kinds_detail
+static_assert(measure_kinds_detail::indexed_by_kind(), "kMeasureKinds: one entry per MeasureTerm::Kind, in enum order");
 
 class Measure {
 public:

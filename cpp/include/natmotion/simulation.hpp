@@ -18,6 +18,8 @@ namespace natmotion {
 struct SimulationOptions {
     double dt = 1e-3;  //!< control period, in [s]
     int substeps = 1;  //!< Dormand-Prince steps per control period (raise it for stiff friction)
+    //! Throws std::invalid_argument naming the field, its value and the bound (Simulation's constructor calls it).
+    void validate() const;
 };
 
 class Simulation {

@@ -29,6 +29,7 @@
 //! error status, keeps the last valid q_D, and never outputs NaN; good input afterwards resumes.
 
 #include <memory>
+#include <string>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -50,6 +51,8 @@ struct SelfMotionLimits {
     double link_speed = 0.25;         //!< speed of every link frame origin due to qd_s, in [m/s]
     double joint_acceleration = 2.0;  //!< |qd_s(k) - qd_s(k-1)| / dt, in [rad/s^2]
     static SelfMotionLimits unbounded();
+    //! Throws std::invalid_argument naming the field (prefixed by owner), its value and the bound.
+    void validate(const std::string& owner = "SelfMotionLimits") const;
 };
 
 struct StepOptions {
@@ -62,6 +65,8 @@ struct StepOptions {
     double resync_tolerance = 1e-3;       //!< a measured q whose tool pose is within this of x_EE may resync the simulation, in [m] and [rad]
     bool enforce_joint_limits = true;     //!< keep q_D within the model's joint limits (off only for offline studies that ignore them)
     SelfMotionLimits self_motion;         //!< bounds on the commanded self-motion
+    //! Throws std::invalid_argument naming the field, its value and the bound (RealtimeStep's constructor calls it).
+    void validate() const;
 };
 
 enum class StepStatus {

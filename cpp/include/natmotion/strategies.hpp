@@ -21,6 +21,8 @@ struct SentisGains {
     //! then bound the self-motion itself: w_des is not projected, and its range-space part, which moves
     //! nothing, would only slow the descent down)
     double w_max = 10.0;
+    //! Throws std::invalid_argument naming the field, its value and the bound.
+    void validate() const;
 };
 
 //! F_p = -kd (qd - v w_des), w_des = -(kp/kd) grad, v = min(1, w_max/|w_des|) -> force.

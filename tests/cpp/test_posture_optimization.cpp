@@ -1,0 +1,135 @@
+// optimize_posture: every PostureOptimizationStatus is reached by a case built for it, and the status
+// agrees with what the result shows (gradient, time, limits).
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include "check.hpp"
+#include "fixtures.hpp"
+#include "natmotion/dynamics.hpp"
+#include "natmotion/friction.hpp"
+#include "natmotion/posture_optimization.hpp"
+
+using namespace natmotion;
+using Status = PostureOptimizationStatus;
+
+namespace {
+
+PostureOptimizationOptions kinematic() {
+    PostureOptimizationOptions o;
+    o.method = PostureOptimizationMethod::kinematic;
+    return o;
+}
+
+void report(const char* what, const PostureOptimizationResult& r) {
+    std::printf("  %-44s %-15s step %-20s %6d steps %6.2f s  |N grad c| %.1e  limit %d\n", what, to_string(r.status),
+                to_string(r.step_status), r.iterations, r.time, r.gradient_norm, r.at_joint_limit);
+}
+
+}  // namespace
+
+TEST_CASE("every PostureOptimizationStatus is reachable, and converged() follows from it") {
+    auto model = fixtures::lwr();
+    Data data(model);
+    std::mt19937 rng(41);
+    const Eigen::VectorXd q0 = fixtures::random_configuration(*model, rng, 0.4);
+    Measure friction(*model, {MeasureTerm::friction_force()}, std::make_shared<AtanFriction>(model->dof()));
+    friction.normalize_at(*model, data, q0);
+
+    // simulation, no gradient test (the default): at rest -> stationary.
+    PostureOptimizationOptions rest;
+    rest.speed_tolerance = 1e-4;
+    const PostureOptimizationResult stationary = optimize_posture(model, friction, q0, rest);
+    report("simulation, speed test only", stationary);
+    CHECK(stationary.status == Status::stationary && stationary.converged);
+
+    // simulation with the gradient test -> converged, the null-space gradient below its tolerance.
+    PostureOptimizationOptions tested = rest;
+    tested.rest_gradient_tolerance = rest.speed_tolerance * rest.gains.kd / rest.gains.kp;
+    const PostureOptimizationResult converged = optimize_posture(model, friction, q0, tested);
+    report("simulation, speed and gradient tests", converged);
+    CHECK(converged.status == Status::converged && converged.converged);
+    CHECK(converged.gradient_norm < 2.0 * tested.rest_gradient_tolerance);  // measured 1 ms after the test
+    CHECK(converged.step_status == StepStatus::ok);
+
+    // simulation stopped by max_time -> time_limit.
+    PostureOptimizationOptions brief = tested;
+    brief.max_time = 0.02;
+    const PostureOptimizationResult time_limit = optimize_posture(model, friction, q0, brief);
+    report("simulation, max_time 20 ms", time_limit);
+    CHECK(time_limit.status == Status::time_limit && !time_limit.converged);
+    CHECK(std::abs(time_limit.time - 0.02) < 1e-12 && time_limit.iterations == 20);
+
+    // simulation whose descent is so stiff that the integration diverges -> step_rejected, with the step's status.
+    PostureOptimizationOptions stiff = tested;
+    stiff.gains.kp = 1e12;
+    stiff.gains.w_max = std::numeric_limits<double>::infinity();
+    const PostureOptimizationResult rejected = optimize_posture(model, friction, q0, stiff);
+    report("simulation, kp 1e12, no saturation", rejected);
+    CHECK(rejected.status == Status::step_rejected && !rejected.converged);
+    CHECK(rejected.step_status != StepStatus::ok);
+    CHECK(rejected.q.allFinite());
+
+    // kinematic: the gradient test -> converged; a tolerance below what the line search resolves -> no_descent.
+    PostureOptimizationOptions loose = kinematic();
+    loose.gradient_tolerance = 1e-6;
+    const PostureOptimizationResult kinematic_converged = optimize_posture(model, friction, q0, loose);
+    report("kinematic, gradient_tolerance 1e-6", kinematic_converged);
+    CHECK(kinematic_converged.status == Status::converged && kinematic_converged.gradient_norm < 1e-6);
+    PostureOptimizationOptions tight = kinematic();
+    tight.gradient_tolerance = 1e-300;
+    const PostureOptimizationResult no_descent = optimize_posture(model, friction, q0, tight);
+    report("kinematic, gradient_tolerance 1e-300", no_descent);
+    CHECK(no_descent.status == Status::no_descent && no_descent.converged);
+
+    // kinematic: max_iterations -> iteration_limit.
+    PostureOptimizationOptions few = kinematic();
+    few.max_iterations = 2;
+    const PostureOptimizationResult iteration_limit = optimize_posture(model, friction, q0, few);
+    report("kinematic, max_iterations 2", iteration_limit);
+    CHECK(iteration_limit.status == Status::iteration_limit && iteration_limit.iterations == 2);
+    CHECK(!iteration_limit.converged);
+
+    // kinematic: a measure that overflows (weight / scale = inf) -> not_finite.
+    MeasureTerm huge = MeasureTerm::mass(1e300);
+    huge.scale = 1e-300;
+    const Measure overflowing(*model, {huge});
+    const PostureOptimizationResult not_finite = optimize_posture(model, overflowing, q0, kinematic());
+    report("kinematic, weight / scale = inf", not_finite);
+    CHECK(not_finite.status == Status::not_finite && !not_finite.converged);
+}
+
+TEST_CASE("a run that a joint limit blocks ends with joint_limit, for both methods") {
+    auto model = fixtures::lwr();
+    std::mt19937 rng(43);
+    PostureOptimizationOptions simulated;
+    simulated.speed_tolerance = 1e-4;
+    simulated.rest_gradient_tolerance = 2e-5;
+    // The mass minimum lies beyond a joint limit from about half of the start poses (the workspace study):
+    // the first of the starts whose runs stop at a limit.
+    bool simulation_blocked = false, kinematic_blocked = false;
+    for (int trial = 0; trial < 12 && !(simulation_blocked && kinematic_blocked); ++trial) {
+        const Eigen::VectorXd q0 = fixtures::random_configuration(*model, rng, 0.05);
+        const Measure mass(*model, {MeasureTerm::mass()});
+        const PostureOptimizationResult fast = optimize_posture(model, mass, q0, kinematic());
+        if (fast.status == Status::joint_limit) {
+            report("kinematic, blocked", fast);
+            CHECK(fast.at_joint_limit && fast.converged && fast.gradient_norm > 1e-6);
+            kinematic_blocked = true;
+        }
+        if (simulation_blocked) continue;
+        const PostureOptimizationResult slow = optimize_posture(model, mass, q0, simulated);
+        if (slow.status == Status::joint_limit) {
+            report("simulation, blocked", slow);
+            CHECK(slow.at_joint_limit && slow.converged && slow.gradient_norm > simulated.rest_gradient_tolerance);
+            simulation_blocked = true;
+        }
+    }
+    CHECK(simulation_blocked);
+    CHECK(kinematic_blocked);
+    CHECK(std::string(to_string(Status::joint_limit)) == "joint_limit");
+    CHECK(ended_at_rest(Status::joint_limit) && !ended_at_rest(Status::time_limit));
+}
+
+int main() { return check::run_all(); }

@@ -12,6 +12,8 @@ import os
 import shutil
 from typing import Any, Dict, List, Optional
 
+from .studies.result import describe_status, describe_timing
+
 
 #: (folder under --results, title, command that makes it)
 RUNS = (
@@ -185,8 +187,9 @@ def _workspace(s: Dict[str, Any]) -> List[str]:
         lines.append(f"Same optimum with the {a['methods'][1]} method (|dq| < {a['same_optimum_tolerance_rad']:g} rad): " +
                      ", ".join(f"{k} {100 * v:.1f} %" for k, v in a["same_optimum_fraction"].items()) + ".")
     t = s["timing"]
-    lines.append(f"{t['optimizations']} optimizations in {t['wall_s']:.1f} s on {t['workers']} workers "
-                 f"({t['cpu_per_optimization_ms']:.1f} ms of one core per optimization).")
+    lines.append(describe_timing(t) + ".")
+    for method, counts in s["status"].items():
+        lines.append(f"How the runs ended ({method}): {describe_status(counts)}.")
     if "figure_pose" in s:
         lines.append(f"Postures figure: trial {s['figure_pose']['trial']}, the median mass reduction "
                      f"({s['figure_pose']['mass_reduction_pct']:.2f} %).")

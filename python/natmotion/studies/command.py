@@ -10,7 +10,7 @@ from typing import Any, Callable, Dict
 
 from .._cli_common import CliError, add_robot_arguments, parse_vector, require_extras
 from .config import METHODS, RobotSpec, StudyConfig
-from .result import StudyResult
+from .result import StudyResult, describe_status, describe_timing
 
 #: Per study: what it does (its --help) and its defaults that differ from the others.
 STUDIES: Dict[str, Dict[str, Any]] = {
@@ -173,6 +173,8 @@ def format_table(summary: Dict[str, Any], out: str = "") -> str:
             lines.append(f"runs that ended at or beyond a joint limit (of {n} poses; limits ignored): "
                          + _counts(summary["at_joint_limit"]))
         lines.append(f"runs that did not come to rest (of {n} poses): " + _counts(summary["not_converged"]))
+        for method, counts in summary["status"].items():
+            lines.append(f"how the runs ended ({method}): " + describe_status(counts, RUN_NAMES))
         if "method_agreement" in summary:
             a = summary["method_agreement"]
             lines.append(f"same optimum with the {a['methods'][1]} method (|dq| < {a['same_optimum_tolerance_rad']:g} "
@@ -204,7 +206,7 @@ def format_table(summary: Dict[str, Any], out: str = "") -> str:
                              f"{s['std']:9.4f} {s['median']:9.4f}")
     t = summary.get("timing", {})
     if t:
-        lines.append(f"{t['optimizations']} optimizations in {t['wall_s']:.1f} s")
+        lines.append(describe_timing(t))
     where = os.path.join(out, "summary.json") if out else "summary.json"
     lines.append(f"definitions of every quantity: \"definitions\" in {where}")
     return "\n".join(lines)

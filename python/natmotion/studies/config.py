@@ -81,10 +81,15 @@ class StudyConfig:
     #: "simulation" (controller (22) in simulation, the paper's) or "kinematic" (projected gradient)
     method: str = "simulation"
     respect_joint_limits: bool = True
-    #: simulation method: 1 ms control period, at rest when |qd| < speed_tolerance for settle_time
+    #: simulation method: 1 ms control period; converged when the null-space velocity |N qd| < speed_tolerance
+    #: and the null-space gradient |N grad c| < speed_tolerance kd / kp (the gradient that drives that speed in
+    #: the overdamped end of the descent (20), kd qd = -kp N grad c) both hold for settle_time. Why 1e-3 rad/s:
+    #: the end of the descent decays exponentially with time constants up to about 2 s on flat optima, so the
+    #: run stops within 1e-3 rad/s x 2 s = 2e-3 rad of the stationary point, a fifth of SAME_OPTIMUM_TOLERANCE
+    #: (1e-2 rad) by which the studies compare optima; a joint at that speed moves a point 1 m away by 1 mm/s.
     dt: float = 1e-3
     max_time: float = 30.0
-    speed_tolerance: float = 1e-4
+    speed_tolerance: float = 1e-3
     settle_time: float = 0.1
     #: start poses are rejected when the smallest singular value of J J^T is below this
     singular_threshold: float = 1e-3
@@ -133,5 +138,6 @@ class StudyConfig:
             dt=self.dt,
             max_time=self.max_time,
             speed_tolerance=self.speed_tolerance,
+            rest_gradient_tolerance=self.speed_tolerance * self.kd / self.kp,
             settle_time=self.settle_time,
         )

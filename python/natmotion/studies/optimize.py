@@ -8,6 +8,8 @@ friction of the config, whatever estimate the optimization itself used.
 from __future__ import annotations
 
 import threading
+import time
+from collections import Counter
 from dataclasses import dataclass
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
@@ -102,7 +104,8 @@ def run_job(job: Dict[str, Any]) -> Dict[str, Any]:
     """Optimize every objective of ``job`` from ``job['q0']``; returns the start and each result.
 
     job: {"config": StudyConfig, "q0": sequence, "objectives": [Objective], "methods": [str] (optional,
-    default [config.method]), "index": int}.
+    default [config.method]), "index": int}. Each record holds the optimization's status (a
+    PostureOptimizationStatus name) and its CPU time cpu_s [s] (of this thread: right for any executor).
     """
     from .._core import optimize_posture
 
@@ -119,7 +122,9 @@ def run_job(job: Dict[str, Any]) -> Dict[str, Any]:
         for objective in job["objectives"]:
             robot = cached_robot(config.robot, objective.urdf) if objective.urdf else truth
             weighted = measure(config, robot, objective, q0)
+            cpu = time.thread_time()
             result = optimize_posture(robot, weighted, q0, options)
+            cpu = time.thread_time() - cpu
             q = np.asarray(result.q)
             pose = truth.forward_kinematics(q)
             record = evaluate(config, truth, q, measures)
@@ -128,6 +133,10 @@ def run_job(job: Dict[str, Any]) -> Dict[str, Any]:
                 value=result.value,
                 initial_value=result.initial_value,
                 converged=bool(result.converged),
+                status=result.status.name,
+                step_status=result.step_status.name,
+                gradient_norm=result.gradient_norm,
+                cpu_s=cpu,
                 at_joint_limit=bool(result.at_joint_limit),
                 time=result.time,
                 iterations=result.iterations,
@@ -203,3 +212,12 @@ def summarize(values: Sequence[float]) -> Dict[str, float]:
         "max": float(a.max()),
         "count": int(a.size),
     }
+
+
+def status_counts(outputs, labels, suffix: str = "") -> Dict[str, Dict[str, int]]:
+    """Per run label, how many optimizations ended with each status (record key label + suffix)."""
+    counts: Dict[str, Dict[str, int]] = {}
+    for label in labels:
+        c = Counter(o[label + suffix]["status"] for o in outputs)
+        counts[label] = dict(sorted(c.items(), key=lambda item: -item[1]))
+    return counts

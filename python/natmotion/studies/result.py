@@ -19,6 +19,20 @@ def reduction_pct(at_max: float, at_min: float) -> float:
     return 100.0 * (at_max - at_min) / at_max
 
 
+def describe_status(counts: Dict[str, Dict[str, int]], names: Optional[Dict[str, str]] = None) -> str:
+    """Per run, how many optimizations ended with each status: "mass_min converged 900, joint_limit 100; ..."."""
+    names = names or {}
+    return "; ".join(f"{names.get(label, label)} " + ", ".join(f"{status} {k}" for status, k in by_status.items())
+                     for label, by_status in counts.items())
+
+
+def describe_timing(timing: Dict[str, Any]) -> str:
+    """The optimizations, the wall time of the run and the CPU time per optimization from the jobs' own times."""
+    return (f"{timing['optimizations']} optimizations in {timing['wall_s']:.1f} s, {timing['cpu_per_optimization_ms']:.1f} "
+            "ms of CPU per optimization (the jobs' own times)" +
+            "".join(f"; {method} {m['cpu_per_optimization_ms']:.1f} ms" for method, m in timing.get("per_method", {}).items()))
+
+
 @dataclass
 class StudyResult:
     name: str

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import concurrent.futures
 import contextlib
+import functools
 import os
 import sys
 import time
@@ -63,18 +64,39 @@ def executor_for(workers: Optional[int] = None, scheduler: Optional[str] = None)
         yield pool
 
 
+def timed(function: Callable[[Dict[str, Any]], Dict[str, Any]], job: Dict[str, Any]) -> Dict[str, Any]:
+    """function(job) with its own timing added as "job_time": {"wall_s", "cpu_s"}, measured inside the job:
+    wall clock and CPU time of the thread that runs it (right in a process pool, a thread pool or on Dask)."""
+    wall, cpu = time.perf_counter(), time.thread_time()
+    result = function(job)
+    result["job_time"] = {"wall_s": time.perf_counter() - wall, "cpu_s": time.thread_time() - cpu}
+    return result
+
+
 def run_jobs(function: Callable[[Dict[str, Any]], Dict[str, Any]], jobs: Sequence[Dict[str, Any]],
              executor: Optional[concurrent.futures.Executor] = None, label: str = "study",
              progress: Optional[bool] = None) -> List[Dict[str, Any]]:
-    """function(job) for every job, results in job order. Without an executor, a process pool over all
-    cores is created for the call."""
+    """function(job) for every job, results in job order, each with its "job_time" (see timed). Without an
+    executor, a process pool over all cores is created for the call."""
     if executor is None:
         with executor_for() as pool:
             return run_jobs(function, jobs, pool, label, progress)
     bar = Progress(len(jobs), label, enabled=progress)
-    futures = {executor.submit(function, job): i for i, job in enumerate(jobs)}
+    futures = {executor.submit(functools.partial(timed, function), job): i for i, job in enumerate(jobs)}
     results: List[Any] = [None] * len(jobs)
     for future in concurrent.futures.as_completed(futures):
         results[futures[future]] = future.result()
         bar.advance()
     return results
+
+
+def timing_summary(outputs: Sequence[Dict[str, Any]], wall_s: float, optimizations: int) -> Dict[str, Any]:
+    """The "timing" of a study summary from the jobs' own times (whatever ran them): wall_s of the whole
+    run, the sums of the jobs' wall and CPU times, per optimization, and the mean concurrency (job wall
+    time summed over the run's wall time: about the number of busy workers)."""
+    job_wall = float(sum(o["job_time"]["wall_s"] for o in outputs))
+    job_cpu = float(sum(o["job_time"]["cpu_s"] for o in outputs))
+    per = 1e3 / max(optimizations, 1)
+    return {"wall_s": wall_s, "jobs": len(outputs), "optimizations": optimizations, "job_wall_s": job_wall,
+            "job_cpu_s": job_cpu, "wall_per_optimization_ms": per * job_wall, "cpu_per_optimization_ms": per * job_cpu,
+            "concurrency": job_wall / wall_s if wall_s > 0 else float("nan")}

@@ -17,10 +17,10 @@ from typing import Any, Dict, Optional
 import numpy as np
 
 from .config import StudyConfig
-from .optimize import (Objective, cached_robot, evaluate, run_job, sample_start_configurations, summarize, true_measures,
-                       typical_trial)
+from .optimize import (Objective, cached_robot, evaluate, run_job, sample_start_configurations, status_counts, summarize,
+                       true_measures, typical_trial)
 from .result import StudyResult, reduction_pct
-from .runner import run_jobs
+from .runner import run_jobs, timing_summary
 from .self_motion import sweep, wrap_angle
 
 #: Mass weights of the paper's mixed optimizations (friction weight 1 - w); the pure optima are always run.
@@ -98,6 +98,7 @@ def run_tradeoff(config: StudyConfig, executor=None, progress: Optional[bool] = 
             "friction_change_pct": summarize([r[f"{objective.label}_friction_change_pct"] for r in rows]),
             "at_joint_limit": sum(r[f"{objective.label}_at_joint_limit"] for r in rows),
             "not_converged": sum(not r[f"{objective.label}_converged"] for r in rows),
+            "status": status_counts(outputs, [objective.label])[objective.label],
         }
     sweep_trial, sweep_reason, sweep_data = _choose_sweep(config, robot, starts, _sweep_candidates(
         outputs, pure_mass, pure_friction), sweep_joint, sweep_samples)
@@ -140,7 +141,7 @@ def run_tradeoff(config: StudyConfig, executor=None, progress: Optional[bool] = 
                      "the mass measure det(Lambda_v) = -1 / c_mass [kg^3] (the same optima as (8)) and c_f (15) "
                      "[N^2]; *_minima are the strict local minima along the loop, angles wrapped to (-pi, pi]",
         },
-        "timing": {"wall_s": wall, "optimizations": len(rows) * len(chosen)},
+        "timing": timing_summary(outputs, wall, len(rows) * len(chosen)),
     }
     return StudyResult("tradeoff", config, summary, rows, outputs,
                        extra={"sweep": sweep_data, "objectives": [o.label for o in chosen]})

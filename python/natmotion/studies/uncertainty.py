@@ -20,15 +20,16 @@ from __future__ import annotations
 
 import time
 import xml.etree.ElementTree as ET
+from collections import Counter
 from typing import Any, Dict, List, Optional
 
 import numpy as np
 
 from .config import StudyConfig
 from .optimize import (SAME_OPTIMUM_TOLERANCE, Objective, cached_robot, run_job, same_basin, sample_start_configurations,
-                       summarize)
+                       status_counts, summarize)
 from .result import StudyResult
-from .runner import run_jobs
+from .runner import run_jobs, timing_summary
 
 KINDS = ("friction", "inertia")
 
@@ -129,6 +130,9 @@ def run_uncertainty(config: StudyConfig, poses: int = 100, executor=None, progre
         s["worst"] = s["max"]
         summary[f"{kind}_increase_pct"] = s
         summary[f"{kind}_not_converged"] = sum(not r["converged"] for r in rows if r["kind"] == kind)
+        labels = [f"{kind}_true"] + [f"{kind}_{t}" for t in range(config.trials)]
+        summary[f"{kind}_status"] = dict(sum((Counter(counts) for counts in status_counts(outputs, labels).values()),
+                                             Counter()))
         summary[f"{kind}_at_joint_limit"] = sum(r["at_joint_limit"] for r in rows if r["kind"] == kind)
         summary[f"{kind}_within_1pct_fraction"] = float(np.mean([abs(v) < 1.0 for v in values]))
         summary[f"{kind}_moved_optimum_fraction"] = float(np.mean(
@@ -148,6 +152,6 @@ def run_uncertainty(config: StudyConfig, poses: int = 100, executor=None, progre
                                 f"estimate's, descends more than {SAME_OPTIMUM_TOLERANCE:g} rad (L2) away from its start",
         "increase_pct_same_basin": "the increase over the estimates that stayed in the true optimum's basin",
     }
-    summary["timing"] = {"wall_s": wall, "optimizations": sum(len(j["objectives"]) for j in jobs) + 2 * len(rows),
-                         "basin_checks": 2 * len(rows)}
+    summary["timing"] = timing_summary(outputs, wall, sum(len(j["objectives"]) for j in jobs) + 2 * len(rows))
+    summary["timing"]["basin_checks"] = 2 * len(rows)
     return StudyResult("uncertainty", config, summary, rows, outputs)

@@ -19,9 +19,10 @@ from typing import Any, Dict, List, Optional
 import numpy as np
 
 from .config import METHODS, StudyConfig
-from .optimize import SAME_OPTIMUM_TOLERANCE, Objective, run_job, sample_start_configurations, summarize, typical_trial
+from .optimize import (SAME_OPTIMUM_TOLERANCE, Objective, run_job, sample_start_configurations, status_counts, summarize,
+                       typical_trial)
 from .result import StudyResult, reduction_pct
-from .runner import default_workers, run_jobs
+from .runner import run_jobs, timing_summary
 
 OBJECTIVES = (
     Objective("mass_min", mass=1.0),
@@ -59,8 +60,8 @@ def _row(o: Dict[str, Any]) -> Dict[str, Any]:
     row["start_friction_force"] = o["start"]["friction_force"]
     for objective in OBJECTIVES:
         r = o[objective.label]
-        for key in ("largest_mass", "friction_force", "c_mass", "c_friction", "converged", "at_joint_limit", "time",
-                    "iterations", "tool_position_error", "tool_rotation_error"):
+        for key in ("largest_mass", "friction_force", "c_mass", "c_friction", "converged", "status", "at_joint_limit",
+                    "time", "iterations", "gradient_norm", "tool_position_error", "tool_rotation_error"):
             row[f"{objective.label}_{key}"] = r[key]
     row["q0"] = o["q0"]
     for objective in OBJECTIVES:
@@ -88,6 +89,8 @@ def _summary(config: StudyConfig, outputs, rows, wall: float, methods: List[str]
         "friction_reduction_pct_no_limit": summarize(interior_friction),
         "at_joint_limit": {label: sum(bool(o[label]["at_joint_limit"]) for o in outputs) for label in labels},
         "not_converged": {label: sum(not o[label]["converged"] for o in outputs) for label in labels},
+        "status": {method: status_counts(outputs, labels, "" if i == 0 else "@" + method)
+                   for i, method in enumerate(methods)},
         "invariant_violations": _invariant_violations(outputs),
         "worst_tool_position_error_m": max(o[label]["tool_position_error"] for o in outputs for label in labels),
         "worst_tool_rotation_error_rad": max(o[label]["tool_rotation_error"] for o in outputs for label in labels),
@@ -104,18 +107,20 @@ def _summary(config: StudyConfig, outputs, rows, wall: float, methods: List[str]
                                               "at the same postures",
             "mass_sqrt_reduction_pct": "100 (sqrt(m_max) - sqrt(m_min)) / sqrt(m_max), m as above, at the same postures",
             "_no_limit": "the same over the poses where neither optimum of that measure stopped at a joint limit",
+            "status": "per method and run, how many optimizations ended with each PostureOptimizationStatus",
+            "timing": "cpu_per_optimization_ms: the jobs' own CPU time summed, per optimization; per_method: the "
+                      "optimizations' own CPU time by method",
             "figure_pose": "the pose of the postures figure (Fig. 1): the trial whose mass reduction is nearest the median",
         },
-        "timing": {
-            "wall_s": wall,
-            "workers": default_workers(),
-            "optimizations": optimizations,
-            "wall_per_optimization_ms": 1e3 * wall / optimizations,
-            "cpu_per_optimization_ms": 1e3 * wall * default_workers() / optimizations,
-        },
+        "timing": timing_summary(outputs, wall, optimizations),
     }
     summary["at_joint_limit"]["any"] = sum(any(o[label]["at_joint_limit"] for label in labels) for o in outputs)
     summary["not_converged"]["any"] = sum(any(not o[label]["converged"] for label in labels) for o in outputs)
+    summary["timing"]["per_method"] = {}
+    for i, method in enumerate(methods):
+        cpu = [o[label if i == 0 else f"{label}@{method}"]["cpu_s"] for o in outputs for label in labels]
+        summary["timing"]["per_method"][method] = {"optimizations": len(cpu), "cpu_s": float(sum(cpu)),
+                                                   "cpu_per_optimization_ms": 1e3 * float(np.mean(cpu))}
     if len(methods) > 1:
         other = methods[1]
         agreement = {}

@@ -159,11 +159,6 @@ double positive(double v, const std::string& name, bool zero_ok) {
     return v;
 }
 
-double bound(double v, const std::string& name) {
-    if (!(v > 0.0) || std::isnan(v)) throw py::value_error(name + " must be > 0 (inf: no bound), got " + number(v));
-    return v;
-}
-
 void check_limits(const nm::RobotModel& model, const Vector& q, const std::string& name) {
     for (Eigen::Index i = 0; i < q.size(); ++i) {
         if (q[i] < model.lower_limits[i] || q[i] > model.upper_limits[i]) {

@@ -46,8 +46,6 @@ bool is_scalar(py::handle obj, const std::string& name);
 int check_dof(int dof);
 //! A finite scalar > 0 (>= 0 when zero_ok).
 double positive(double v, const std::string& name, bool zero_ok = false);
-//! v > 0, +infinity allowed (a bound switched off); ValueError naming the field otherwise.
-double bound(double v, const std::string& name);
 //! The joint limits of robot `r` hold for q (checked entry by entry, named).
 void check_limits(const nm::RobotModel& model, const Vector& q, const std::string& name);
 
@@ -95,6 +93,21 @@ Eigen::Matrix4d frame_matrix(const KDL::Frame& f);
 
 // ------------------------------------------------------------------------------------------------
 // Option fields
+
+//! A field of an options struct S that has a validate(): the setter assigns on a copy and keeps it only
+//! when S::validate() accepts it (ValueError naming the field, the value and the bound otherwise).
+template <class S, class T>
+void validated_field(py::class_<S>& c, const char* name, T S::*field, const char* doc) {
+    c.def_property(
+        name, [field](const S& s) { return s.*field; },
+        [field](S& s, T v) {
+            S changed = s;
+            changed.*field = v;
+            changed.validate();
+            s = changed;
+        },
+        doc);
+}
 
 template <class S>
 void checked_field(py::class_<S>& c, const char* name, double S::*field, bool zero_ok, const char* doc) {

@@ -115,20 +115,16 @@ w_max: largest desired joint speed |w_des|, in [rad/s] (> 0, inf: no saturation;
 Every field is validated on construction and assignment (ValueError naming the field).
 )doc");
     gains.def(py::init([](double kp, double kd, double w_max) {
-                  nm::SentisGains g;
-                  g.kp = positive(kp, "kp");
-                  g.kd = positive(kd, "kd");
-                  g.w_max = bound(w_max, "w_max");
+                  const nm::SentisGains g{kp, kd, w_max};
+                  g.validate();
                   return g;
               }),
               "kp"_a = default_gains.kp, "kd"_a = default_gains.kd, "w_max"_a = default_gains.w_max,
               "SentisGains(kp=50, kd=10 [Nm s/rad], w_max=10 [rad/s]).");
-    checked_field(gains, "kp", &nm::SentisGains::kp, false, "Spring gain on the measure gradient (> 0).");
-    checked_field(gains, "kd", &nm::SentisGains::kd, false, "Damping gain, in [Nm s/rad] (> 0).");
-    gains.def_property(
-        "w_max", [](const nm::SentisGains& g) { return g.w_max; },
-        [](nm::SentisGains& g, double v) { g.w_max = bound(v, "w_max"); },
-        "Largest desired joint speed, in [rad/s] (> 0; inf: no saturation).");
+    validated_field(gains, "kp", &nm::SentisGains::kp, "Spring gain on the measure gradient (> 0).");
+    validated_field(gains, "kd", &nm::SentisGains::kd, "Damping gain, in [Nm s/rad] (> 0).");
+    validated_field(gains, "w_max", &nm::SentisGains::w_max,
+                    "Largest desired joint speed, in [rad/s] (> 0; inf: no saturation).");
     gains.def("__repr__", &gains_repr);
 
     py::enum_<nm::GradientTiming>(m, "GradientTiming", R"doc(

@@ -1,6 +1,6 @@
 // Posture measures: MeasureTerm (the kinds of eqs. 8-18) and Measure.
 
-#include <cmath>
+#include <string>
 #include <vector>
 
 #include "natmotion/measures.hpp"
@@ -13,44 +13,121 @@ using namespace pybind11::literals;
 
 namespace {
 
-// MeasureTerm factory argument checks (the Measure constructor checks again, against the model).
-double check_weight(double w) { return to_scalar(w, "weight"); }
-double check_speed(double s) {
-    if (!(std::isfinite(s) && s > 0.0)) throw py::value_error("speed must be finite and > 0, got " + number(s));
-    return s;
-}
-Eigen::Vector3d check_direction(py::handle u) {
-    const Eigen::Vector3d v = to_vector(u, "u", 3);
-    if (!(std::abs(v.norm() - 1.0) < 1e-9)) {
-        throw py::value_error("u must be a unit vector, got norm " + number(v.norm()));
+//! "u=[...], exponent=1, " and so on: the parameters the kind uses (kMeasureKinds).
+std::string term_arguments(const nm::MeasureTerm& t) {
+    const nm::MeasureKindTraits& k = nm::traits(t.kind);
+    std::string args;
+    if (k.direction) {
+        args += "u=[" + number(t.direction[0]) + ", " + number(t.direction[1]) + ", " + number(t.direction[2]) + "], ";
     }
-    return v;
-}
-int check_exponent(int e) {
-    if (e != 1 && e != -1) throw py::value_error("exponent must be +1 or -1, got " + std::to_string(e));
-    return e;
+    if (k.exponent) args += "exponent=" + std::to_string(t.exponent) + ", ";
+    if (k.speed.used) args += "speed=" + number(t.speed) + ", ";
+    if (k.margin.used) args += "margin=" + number(t.margin) + ", ";
+    return args;
 }
 
 std::string term_repr(const nm::MeasureTerm& t) {
-    using Kind = nm::MeasureTerm::Kind;
-    auto u = [&] {
-        return "u=[" + number(t.direction[0]) + ", " + number(t.direction[1]) + ", " + number(t.direction[2]) + "], ";
-    };
-    std::string args;
-    switch (t.kind) {
-        case Kind::mass:
-        case Kind::inertia: break;
-        case Kind::directional_mass:
-        case Kind::directional_inertia: args = u() + "exponent=" + std::to_string(t.exponent) + ", "; break;
-        case Kind::friction_force:
-        case Kind::friction_torque: args = "speed=" + number(t.speed) + ", "; break;
-        case Kind::directional_friction_force:
-        case Kind::directional_friction_torque: args = u() + "speed=" + number(t.speed) + ", "; break;
-        case Kind::joint_limits: args = "margin=" + number(t.margin) + ", "; break;
-    }
-    std::string s = "MeasureTerm." + t.name() + "(" + args + "weight=" + number(t.weight) + ")";
+    std::string s = "MeasureTerm." + t.name() + "(" + term_arguments(t) + "weight=" + number(t.weight) + ")";
     if (t.scale != 1.0) s += " / scale " + number(t.scale);
     return s;
+}
+
+//! A term of `kind` with the given parameters, checked by the core (MeasureTerm::validate: ValueError
+//! naming the field, value and bound).
+nm::MeasureTerm make_term(nm::MeasureTerm::Kind kind, double weight, const Eigen::Vector3d* u = nullptr,
+                          int exponent = 1, double speed = 0.0, double margin = 0.0) {
+    const nm::MeasureKindTraits& k = nm::traits(kind);
+    nm::MeasureTerm t = nm::MeasureTerm::of_kind(kind, weight);
+    if (u) t.direction = *u;
+    t.exponent = exponent;
+    if (k.speed.used) t.speed = speed;
+    if (k.margin.used) t.margin = margin;
+    t.validate();
+    return t;
+}
+
+std::string parameter_doc(const char* name, const nm::MeasureParameter& p) {
+    return std::string(name) + " in (" + number(p.lower) + ", " + number(p.upper) + "] " + p.unit + ", default " +
+           number(p.default_value);
+}
+
+//! The factory's docstring: the value, its equation and unit, and the parameters with their bounds.
+std::string factory_doc(const nm::MeasureKindTraits& k) {
+    std::string doc = std::string(k.value) + (*k.equation ? std::string(", eq. ") + k.equation : std::string()) +
+                      ", in [" + k.value_unit + "].";
+    if (k.direction) doc += " u: unit direction in the base frame.";
+    if (k.exponent) doc += " exponent: +1 or -1.";
+    if (k.speed.used) doc += " " + parameter_doc("speed s", k.speed) + ".";
+    if (k.margin.used) doc += " " + parameter_doc("margin", k.margin) + ".";
+    return doc;
+}
+
+//! MeasureTerm.<kind>(...) for every entry of kMeasureKinds, with the arguments the kind uses.
+void def_factories(py::class_<nm::MeasureTerm>& term) {
+    for (const nm::MeasureKindTraits& k : nm::kMeasureKinds) {
+        const nm::MeasureTerm::Kind kind = k.kind;
+        const std::string doc = factory_doc(k);
+        if (k.direction && k.exponent) {
+            term.def_static(
+                k.name,
+                [kind](py::handle u, int exponent, double weight) {
+                    const Eigen::Vector3d v = to_vector(u, "u", 3);
+                    return make_term(kind, weight, &v, exponent);
+                },
+                "u"_a, "exponent"_a = 1, "weight"_a = 1.0, doc.c_str());
+        } else if (k.direction && k.speed.used) {
+            term.def_static(
+                k.name,
+                [kind](py::handle u, double speed, double weight) {
+                    const Eigen::Vector3d v = to_vector(u, "u", 3);
+                    return make_term(kind, weight, &v, 1, speed);
+                },
+                "u"_a, "speed"_a = k.speed.default_value, "weight"_a = 1.0, doc.c_str());
+        } else if (k.speed.used) {
+            term.def_static(
+                k.name, [kind](double speed, double weight) { return make_term(kind, weight, nullptr, 1, speed); },
+                "speed"_a = k.speed.default_value, "weight"_a = 1.0, doc.c_str());
+        } else if (k.margin.used) {
+            term.def_static(
+                k.name,
+                [kind](double margin, double weight) { return make_term(kind, weight, nullptr, 1, 0.0, margin); },
+                "margin"_a = k.margin.default_value, "weight"_a = 1.0, doc.c_str());
+        } else {
+            term.def_static(
+                k.name, [kind](double weight) { return make_term(kind, weight); }, "weight"_a = 1.0, doc.c_str());
+        }
+    }
+}
+
+py::dict parameter_dict(const nm::MeasureParameter& p) {
+    return py::dict("default"_a = p.default_value, "lower"_a = p.lower, "upper"_a = p.upper, "unit"_a = p.unit);
+}
+
+//! MeasureTerm.KINDS: kMeasureKinds as a tuple of dicts, in Kind order.
+py::tuple kind_descriptions() {
+    py::list kinds;
+    for (const nm::MeasureKindTraits& k : nm::kMeasureKinds) {
+        py::dict parameters;
+        if (k.direction) parameters["u"] = py::dict("tolerance"_a = nm::kUnitDirectionTolerance, "unit"_a = "1");
+        if (k.exponent) parameters["exponent"] = py::dict("default"_a = 1, "values"_a = py::make_tuple(1, -1));
+        if (k.speed.used) parameters["speed"] = parameter_dict(k.speed);
+        if (k.margin.used) parameters["margin"] = parameter_dict(k.margin);
+        const char* block = k.block == nm::MeasureBlock::linear ? "linear" : k.block == nm::MeasureBlock::angular ? "angular" : nullptr;
+        kinds.append(py::dict("name"_a = k.name, "value"_a = k.value, "equation"_a = k.equation,
+                              "value_unit"_a = k.value_unit, "block"_a = block ? py::object(py::str(block)) : py::none(),
+                              "uses_friction"_a = k.uses_friction(), "parameters"_a = parameters));
+    }
+    return py::tuple(kinds);
+}
+
+//! The class docstring's list of kinds, from kMeasureKinds.
+std::string kinds_doc() {
+    std::string doc;
+    for (const nm::MeasureKindTraits& k : nm::kMeasureKinds) {
+        doc += "  " + std::string(k.name) + ": " + k.value + (*k.equation ? std::string(" ") + k.equation : std::string()) +
+               ", [" + k.value_unit + "]\n";
+    }
+    return doc;
 }
 
 std::vector<nm::MeasureTerm> term_list(py::handle terms) {
@@ -77,101 +154,21 @@ std::vector<nm::MeasureTerm> term_list(py::handle terms) {
 }  // namespace
 
 void bind_measures(py::module_& m) {
-    py::class_<nm::MeasureTerm> term(m, "MeasureTerm", R"doc(
-One term of a posture measure (docs/method.md eqs. 8-18); create it with a static factory. A Measure
-sums weight * value / scale over its terms; every measure is to be minimised. Term values (SI):
-
-  mass                 -det(Lambda_v^-1)                                  (8), [kg^-3]
-  inertia              -det(Lambda_w^-1)                                  (8) on Lambda_w, [(kg m^2)^-3]
-  directional_mass     (u^T Lambda_v^-1 u)^e: e = +1 inverse mass 1/m_u [1/kg], e = -1 mass m_u [kg]  (10)-(12)
-  directional_inertia  (u^T Lambda_w^-1 u)^e                              (10)-(12)
-  friction_force       sum_i ||Jv_bar^T tau_f(Jv_bar s e_i)||^2, s in [m/s]    (15), [N^2]
-  friction_torque      sum_i ||Jw_bar^T tau_f(Jw_bar s e_i)||^2, s in [rad/s]  (16), [(Nm)^2]
-  directional_friction_force   ||Jv_bar^T tau_f(Jv_bar s u)||^2           (13)-(14), [N^2]
-  directional_friction_torque  ||Jw_bar^T tau_f(Jw_bar s u)||^2           (13)-(14), [(Nm)^2]
-  joint_limits         sum_i ((m_i - d_i)/m_i)^3 over joints closer than m_i = margin * range_i to
-                       a limit (dimensionless, twice continuously differentiable)
-
-(9) is mass + inertia with weights; (11) is directional_mass(u, exponent=1, weight=-1); (17) is
-friction_force + friction_torque; (18) any weighted sum (see Measure.normalize_at).
-Directions u are unit 3-vectors in the base frame.
-)doc");
-    term.def_static(
-        "mass", [](double weight) { return nm::MeasureTerm::mass(check_weight(weight)); }, "weight"_a = 1.0,
-        "-det(Lambda_v^-1), eq. (8), in [kg^-3].");
-    term.def_static(
-        "inertia", [](double weight) { return nm::MeasureTerm::inertia(check_weight(weight)); }, "weight"_a = 1.0,
-        "-det(Lambda_w^-1), eq. (8) on the rotational block, in [(kg m^2)^-3].");
-    term.def_static(
-        "directional_mass",
-        [](py::handle u, int exponent, double weight) {
-            return nm::MeasureTerm::directional_mass(check_direction(u), check_exponent(exponent),
-                                                     check_weight(weight));
-        },
-        "u"_a, "exponent"_a = 1, "weight"_a = 1.0,
-        "(u^T Lambda_v^-1 u)^exponent for the unit direction u: exponent +1 gives the inverse mass 1/m_u "
-        "[1/kg], -1 the effective mass m_u [kg], eqs. (10)-(12).");
-    term.def_static(
-        "directional_inertia",
-        [](py::handle u, int exponent, double weight) {
-            return nm::MeasureTerm::directional_inertia(check_direction(u), check_exponent(exponent),
-                                                        check_weight(weight));
-        },
-        "u"_a, "exponent"_a = 1, "weight"_a = 1.0,
-        "(u^T Lambda_w^-1 u)^exponent for the unit axis u: +1 gives 1/I_u [1/(kg m^2)], -1 gives I_u [kg m^2].");
-    term.def_static(
-        "friction_force",
-        [](double speed, double weight) {
-            return nm::MeasureTerm::friction_force(check_speed(speed), check_weight(weight));
-        },
-        "speed"_a = nm::MeasureTerm::kDefaultLinearSpeed, "weight"_a = 1.0,
-        "Friction force felt at the tool, eq. (15): sum over the base axes e_i of ||Jv_bar^T tau_f(Jv_bar speed "
-        "e_i)||^2 in [N^2], for a potential tool speed in [m/s] (default 0.05, Petersen 2015).");
-    term.def_static(
-        "friction_torque",
-        [](double speed, double weight) {
-            return nm::MeasureTerm::friction_torque(check_speed(speed), check_weight(weight));
-        },
-        "speed"_a = nm::MeasureTerm::kDefaultAngularSpeed, "weight"_a = 1.0,
-        "Friction torque felt at the tool, eq. (16): sum over the base axes of ||Jw_bar^T tau_f(Jw_bar speed "
-        "e_i)||^2 in [(Nm)^2], for a potential angular speed in [rad/s] (default 0.05).");
-    term.def_static(
-        "directional_friction_force",
-        [](py::handle u, double speed, double weight) {
-            return nm::MeasureTerm::directional_friction_force(check_direction(u), check_speed(speed),
-                                                               check_weight(weight));
-        },
-        "u"_a, "speed"_a = nm::MeasureTerm::kDefaultLinearSpeed, "weight"_a = 1.0,
-        "||Jv_bar^T tau_f(Jv_bar speed u)||^2 in [N^2] for the unit direction u and speed in [m/s], "
-        "eqs. (13)-(14).");
-    term.def_static(
-        "directional_friction_torque",
-        [](py::handle u, double speed, double weight) {
-            return nm::MeasureTerm::directional_friction_torque(check_direction(u), check_speed(speed),
-                                                                check_weight(weight));
-        },
-        "u"_a, "speed"_a = nm::MeasureTerm::kDefaultAngularSpeed, "weight"_a = 1.0,
-        "||Jw_bar^T tau_f(Jw_bar speed u)||^2 in [(Nm)^2] for the unit axis u and speed in [rad/s], "
-        "eqs. (13)-(14).");
-    term.def_static(
-        "joint_limits",
-        [](double margin, double weight) {
-            if (!(margin > 0.0 && margin <= 0.5)) {
-                throw py::value_error("margin must be in (0, 0.5], got " + number(margin));
-            }
-            return nm::MeasureTerm::joint_limits(margin, check_weight(weight));
-        },
-        "margin"_a = 0.1, "weight"_a = 1.0,
-        "Joint-limit barrier: sum_i ((m_i - d_i)/m_i)^3 over joints whose distance d_i to a limit is below "
-        "m_i = margin * (upper_i - lower_i); zero elsewhere; dimensionless. Joints without finite limits are "
-        "skipped.");
+    static const std::string term_doc =
+        "One term of a posture measure (docs/method.md eqs. 8-18); create it with a static factory. A Measure\n"
+        "sums weight * value / scale over its terms; every measure is to be minimised. Term values (SI):\n\n" +
+        kinds_doc() +
+        "\n(9) is mass + inertia with weights; (11) is directional_mass(u, exponent=1, weight=-1); (17) is\n"
+        "friction_force + friction_torque; (18) any weighted sum (see Measure.normalize_at). Directions u are\n"
+        "unit 3-vectors in the base frame. MeasureTerm.KINDS describes every kind: its parameters and their bounds.\n";
+    py::class_<nm::MeasureTerm> term(m, "MeasureTerm", term_doc.c_str());
+    def_factories(term);
+    term.attr("KINDS") = kind_descriptions();
     term.attr("DEFAULT_LINEAR_SPEED") = nm::MeasureTerm::kDefaultLinearSpeed;
     term.attr("DEFAULT_ANGULAR_SPEED") = nm::MeasureTerm::kDefaultAngularSpeed;
     term.attr("MAX_SPEED") = nm::kMaxSpeed;
     term.def_property_readonly("kind", &nm::MeasureTerm::name,
-                               "The term's kind: 'mass', 'inertia', 'directional_mass', 'directional_inertia', "
-                               "'friction_force', 'friction_torque', 'directional_friction_force', "
-                               "'directional_friction_torque' or 'joint_limits'.");
+                               "The term's kind: the name of its entry in MeasureTerm.KINDS.");
     term.def_property_readonly("name", &nm::MeasureTerm::name, "Same as kind.");
     term.def_property_readonly("weight", [](const nm::MeasureTerm& t) { return t.weight; },
                                "Weight of the term in the measure.");

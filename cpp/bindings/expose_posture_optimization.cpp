@@ -1,6 +1,7 @@
 // optimize_posture: the local optimum of a measure for a tool pose, and its options and result.
 
 #include <string>
+#include <utility>
 
 #include "natmotion/posture_optimization.hpp"
 
@@ -21,8 +22,9 @@ the self-motion with pose correction; fast).
         .value("kinematic", nm::PostureOptimizationMethod::kinematic);
 
     py::class_<nm::PostureOptimizationOptions> po_options(m, "PostureOptimizationOptions", R"doc(
-Options of optimize_posture(), given as keywords; every field is validated on assignment, the
-relations between them (min_step <= initial_step <= max_step) by optimize_posture().
+Options of optimize_posture(), given as keywords; validated (ValueError naming the field, its value
+and the bound) when constructed and by optimize_posture(), not on assignment: the relations between
+fields (min_step <= initial_step <= max_step) would depend on the order of assignment.
 
 method: PostureOptimizationMethod (default simulation).
 respect_joint_limits: stop at a joint limit (default True) or ignore the limits after q0.
@@ -32,11 +34,14 @@ Simulation method:
   timing: GradientTiming (default zero_order_hold).
   dt: control period, in [s] (default 1e-3).
   max_time: give up after this much simulated time, in [s] (default 30).
-  speed_tolerance: converged when |qd| stays below this, in [rad/s] (default 1e-6) ...
-  settle_time: ... for this long, in [s] (default 0.05).
+  speed_tolerance: at rest when |N qd| stays below this, in [rad/s] (default 1e-6) ...
+  settle_time: ... for this long, in [s] (default 0.05) ...
+  rest_gradient_tolerance: ... and converged when |N grad c| also stays below this meanwhile, in [units
+    of c per rad] (default inf: no gradient test, status stationary). speed_tolerance * kd / kp matches
+    speed_tolerance: in the overdamped end of the descent kd qd = -kp N grad c.
 Kinematic method:
   initial_step, max_step, min_step: step lengths along the projected gradient, in [rad]
-    (defaults 0.05, 0.2, 1e-9; no decrease at min_step counts as converged).
+    (defaults 0.05, 0.2, 1e-9; no decrease at min_step: status no_descent).
   gradient_tolerance: converged when |N grad c| is below this, in [units of c per rad] (default 1e-9).
   max_iterations: descent steps tried before giving up (default 10000).
 )doc");
@@ -49,7 +54,9 @@ Kinematic method:
                            }
                            py::setattr(self, key.c_str(), item.second);
                        }
-                       return self.cast<nm::PostureOptimizationOptions>();
+                       const auto options = self.cast<nm::PostureOptimizationOptions>();
+                       options.validate();
+                       return options;
                    }),
                    "PostureOptimizationOptions(**fields): see the class documentation for the fields and defaults.");
     po_options.def_property(
@@ -77,34 +84,27 @@ Kinematic method:
             if (!py::isinstance<py::int_>(v) || py::isinstance<py::bool_>(v)) {
                 throw py::type_error("max_iterations must be an int, got " + type_name(v));
             }
-            const long long k = v.cast<long long>();
-            if (k < 1 || k > 100000000) throw py::value_error("max_iterations must be in [1, 1e8], got " + std::to_string(k));
-            o.max_iterations = static_cast<int>(k);
+            o.max_iterations = v.cast<int>();
         },
         "Kinematic method: descent steps tried before giving up (>= 1).");
-    checked_field(po_options, "initial_step", &nm::PostureOptimizationOptions::initial_step, false,
-                  "Kinematic method: first step length, in [rad] (> 0).");
-    checked_field(po_options, "max_step", &nm::PostureOptimizationOptions::max_step, false,
-                  "Kinematic method: longest step, in [rad] (> 0).");
-    checked_field(po_options, "min_step", &nm::PostureOptimizationOptions::min_step, false,
-                  "Kinematic method: no decrease at this step length counts as converged, in [rad] (> 0).");
-    checked_field(po_options, "gradient_tolerance", &nm::PostureOptimizationOptions::gradient_tolerance, false,
-                  "Kinematic method: converged when |N grad c| is below this (> 0).");
+    const std::pair<const char*, double nm::PostureOptimizationOptions::*> fields[] = {
+        {"initial_step", &nm::PostureOptimizationOptions::initial_step},
+        {"max_step", &nm::PostureOptimizationOptions::max_step},
+        {"min_step", &nm::PostureOptimizationOptions::min_step},
+        {"gradient_tolerance", &nm::PostureOptimizationOptions::gradient_tolerance},
+        {"dt", &nm::PostureOptimizationOptions::dt},
+        {"max_time", &nm::PostureOptimizationOptions::max_time},
+        {"speed_tolerance", &nm::PostureOptimizationOptions::speed_tolerance},
+        {"settle_time", &nm::PostureOptimizationOptions::settle_time},
+        {"rest_gradient_tolerance", &nm::PostureOptimizationOptions::rest_gradient_tolerance},
+        {"limit_margin", &nm::PostureOptimizationOptions::limit_margin}};
+    for (const auto& [name, field] : fields) po_options.def_readwrite(name, field, "See the class documentation.");
     po_options.def_property(
         "gains",
         py::cpp_function([](nm::PostureOptimizationOptions& o) -> nm::SentisGains& { return o.gains; },
                          py::return_value_policy::reference_internal),
         [](nm::PostureOptimizationOptions& o, py::handle v) { o.gains = gains_arg(v); },
         "SentisGains of the active strategy (edited in place).");
-    checked_field(po_options, "dt", &nm::PostureOptimizationOptions::dt, false, "Control period, in [s] (> 0).");
-    checked_field(po_options, "max_time", &nm::PostureOptimizationOptions::max_time, false,
-                  "Give up after this much simulated time, in [s] (> 0).");
-    checked_field(po_options, "speed_tolerance", &nm::PostureOptimizationOptions::speed_tolerance, false,
-                  "Converged when |qd| stays below this, in [rad/s] (> 0) ...");
-    checked_field(po_options, "settle_time", &nm::PostureOptimizationOptions::settle_time, true,
-                  "... for this long, in [s] (>= 0).");
-    checked_field(po_options, "limit_margin", &nm::PostureOptimizationOptions::limit_margin, true,
-                  "A joint this close to a limit counts as stopped at it, in [rad] (>= 0).");
     po_options.def("__repr__", [](const nm::PostureOptimizationOptions& o) {
         return std::string("PostureOptimizationOptions(method=") +
                (o.method == nm::PostureOptimizationMethod::simulation ? "simulation" : "kinematic") +
@@ -112,14 +112,41 @@ Kinematic method:
                ", limit_margin=" + number(o.limit_margin) + ", gains=" + gains_repr(o.gains) +
                ", timing=" + timing_string(o.timing) + ", dt=" + number(o.dt) + ", max_time=" + number(o.max_time) +
                ", speed_tolerance=" + number(o.speed_tolerance) + ", settle_time=" + number(o.settle_time) +
+               ", rest_gradient_tolerance=" + number(o.rest_gradient_tolerance) +
                ", initial_step=" + number(o.initial_step) + ", max_step=" + number(o.max_step) +
                ", min_step=" + number(o.min_step) + ", gradient_tolerance=" + number(o.gradient_tolerance) +
                ", max_iterations=" + std::to_string(o.max_iterations) + ")";
     });
 
-    py::class_<nm::PostureOptimizationResult> po_result(m, "PostureOptimizationResult", R"doc(
-Result of optimize_posture(): the local optimum of the measure for the tool pose of q0.
+    using Status = nm::PostureOptimizationStatus;
+    py::enum_<Status> status(m, "PostureOptimizationStatus", R"doc(
+Why optimize_posture() stopped (N: the kinematic null-space projector of the tool at q).
+converged: at a stationary point (simulation: |N qd| < speed_tolerance and |N grad c| <
+    rest_gradient_tolerance for settle_time; kinematic: |N grad c| < gradient_tolerance).
+stationary: simulation without the gradient test: at rest for settle_time.
+no_descent: kinematic: no step longer than min_step decreases c.
+joint_limit: stopped against a joint limit that blocks the descent (respect_joint_limits).
+step_rejected: simulation: the real-time step rejected a step (result.step_status says why).
+time_limit: simulation: still moving after max_time.
+iteration_limit: kinematic: max_iterations steps tried.
+not_finite: kinematic: the measure or its gradient is not finite.
+str(status) is its name.
 )doc");
+    for (Status s : {Status::converged, Status::stationary, Status::no_descent, Status::joint_limit,
+                     Status::step_rejected, Status::time_limit, Status::iteration_limit, Status::not_finite}) {
+        status.value(nm::to_string(s), s);
+    }
+    status.def("__str__", [](Status s) { return std::string(nm::to_string(s)); });
+
+    py::class_<nm::PostureOptimizationResult> po_result(m, "PostureOptimizationResult", R"doc(
+Result of optimize_posture(): the local optimum of the measure for the tool pose of q0, and why the
+optimization stopped (status).
+)doc");
+    po_result.def_readonly("status", &nm::PostureOptimizationResult::status, "PostureOptimizationStatus.");
+    po_result.def_readonly("step_status", &nm::PostureOptimizationResult::step_status,
+                           "The StepStatus of the rejected step when status is step_rejected (ok otherwise).");
+    po_result.def_readonly("gradient_norm", &nm::PostureOptimizationResult::gradient_norm,
+                           "|N grad c| at q, in [units of c per rad].");
     po_result.def_property_readonly("q", [](const nm::PostureOptimizationResult& r) { return vector_out(r.q); },
                                     "Final configuration (n,), in [rad].");
     po_result.def_readonly("value", &nm::PostureOptimizationResult::value, "Measure at q.");
@@ -128,7 +155,8 @@ Result of optimize_posture(): the local optimum of the measure for the tool pose
     po_result.def_readonly("iterations", &nm::PostureOptimizationResult::iterations,
                            "Control steps (simulation) or descent steps tried (kinematic).");
     po_result.def_readonly("converged", &nm::PostureOptimizationResult::converged,
-                           "Met the method's convergence criterion within max_time / max_iterations.");
+                           "Ended at rest (status converged, stationary, no_descent or joint_limit), not at a limit "
+                           "on time or steps nor at a rejected step.");
     po_result.def_readonly("at_joint_limit", &nm::PostureOptimizationResult::at_joint_limit,
                            "Some joint ended within limit_margin of a limit.");
     po_result.def_readonly("tool_position_error", &nm::PostureOptimizationResult::tool_position_error,
@@ -137,7 +165,7 @@ Result of optimize_posture(): the local optimum of the measure for the tool pose
                            "Final rotation of the tool from the pose of q0, in [rad].");
     po_result.def("__repr__", [](const nm::PostureOptimizationResult& r) {
         return "<natmotion.PostureOptimizationResult value " + number(r.value) + " (from " + number(r.initial_value) +
-               "), " + number(r.time) + " s, converged " + (r.converged ? "True" : "False") + ", at_joint_limit " +
+               "), " + number(r.time) + " s, " + nm::to_string(r.status) + ", at_joint_limit " +
                (r.at_joint_limit ? "True" : "False") + ">";
     });
 

@@ -35,9 +35,8 @@ The state starts at q = 0, qd = 0, time 0; use reset().
                                                  std::to_string(r.dof()));
                        }
                        nm::SimulationOptions options;
-                       options.dt = positive(dt, "dt");
-                       if (substeps < 1) throw py::value_error("substeps must be >= 1, got " + std::to_string(substeps));
-                       options.substeps = substeps;
+                       options.dt = dt;
+                       options.substeps = substeps;  // Simulation validates the options
                        return std::make_shared<nm::Simulation>(r.model, std::move(ctrl), std::move(f), options);
                    }),
                    "robot"_a, "controller"_a, "friction"_a = py::none(), "dt"_a = default_simulation.dt,

@@ -44,8 +44,9 @@ joint_acceleration: |change of qd_s| per second, in [rad/s^2] (default 2).
 Every field > 0; float("inf") switches a bound off. SelfMotionLimits.unbounded(): all off.
 )doc");
     limits.def(py::init([](double joint_speed, double link_speed, double joint_acceleration) {
-                   return nm::SelfMotionLimits{bound(joint_speed, "joint_speed"), bound(link_speed, "link_speed"),
-                                               bound(joint_acceleration, "joint_acceleration")};
+                   const nm::SelfMotionLimits l{joint_speed, link_speed, joint_acceleration};
+                   l.validate();
+                   return l;
                }),
                py::kw_only(), "joint_speed"_a = d.joint_speed, "link_speed"_a = d.link_speed,
                "joint_acceleration"_a = d.joint_acceleration,
@@ -54,12 +55,7 @@ Every field > 0; float("inf") switches a bound off. SelfMotionLimits.unbounded()
         {"joint_speed", &nm::SelfMotionLimits::joint_speed},
         {"link_speed", &nm::SelfMotionLimits::link_speed},
         {"joint_acceleration", &nm::SelfMotionLimits::joint_acceleration}};
-    for (const auto& [name, field] : fields) {
-        const std::string key = name;
-        limits.def_property(
-            name, [field](const nm::SelfMotionLimits& l) { return l.*field; },
-            [field, key](nm::SelfMotionLimits& l, double v) { l.*field = bound(v, key); }, "Bound (> 0, inf: off).");
-    }
+    for (const auto& [name, field] : fields) validated_field(limits, name, field, "Bound (> 0, inf: off).");
     limits.def_static("unbounded", &nm::SelfMotionLimits::unbounded, "Every bound off (the paper's descent).");
     limits.def("__repr__", &limits_repr);
 }
@@ -76,15 +72,15 @@ time_constant: tau, in [s] (default 2). probe_step: arc length of the curvature 
 max_search_steps: steps of the search at most (default 400).
 )doc");
     timing.def(py::init([](double time_constant, double probe_step, double search_step, int max_search_steps) {
-                   if (max_search_steps < 1) throw py::value_error("max_search_steps must be >= 1");
-                   return nm::DescentTiming{positive(time_constant, "time_constant"), positive(probe_step, "probe_step"),
-                                            positive(search_step, "search_step"), max_search_steps};
+                   const nm::DescentTiming t{time_constant, probe_step, search_step, max_search_steps};
+                   t.validate();
+                   return t;
                }),
                py::kw_only(), "time_constant"_a = d.time_constant, "probe_step"_a = d.probe_step,
                "search_step"_a = d.search_step, "max_search_steps"_a = d.max_search_steps);
-    checked_field(timing, "time_constant", &nm::DescentTiming::time_constant, false, "tau, in [s] (> 0).");
-    checked_field(timing, "probe_step", &nm::DescentTiming::probe_step, false, "In [rad] (> 0).");
-    checked_field(timing, "search_step", &nm::DescentTiming::search_step, false, "In [rad] (> 0).");
+    validated_field(timing, "time_constant", &nm::DescentTiming::time_constant, "tau, in [s] (> 0).");
+    validated_field(timing, "probe_step", &nm::DescentTiming::probe_step, "In [rad] (> 0).");
+    validated_field(timing, "search_step", &nm::DescentTiming::search_step, "In [rad] (> 0).");
     timing.def_readonly("max_search_steps", &nm::DescentTiming::max_search_steps);
     timing.def("__repr__", [](const nm::DescentTiming& t) {
         return "DescentTiming(time_constant=" + number(t.time_constant) + ", probe_step=" + number(t.probe_step) +
@@ -153,19 +149,14 @@ resync_tolerance: a measured q whose tool pose is within this of the measured po
             if (!self_motion.is_none()) {
                 o.self_motion = object_arg<nm::SelfMotionLimits>(self_motion, "self_motion", "a SelfMotionLimits");
             }
-            o.max_position_jump = positive(max_position_jump, "max_position_jump");
-            o.max_rotation_jump = positive(max_rotation_jump, "max_rotation_jump");
-            o.quaternion_tolerance = positive(quaternion_tolerance, "quaternion_tolerance");
-            if (!(quaternion_tolerance < 1.0)) {
-                throw py::value_error("quaternion_tolerance must be < 1, got " + number(quaternion_tolerance));
-            }
-            o.limit_tolerance = positive(limit_tolerance, "limit_tolerance", true);
-            if (projection_iterations < 1) {
-                throw py::value_error("projection_iterations must be >= 1, got " + std::to_string(projection_iterations));
-            }
+            o.max_position_jump = max_position_jump;
+            o.max_rotation_jump = max_rotation_jump;
+            o.quaternion_tolerance = quaternion_tolerance;
+            o.limit_tolerance = limit_tolerance;
             o.projection_iterations = projection_iterations;
-            o.projection_tolerance = positive(projection_tolerance, "projection_tolerance");
-            o.resync_tolerance = positive(resync_tolerance, "resync_tolerance");
+            o.projection_tolerance = projection_tolerance;
+            o.resync_tolerance = resync_tolerance;
+            o.validate();
             return o;
         }),
         py::kw_only(), "max_position_jump"_a = default_step.max_position_jump,
@@ -185,30 +176,19 @@ resync_tolerance: a measured q whose tool pose is within this of the measured po
             o.self_motion = object_arg<nm::SelfMotionLimits>(v, "self_motion", "a SelfMotionLimits");
         },
         "SelfMotionLimits: the bounds on the commanded self-motion (edited in place).");
-    checked_field(step_options, "max_position_jump", &nm::StepOptions::max_position_jump, false,
-                  "Largest accepted tool displacement in one step, in [m] (> 0).");
-    checked_field(step_options, "max_rotation_jump", &nm::StepOptions::max_rotation_jump, false,
-                  "Largest accepted tool rotation in one step, in [rad] (> 0).");
-    step_options.def_property(
-        "quaternion_tolerance", [](const nm::StepOptions& o) { return o.quaternion_tolerance; },
-        [](nm::StepOptions& o, double v) {
-            positive(v, "quaternion_tolerance");
-            if (!(v < 1.0)) throw py::value_error("quaternion_tolerance must be < 1, got " + number(v));
-            o.quaternion_tolerance = v;
-        },
-        "Accepted | |quaternion| - 1 |, in (0, 1); inside it the quaternion is renormalised.");
-    checked_field(step_options, "limit_tolerance", &nm::StepOptions::limit_tolerance, true,
-                  "A measured q may exceed a joint limit by this much, in [rad] (>= 0).");
-    step_options.def_property(
-        "projection_iterations", [](const nm::StepOptions& o) { return o.projection_iterations; },
-        [](nm::StepOptions& o, int v) {
-            if (v < 1) throw py::value_error("projection_iterations must be >= 1, got " + std::to_string(v));
-            o.projection_iterations = v;
-        },
-        "Newton steps onto the measured pose at most (>= 1).");
-    checked_field(step_options, "projection_tolerance", &nm::StepOptions::projection_tolerance, false,
-                  "Projection stops when the pose error is below this, in [m] and [rad] (> 0).");
-    checked_field(step_options, "resync_tolerance", &nm::StepOptions::resync_tolerance, false,
+    validated_field(step_options, "max_position_jump", &nm::StepOptions::max_position_jump,
+                    "Largest accepted tool displacement in one step, in [m] (> 0).");
+    validated_field(step_options, "max_rotation_jump", &nm::StepOptions::max_rotation_jump,
+                    "Largest accepted tool rotation in one step, in [rad] (> 0).");
+    validated_field(step_options, "quaternion_tolerance", &nm::StepOptions::quaternion_tolerance,
+                    "Accepted | |quaternion| - 1 |, in (0, 1); inside it the quaternion is renormalised.");
+    validated_field(step_options, "limit_tolerance", &nm::StepOptions::limit_tolerance,
+                    "A measured q may exceed a joint limit by this much, in [rad] (>= 0).");
+    validated_field(step_options, "projection_iterations", &nm::StepOptions::projection_iterations,
+                    "Newton steps onto the measured pose at most (>= 1).");
+    validated_field(step_options, "projection_tolerance", &nm::StepOptions::projection_tolerance,
+                    "Projection stops when the pose error is below this, in [m] and [rad] (> 0).");
+    validated_field(step_options, "resync_tolerance", &nm::StepOptions::resync_tolerance,
                   "A measured q whose tool pose is within this of the measured pose may resync the simulation, in "
                   "[m] and [rad] (> 0).");
     step_options.def("__repr__", [](const nm::StepOptions& o) {

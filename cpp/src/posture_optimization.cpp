@@ -29,7 +29,7 @@ bool near_limit(const RobotModel& model, const Eigen::VectorXd& q, double margin
 }
 
 //! out = N v = v - J^T (J J^T)^-1 J v, the kinematic null-space part of v (jjt factorises J J^T of J).
-void null_space_part(const Eigen::MatrixXd& jacobian, const Eigen::LDLT<Matrix6>& jjt, const Eigen::VectorXd& v,
+void null_space_part(const Matrix6Xd& jacobian, const Eigen::LDLT<Matrix6>& jjt, const Eigen::VectorXd& v,
                      Eigen::VectorXd& out) {
     out = v - jacobian.transpose() * jjt.solve(jacobian * v);
 }

@@ -36,6 +36,7 @@ _EXPORTS: Dict[str, str] = {
     "PostureOptimizationMethod": "._core",
     "PostureOptimizationOptions": "._core",
     "PostureOptimizationResult": "._core",
+    "PostureOptimizationStatus": "._core",
     "PostureTask": "._core",
     "RealtimeStep": "._core",
     "RedundancyStrategy": "._core",

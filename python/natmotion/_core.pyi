@@ -236,6 +236,9 @@ class MeasureTerm:
     DEFAULT_LINEAR_SPEED: float
     DEFAULT_ANGULAR_SPEED: float
     MAX_SPEED: float
+    KINDS: Tuple[Dict[str, Any], ...]
+    """Every kind, in Kind order: name, value, equation, value_unit, block ('linear', 'angular' or None),
+    uses_friction, parameters (name -> default, lower, upper, unit)."""
     @staticmethod
     def mass(weight: float = 1.0) -> MeasureTerm:
         """-det(Lambda_v^-1), eq. (8), in [kg^-3]."""
@@ -700,8 +703,30 @@ class PostureOptimizationMethod:
     @property
     def value(self) -> int: ...
 
+class PostureOptimizationStatus:
+    """Why optimize_posture() stopped; str(status) is its name."""
+
+    converged: ClassVar[PostureOptimizationStatus]
+    stationary: ClassVar[PostureOptimizationStatus]
+    no_descent: ClassVar[PostureOptimizationStatus]
+    joint_limit: ClassVar[PostureOptimizationStatus]
+    step_rejected: ClassVar[PostureOptimizationStatus]
+    time_limit: ClassVar[PostureOptimizationStatus]
+    iteration_limit: ClassVar[PostureOptimizationStatus]
+    not_finite: ClassVar[PostureOptimizationStatus]
+    __members__: ClassVar[Dict[str, PostureOptimizationStatus]]
+    def __init__(self, value: int) -> None: ...
+    def __int__(self) -> int: ...
+    def __index__(self) -> int: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def value(self) -> int: ...
+
 class PostureOptimizationOptions:
-    """Options of optimize_posture(), as keywords; validated on construction and assignment."""
+    """Options of optimize_posture(), as keywords; validated on construction and by optimize_posture()."""
 
     def __init__(self, **fields: Any) -> None: ...
     method: PostureOptimizationMethod
@@ -715,23 +740,33 @@ class PostureOptimizationOptions:
     max_time: float
     """Give up after this much simulated time, in [s]."""
     speed_tolerance: float
-    """Converged when |qd| stays below this, in [rad/s] ..."""
+    """At rest when |N qd| stays below this, in [rad/s] ..."""
     settle_time: float
-    """... for this long, in [s]."""
+    """... for this long, in [s] ..."""
+    rest_gradient_tolerance: float
+    """... and converged when |N grad c| also stays below this, in [units of c per rad] (inf: no test)."""
     initial_step: float
     """Kinematic method: first step length, in [rad]."""
     max_step: float
     """Kinematic method: longest step, in [rad]."""
     min_step: float
-    """Kinematic method: no decrease at this step length counts as converged, in [rad]."""
+    """Kinematic method: no decrease at this step length: status no_descent, in [rad]."""
     gradient_tolerance: float
     """Kinematic method: converged when |N grad c| is below this."""
     max_iterations: int
     """Kinematic method: descent steps tried before giving up."""
 
 class PostureOptimizationResult:
-    """Result of optimize_posture()."""
+    """Result of optimize_posture(), and why it stopped (status)."""
 
+    @property
+    def status(self) -> PostureOptimizationStatus: ...
+    @property
+    def step_status(self) -> StepStatus:
+        """The StepStatus of the rejected step when status is step_rejected (ok otherwise)."""
+    @property
+    def gradient_norm(self) -> float:
+        """|N grad c| at q, in [units of c per rad]."""
     @property
     def q(self) -> _FloatArray:
         """Final configuration (n,), in [rad]."""
@@ -746,7 +781,8 @@ class PostureOptimizationResult:
     def iterations(self) -> int:
         """Control steps (simulation) or descent steps tried (kinematic)."""
     @property
-    def converged(self) -> bool: ...
+    def converged(self) -> bool:
+        """Ended at rest (converged, stationary, no_descent or joint_limit)."""
     @property
     def at_joint_limit(self) -> bool: ...
     @property

@@ -2,6 +2,7 @@
 // Shared test fixtures: the LWR 4+ from the source tree, random configurations, finite differences.
 #include <random>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -12,6 +13,17 @@ namespace fixtures {
 inline std::string lwr_path() { return std::string(NATMOTION_SOURCE_DIR) + "/models/kuka_lwr4plus.urdf"; }
 
 inline std::shared_ptr<const natmotion::RobotModel> lwr() { return natmotion::load_urdf_file(lwr_path()); }
+
+//! Whether terms hold a term of every kind of natmotion::kMeasureKinds (a test that lists kinds by
+//! hand must not miss one added to the table).
+inline bool covers_every_kind(const std::vector<natmotion::MeasureTerm>& terms) {
+    for (const natmotion::MeasureKindTraits& k : natmotion::kMeasureKinds) {
+        bool found = false;
+        for (const natmotion::MeasureTerm& t : terms) found = found || t.kind == k.kind;
+        if (!found) return false;
+    }
+    return true;
+}
 
 //! Uniform within the joint limits, shrunk by `margin` [rad] so finite differences stay inside.
 inline Eigen::VectorXd random_configuration(const natmotion::RobotModel& m, std::mt19937& rng, double margin = 0.05) {

@@ -315,6 +315,7 @@ TEST_CASE("Measure::value and value_and_gradient allocate nothing, every term ki
         MeasureTerm::directional_friction_torque(u),
         MeasureTerm::joint_limits(0.3),
     };
+    CHECK(fixtures::covers_every_kind(kinds));
     std::vector<std::pair<std::string, Measure>> measures;
     for (const MeasureTerm& t : kinds) {
         const bool directional_mass = t.kind == MeasureTerm::Kind::directional_mass ||

@@ -110,6 +110,7 @@ TEST_CASE("every measure's gradient matches a sixth-order central difference to 
         MeasureTerm::directional_friction_torque(u),
         MeasureTerm::joint_limits(0.3),
     };
+    CHECK(fixtures::covers_every_kind(terms));
     std::mt19937 rng(2);
     for (const MeasureTerm& term : terms) {
         const Measure measure(*model, {term}, friction);

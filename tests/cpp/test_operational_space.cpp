@@ -483,6 +483,7 @@ TEST_CASE("LWR 4+ singularities: every measure and its gradient finite, derivati
         MeasureTerm::friction_torque(), MeasureTerm::directional_friction_force(u),
         MeasureTerm::directional_friction_torque(Eigen::Vector3d::UnitX()), MeasureTerm::joint_limits(),
     };
+    CHECK(fixtures::covers_every_kind(terms));
     std::mt19937 rng(301);
     std::vector<Eigen::VectorXd> configurations = {Eigen::VectorXd::Zero(7)};
     const Eigen::VectorXd qr = fixtures::random_configuration(*model, rng);

@@ -105,7 +105,8 @@ struct MeasureParameter {
 struct MeasureKindTraits {
     MeasureTerm::Kind kind;
     const char* name;
-    const char* equation;    //!< in docs/method.md
+    const char* value;       //!< the term's value in words and symbols
+    const char* equation;    //!< in docs/method.md ("" for the joint-limit barrier of this project)
     const char* value_unit;  //!< unit of the raw term value
     MeasureForm form;
     MeasureBlock block;
@@ -128,28 +129,38 @@ constexpr MeasureParameter margin{true, MeasureTerm::kDefaultMargin, 0.0, 0.5, "
 }  // namespace measure_kinds_detail
 
 inline constexpr MeasureKindTraits kMeasureKinds[] = {
-    {MeasureTerm::Kind::mass, "mass", "(8)", "kg^-3", MeasureForm::determinant, MeasureBlock::linear, false, false,
-     measure_kinds_detail::none, measure_kinds_detail::none},
-    {MeasureTerm::Kind::inertia, "inertia", "(8)", "(kg m^2)^-3", MeasureForm::determinant, MeasureBlock::angular,
-     false, false, measure_kinds_detail::none, measure_kinds_detail::none},
-    {MeasureTerm::Kind::directional_mass, "directional_mass", "(10)-(12)", "1/kg (e = +1) or kg (e = -1)",
-     MeasureForm::directional, MeasureBlock::linear, true, true, measure_kinds_detail::none,
+    {MeasureTerm::Kind::mass, "mass", "-det(Lambda_v^-1)", "(8)", "kg^-3", MeasureForm::determinant,
+     MeasureBlock::linear, false, false, measure_kinds_detail::none, measure_kinds_detail::none},
+    {MeasureTerm::Kind::inertia, "inertia", "-det(Lambda_w^-1)", "(8)", "(kg m^2)^-3", MeasureForm::determinant,
+     MeasureBlock::angular, false, false, measure_kinds_detail::none, measure_kinds_detail::none},
+    {MeasureTerm::Kind::directional_mass, "directional_mass",
+     "(u^T Lambda_v^-1 u)^e: e = +1 the inverse mass 1/m_u, e = -1 the effective mass m_u along u", "(10)-(12)",
+     "1/kg or kg", MeasureForm::directional, MeasureBlock::linear, true, true, measure_kinds_detail::none,
      measure_kinds_detail::none},
-    {MeasureTerm::Kind::directional_inertia, "directional_inertia", "(10)-(12)",
-     "1/(kg m^2) (e = +1) or kg m^2 (e = -1)", MeasureForm::directional, MeasureBlock::angular, true, true,
-     measure_kinds_detail::none, measure_kinds_detail::none},
-    {MeasureTerm::Kind::friction_force, "friction_force", "(15)", "N^2", MeasureForm::friction, MeasureBlock::linear,
-     false, false, measure_kinds_detail::linear_speed, measure_kinds_detail::none},
-    {MeasureTerm::Kind::friction_torque, "friction_torque", "(16)", "(Nm)^2", MeasureForm::friction,
-     MeasureBlock::angular, false, false, measure_kinds_detail::angular_speed, measure_kinds_detail::none},
-    {MeasureTerm::Kind::directional_friction_force, "directional_friction_force", "(13)-(14)", "N^2",
-     MeasureForm::directional_friction, MeasureBlock::linear, true, false, measure_kinds_detail::linear_speed,
+    {MeasureTerm::Kind::directional_inertia, "directional_inertia",
+     "(u^T Lambda_w^-1 u)^e: e = +1 the inverse inertia 1/I_u, e = -1 the inertia I_u about u", "(10)-(12)",
+     "1/(kg m^2) or kg m^2", MeasureForm::directional, MeasureBlock::angular, true, true, measure_kinds_detail::none,
      measure_kinds_detail::none},
-    {MeasureTerm::Kind::directional_friction_torque, "directional_friction_torque", "(13)-(14)", "(Nm)^2",
-     MeasureForm::directional_friction, MeasureBlock::angular, true, false, measure_kinds_detail::angular_speed,
+    {MeasureTerm::Kind::friction_force, "friction_force",
+     "friction force felt at the tool, sum over the base axes e_i of ||Jv_bar^T tau_f(Jv_bar s e_i)||^2", "(15)", "N^2",
+     MeasureForm::friction, MeasureBlock::linear, false, false, measure_kinds_detail::linear_speed,
      measure_kinds_detail::none},
-    {MeasureTerm::Kind::joint_limits, "joint_limits", "barrier", "1", MeasureForm::joint_limits, MeasureBlock::none,
-     false, false, measure_kinds_detail::none, measure_kinds_detail::margin},
+    {MeasureTerm::Kind::friction_torque, "friction_torque",
+     "friction torque felt at the tool, sum over the base axes e_i of ||Jw_bar^T tau_f(Jw_bar s e_i)||^2", "(16)",
+     "(Nm)^2", MeasureForm::friction, MeasureBlock::angular, false, false, measure_kinds_detail::angular_speed,
+     measure_kinds_detail::none},
+    {MeasureTerm::Kind::directional_friction_force, "directional_friction_force", "||Jv_bar^T tau_f(Jv_bar s u)||^2",
+     "(13)-(14)", "N^2", MeasureForm::directional_friction, MeasureBlock::linear, true, false,
+     measure_kinds_detail::linear_speed, measure_kinds_detail::none},
+    {MeasureTerm::Kind::directional_friction_torque, "directional_friction_torque", "||Jw_bar^T tau_f(Jw_bar s u)||^2",
+     "(13)-(14)", "(Nm)^2", MeasureForm::directional_friction, MeasureBlock::angular, true, false,
+     measure_kinds_detail::angular_speed, measure_kinds_detail::none},
+    {MeasureTerm::Kind::joint_limits, "joint_limits",
+     "joint-limit barrier, sum_i ((m_i - d_i)/m_i)^3 over the joints whose distance d_i to a limit is below "
+     "m_i = margin * (upper_i - lower_i), zero elsewhere (twice continuously differentiable; joints without "
+     "finite limits skipped)",
+     "", "1", MeasureForm::joint_limits, MeasureBlock::none, false, false,
+     measure_kinds_detail::none, measure_kinds_detail::margin},
 };
 inline constexpr int kMeasureKindCount = static_cast<int>(sizeof kMeasureKinds / sizeof kMeasureKinds[0]);
 

@@ -22,8 +22,8 @@ using namespace natmotion;
 
 namespace {
 
-const double nan = std::numeric_limits<double>::quiet_NaN();
-const double inf = std::numeric_limits<double>::infinity();
+const double kNan = std::numeric_limits<double>::quiet_NaN();
+const double kInf = std::numeric_limits<double>::infinity();
 
 std::string message_of(const std::function<void()>& f) {
     try {
@@ -79,20 +79,20 @@ TEST_CASE("PostureOptimizationOptions::validate names the field, the value and t
     using O = PostureOptimizationOptions;
     check_bad_fields({
         {"PostureOptimizationOptions.dt", "0 s", with<O>([](O& o) { o.dt = 0.0; })},
-        {"PostureOptimizationOptions.max_time", "nan s", with<O>([](O& o) { o.max_time = nan; })},
+        {"PostureOptimizationOptions.max_time", "nan s", with<O>([](O& o) { o.max_time = kNan; })},
         {"PostureOptimizationOptions.speed_tolerance", "-1 rad/s", with<O>([](O& o) { o.speed_tolerance = -1.0; })},
         {"PostureOptimizationOptions.settle_time", "-0.1 s", with<O>([](O& o) { o.settle_time = -0.1; })},
         {"PostureOptimizationOptions.rest_gradient_tolerance", "0",
          with<O>([](O& o) { o.rest_gradient_tolerance = 0.0; })},
-        {"PostureOptimizationOptions.limit_margin", "inf rad", with<O>([](O& o) { o.limit_margin = inf; })},
+        {"PostureOptimizationOptions.limit_margin", "inf rad", with<O>([](O& o) { o.limit_margin = kInf; })},
         {"PostureOptimizationOptions.initial_step", "-1 rad", with<O>([](O& o) { o.initial_step = -1.0; })},
         {"PostureOptimizationOptions.max_step", "0 rad", with<O>([](O& o) { o.max_step = 0.0; })},
-        {"PostureOptimizationOptions.min_step", "nan rad", with<O>([](O& o) { o.min_step = nan; })},
+        {"PostureOptimizationOptions.min_step", "nan rad", with<O>([](O& o) { o.min_step = kNan; })},
         {"PostureOptimizationOptions.min_step", "0.1 rad", with<O>([](O& o) { o.min_step = 0.1; })},
         {"PostureOptimizationOptions.initial_step", "0.3 rad", with<O>([](O& o) { o.initial_step = 0.3; })},
         {"PostureOptimizationOptions.gradient_tolerance", "0", with<O>([](O& o) { o.gradient_tolerance = 0.0; })},
         {"PostureOptimizationOptions.max_iterations", "0", with<O>([](O& o) { o.max_iterations = 0; })},
-        {"SentisGains.kp", "nan", with<O>([](O& o) { o.gains.kp = nan; })},
+        {"SentisGains.kp", "nan", with<O>([](O& o) { o.gains.kp = kNan; })},
     });
     // optimize_posture validates before it starts.
     auto model = fixtures::lwr();
@@ -107,15 +107,15 @@ TEST_CASE("StepOptions and SelfMotionLimits::validate name the field; RealtimeSt
     using O = StepOptions;
     check_bad_fields({
         {"StepOptions.max_position_jump", "0 m", with<O>([](O& o) { o.max_position_jump = 0.0; })},
-        {"StepOptions.max_rotation_jump", "nan rad", with<O>([](O& o) { o.max_rotation_jump = nan; })},
-        {"StepOptions.quaternion_tolerance", "inf", with<O>([](O& o) { o.quaternion_tolerance = inf; })},
+        {"StepOptions.max_rotation_jump", "nan rad", with<O>([](O& o) { o.max_rotation_jump = kNan; })},
+        {"StepOptions.quaternion_tolerance", "inf", with<O>([](O& o) { o.quaternion_tolerance = kInf; })},
         {"StepOptions.quaternion_tolerance", "1", with<O>([](O& o) { o.quaternion_tolerance = 1.0; })},
         {"StepOptions.limit_tolerance", "-1e-09 rad", with<O>([](O& o) { o.limit_tolerance = -1e-9; })},
         {"StepOptions.projection_iterations", "0", with<O>([](O& o) { o.projection_iterations = 0; })},
         {"StepOptions.projection_tolerance", "0", with<O>([](O& o) { o.projection_tolerance = 0.0; })},
         {"StepOptions.resync_tolerance", "-1", with<O>([](O& o) { o.resync_tolerance = -1.0; })},
         {"StepOptions.self_motion.joint_speed", "0 rad/s", with<O>([](O& o) { o.self_motion.joint_speed = 0.0; })},
-        {"StepOptions.self_motion.link_speed", "nan m/s", with<O>([](O& o) { o.self_motion.link_speed = nan; })},
+        {"StepOptions.self_motion.link_speed", "nan m/s", with<O>([](O& o) { o.self_motion.link_speed = kNan; })},
         {"StepOptions.self_motion.joint_acceleration", "-2 rad/s^2",
          with<O>([](O& o) { o.self_motion.joint_acceleration = -2.0; })},
         {"SelfMotionLimits.joint_speed", "-1 rad/s", with<SelfMotionLimits>([](SelfMotionLimits& l) { l.joint_speed = -1.0; })},
@@ -132,16 +132,16 @@ TEST_CASE("SimulationOptions, HandsOnOptions, ActiveStepOptions, SentisGains, De
     check_bad_fields({
         {"SimulationOptions.dt", "0 s", with<SimulationOptions>([](SimulationOptions& o) { o.dt = 0.0; })},
         {"SimulationOptions.substeps", "0", with<SimulationOptions>([](SimulationOptions& o) { o.substeps = 0; })},
-        {"HandsOnOptions.dt", "nan s", with<HandsOnOptions>([](HandsOnOptions& o) { o.dt = nan; })},
+        {"HandsOnOptions.dt", "nan s", with<HandsOnOptions>([](HandsOnOptions& o) { o.dt = kNan; })},
         {"HandsOnOptions.substeps", "-1", with<HandsOnOptions>([](HandsOnOptions& o) { o.substeps = -1; })},
         {"HandsOnOptions.record_every", "0", with<HandsOnOptions>([](HandsOnOptions& o) { o.record_every = 0; })},
         {"HandsOnOptions.tool_axis", "norm 2",
          with<HandsOnOptions>([](HandsOnOptions& o) { o.tool_axis = Eigen::Vector3d(0.0, 0.0, 2.0); })},
-        {"ActiveStepOptions.mass_weight", "nan", with<ActiveStepOptions>([](ActiveStepOptions& o) { o.mass_weight = nan; })},
+        {"ActiveStepOptions.mass_weight", "nan", with<ActiveStepOptions>([](ActiveStepOptions& o) { o.mass_weight = kNan; })},
         {"ActiveStepOptions.friction_weight", "inf",
-         with<ActiveStepOptions>([](ActiveStepOptions& o) { o.friction_weight = inf; })},
+         with<ActiveStepOptions>([](ActiveStepOptions& o) { o.friction_weight = kInf; })},
         {"ActiveStepOptions.joint_limit_weight", "nan",
-         with<ActiveStepOptions>([](ActiveStepOptions& o) { o.joint_limit_weight = nan; })},
+         with<ActiveStepOptions>([](ActiveStepOptions& o) { o.joint_limit_weight = kNan; })},
         {"ActiveStepOptions.speed", "0 m/s", with<ActiveStepOptions>([](ActiveStepOptions& o) { o.speed = 0.0; })},
         {"ActiveStepOptions.joint_limit_margin", "0.6",
          with<ActiveStepOptions>([](ActiveStepOptions& o) { o.joint_limit_margin = 0.6; })},
@@ -155,11 +155,11 @@ TEST_CASE("SimulationOptions, HandsOnOptions, ActiveStepOptions, SentisGains, De
         {"SentisGains.kp", "-50", with<SentisGains>([](SentisGains& g) { g.kp = -50.0; })},
         {"SentisGains.w_max", "0 rad/s", with<SentisGains>([](SentisGains& g) { g.w_max = 0.0; })},
         {"DescentTiming.time_constant", "0 s", with<DescentTiming>([](DescentTiming& t) { t.time_constant = 0.0; })},
-        {"DescentTiming.probe_step", "nan rad", with<DescentTiming>([](DescentTiming& t) { t.probe_step = nan; })},
+        {"DescentTiming.probe_step", "nan rad", with<DescentTiming>([](DescentTiming& t) { t.probe_step = kNan; })},
         {"DescentTiming.search_step", "-1 rad", with<DescentTiming>([](DescentTiming& t) { t.search_step = -1.0; })},
         {"DescentTiming.max_search_steps", "0", with<DescentTiming>([](DescentTiming& t) { t.max_search_steps = 0; })},
     });
-    CHECK(message_of([] { SentisGains g; g.w_max = inf; g.validate(); }).empty());  // inf: no saturation
+    CHECK(message_of([] { SentisGains g; g.w_max = kInf; g.validate(); }).empty());  // inf: no saturation
 }
 
 TEST_CASE("the measure kinds table: one entry per kind, read by the factories, names, flags and checks") {
@@ -205,7 +205,7 @@ TEST_CASE("the measure kinds table: one entry per kind, read by the factories, n
         const std::string direction = message_of([&] { bad.validate(); });
         CHECK(k.direction ? contains(direction, "u must be a unit vector, got norm 1.41421") : direction.empty());
         bad = t;
-        bad.weight = nan;
+        bad.weight = kNan;
         CHECK(contains(message_of([&] { bad.validate(); }), "weight must be finite, got nan"));
         bad = t;
         bad.scale = 0.0;

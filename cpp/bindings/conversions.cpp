@@ -159,11 +159,6 @@ double positive(double v, const std::string& name, bool zero_ok) {
     return v;
 }
 
-double bound(double v, const std::string& name) {
-    if (!(v > 0.0) || std::isnan(v)) throw py::value_error(name + " must be > 0 (inf: no bound), got " + number(v));
-    return v;
-}
-
 // ------------------------------------------------------------------------------------------------
 // Output conversion
 

@@ -4,6 +4,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -46,6 +47,17 @@ inline std::string lwr_with_mimic_urdf() {
 }
 inline std::shared_ptr<const natmotion::RobotModel> lwr_with_mimic() {
     return natmotion::load_urdf_string(lwr_with_mimic_urdf());
+}
+
+//! Whether terms hold a term of every kind of natmotion::kMeasureKinds (a test that lists kinds by
+//! hand must not miss one added to the table).
+inline bool covers_every_kind(const std::vector<natmotion::MeasureTerm>& terms) {
+    for (const natmotion::MeasureKindTraits& k : natmotion::kMeasureKinds) {
+        bool found = false;
+        for (const natmotion::MeasureTerm& t : terms) found = found || t.kind == k.kind;
+        if (!found) return false;
+    }
+    return true;
 }
 
 //! Uniform within the joint limits, shrunk by `margin` [rad] so finite differences stay inside.

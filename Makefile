@@ -104,8 +104,12 @@ python-test: deps $(VENV)/.extra-test downstream
 	@$(MAKE) --no-print-directory deps DEB_PACKAGES="$(TEST_DEB_PACKAGES)"
 	NATMOTION_INSTALLED_PREFIX=$(MOVED_PREFIX) $(VENV)/bin/python -m pytest tests/python -q
 
-## bench: every benchmark; figures in bench/results/latest.json
+## bench: every benchmark; figures in bench/results/latest.json. natmotion_bench_step is rebuilt with the
+## peer (Pinocchio's ABA, header-only from the test extra's `pin` wheel: bench/peer_pinocchio.cpp)
+PEER_INCLUDE = $$($(VENV_PY) -c "import sysconfig; print(sysconfig.get_paths()['purelib'] + '/cmeel.prefix/include')")
 bench: cpp $(VENV)/.extra-test
+	cmake -S . -B $(CPP_BUILD) -DNATMOTION_PEER_PINOCCHIO_INCLUDE="$(PEER_INCLUDE)" > /dev/null
+	cmake --build $(CPP_BUILD) -j$(JOBS) --target natmotion_bench_step
 	$(VENV)/bin/pip install -q pytest-benchmark
 	$(VENV_PY) bench/run_all.py --build-dir $(CPP_BUILD)
 	$(VENV_PY) bench/bench_studies_trials.py

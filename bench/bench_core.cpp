@@ -134,46 +134,25 @@ bool write_json(const std::string& path, const std::vector<Result>& results, con
     return static_cast<bool>(out);
 }
 
-int parse_int_option(const char* flag, const char* value) {
-    return static_cast<int>(bench::parse_long("natmotion_bench", flag, value));
-}
-
 Options parse(int argc, char** argv) {
     Options o;
-    for (int i = 1; i < argc; ++i) {
-        const std::string arg = argv[i];
-        auto value = [&]() -> const char* {
-            if (i + 1 >= argc) {
-                std::fprintf(stderr, "natmotion_bench: %s needs a value\n", arg.c_str());
-                std::exit(2);
-            }
-            return argv[++i];
-        };
-        if (arg == "--calls") o.calls = parse_int_option("--calls", value());
-        else if (arg == "--warmup") o.warmup = parse_int_option("--warmup", value());
-        else if (arg == "--configs") o.configs = parse_int_option("--configs", value());
-        else if (arg == "--seed") o.seed = static_cast<unsigned>(parse_int_option("--seed", value()));
-        else if (arg == "--cpu") o.cpu = parse_int_option("--cpu", value());
-        else if (arg == "--filter") o.filter = value();
-        else if (arg == "--urdf") o.urdf = value();
-        else if (arg == "--json") o.json = value();
-        else if (arg == "--list") o.list = true;
-        else if (arg == "-h" || arg == "--help") {
-            std::printf(
-                "usage: natmotion_bench [--calls N] [--warmup N] [--configs N] [--seed S] [--filter SUBSTRING]\n"
-                "                       [--cpu K] [--urdf PATH] [--json PATH] [--list]\n"
-                "Times single calls of the natmotion core on random configurations of the robot\n"
-                "(default: the KUKA LWR 4+ of the source tree) and prints p50/p99/p99.9/max per call in us.\n");
-            std::exit(0);
-        } else {
-            std::fprintf(stderr, "natmotion_bench: unknown argument '%s' (try --help)\n", arg.c_str());
-            std::exit(2);
-        }
-    }
-    if (o.calls < 1 || o.warmup < 0 || o.configs < 1) {
-        std::fprintf(stderr, "natmotion_bench: --calls and --configs must be >= 1, --warmup >= 0\n");
-        std::exit(2);
-    }
+    bench::OptionParser parser(
+        "natmotion_bench",
+        "usage: natmotion_bench [--calls N] [--warmup N] [--configs N] [--seed S] [--filter SUBSTRING]\n"
+        "                       [--cpu K] [--urdf PATH] [--json PATH] [--list]\n"
+        "Times single calls of the natmotion core on random configurations of the robot\n"
+        "(default: the KUKA LWR 4+ of the source tree) and prints p50/p99/p99.9/max per call in us.\n");
+    parser.integer("--calls", o.calls);
+    parser.integer("--warmup", o.warmup);
+    parser.integer("--configs", o.configs);
+    parser.integer("--seed", o.seed);
+    parser.integer("--cpu", o.cpu);
+    parser.text("--filter", o.filter);
+    parser.text("--urdf", o.urdf);
+    parser.text("--json", o.json);
+    parser.toggle("--list", o.list);
+    parser.parse(argc, argv);
+    parser.require(o.calls >= 1 && o.warmup >= 0 && o.configs >= 1, "--calls and --configs must be >= 1, --warmup >= 0");
     return o;
 }
 

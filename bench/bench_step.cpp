@@ -1,12 +1,17 @@
 // natmotion_bench_step: latency of the 1 ms real-time step (RealtimeStep::step, Fig. 7) on the KUKA
-// LWR 4+, against a Dormand-Prince step of the arm's dynamics alone, and where the step's time goes.
+// LWR 4+ (or any arm: --urdf/--base/--tip), against a Dormand-Prince step of the arm's dynamics
+// alone, and where the step's time goes.
 //
 // The step runs the default active strategy exactly as tests/cpp/test_step.cpp builds it: Measure
 // 0.5 c_mass + 0.5 c_friction_force(5 cm/s) (AtanFriction defaults) normalised at q0, plus
 // joint_limits(0.1, 1.0); SentisGains defaults; NullSpaceController::two_task; Simulation (DP5,
-// 1 ms); RealtimeStep. Start q0 = (0.3, -0.6, 0.2, 1.2, -0.4, 0.8, 0.1); the measured tool pose
-// circles 5 cm around the start pose at 0.2 Hz in the base x-y plane (orientation held), so the
-// tool moves (peak 6.3 cm/s) and the posture keeps working. Each sample is one call between two
+// 1 ms); RealtimeStep. The motion is derived from the loaded robot (start_configuration,
+// Trajectory): start q0 = (0.3, -0.6, 0.2, 1.2, -0.4, 0.8, 0.1) when it lies inside the joint
+// limits (the LWR), else a pose inside each joint's range; the measured tool pose circles around
+// the start pose at 0.2 Hz in the base x-y plane (orientation held), radius 5 cm or 5 % of the
+// arm's reach if that is less, so the tool moves (peak 6.3 cm/s at 5 cm) and the posture keeps
+// working. A step entry with any rejected step (StepStatus other than ok) is reported FAILED: no
+// figures, no goal verdict, exit status 1. Each sample is one call between two
 // std::chrono::steady_clock reads; warm-up iterations (same trajectory) come first. The entries of
 // one group run interleaved (one call of each per iteration), so that all of them see the same
 // machine conditions and their ratios hold even when the machine's speed drifts.
@@ -16,18 +21,22 @@
 //   step_active_every_stage  the same with GradientTiming::every_stage (gradient at all 6 stages)
 //   step_active_zoh_hold     the default step holding the start pose (compare: step_python)
 //   step_dynamics_only       one 1 ms DP5 step of the unactuated arm's dynamics alone, from the state
-//                            step_active_zoh starts from: per stage compute_mass_matrix +
-//                            compute_bias_torque + a fixed-size 7x7 LLT solve, through Boost.Odeint
-//                            explicit_generic_rk with the 6-stage DP5 tableau of cpp/src/simulation.cpp
-//                            (not runge_kutta_dopri5), the system passed with std::ref
+//                            step_active_zoh starts from: per stage natmotion's compute_forward_dynamics
+//                            (articulated-body algorithm), through Boost.Odeint explicit_generic_rk with
+//                            the library's DP5 tableau (cpp/src/internal/dormand_prince.hpp), the
+//                            system passed with std::ref
+//   step_dynamics_only_crba  the same with compute_mass_matrix + compute_bias_torque + a fixed-size
+//                            LLT solve per stage
 //   step_dynamics_only_kdl   the same with KDL's ChainDynParam::JntToMass instead of natmotion's
 //                            CRBA (the issue's "plain KDL" reference: 24 us median, 50 us p99)
+//   peer_pinocchio_dopri5_dynamics_only  (built by `make bench` only, bench/peer_pinocchio.cpp) the same
+//                            DP5 step with Pinocchio's ABA per stage on the same model
 // second group (--calls iterations): step_split_step (the default step again, the reference) and
 // step_split_* (its parts, each timed alone at the state that step started from); see
 // bench/README.md.
 //
-// Usage: natmotion_bench_step [--steps N] [--warmup N] [--calls N] [--cpu K] [--urdf PATH] [--json PATH]
-//                             [--filter SUBSTRING]
+// Usage: natmotion_bench_step [--steps N] [--warmup N] [--calls N] [--cpu K] [--urdf PATH] [--base LINK]
+//                             [--tip LINK] [--json PATH] [--filter SUBSTRING]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -38,23 +47,24 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <random>
 #include <sched.h>
 #include <string>
 #include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <boost/array.hpp>
-#include <boost/numeric/odeint.hpp>
-#include <boost/numeric/odeint/external/eigen/eigen.hpp>
 #include <kdl/jntspaceinertiamatrix.hpp>
 
+#include "internal/dormand_prince.hpp"
 #include "natmotion/natmotion.hpp"
 
 #include "bench_common.hpp"
+#ifdef NATMOTION_BENCH_PEER_PINOCCHIO
+#include "peer_pinocchio.hpp"
+#endif
 
 using namespace natmotion;
-namespace odeint = boost::numeric::odeint;
 
 namespace {
 
@@ -71,6 +81,11 @@ constexpr double kGoalP50 = 40.0;
 constexpr double kGoalP999 = 80.0;
 constexpr double kGoalRatio = 2.0;
 constexpr double kBudgetP99 = 800.0;
+// Goals against the peer of the same run (issue 14): step p50 <= 1.5x and p99.9 <= 3x the peer's
+// DP5 dynamics-only step (p50 vs p50, p99.9 vs p99.9), our dynamics-only p50 <= 1.2x the peer's.
+constexpr double kGoalPeerP50 = 1.5;
+constexpr double kGoalPeerP999 = 3.0;
+constexpr double kGoalPeerDynamics = 1.2;
 
 struct Options {
     long steps = 100000;
@@ -78,6 +93,7 @@ struct Options {
     long calls = 20000;
     int cpu = -1;
     std::string urdf = std::string(NATMOTION_SOURCE_DIR) + "/models/kuka_lwr4plus.urdf";
+    std::string base, tip;  // chain ends (empty: the URDF's root / single leaf)
     std::string json;
     // Run only the entries whose name contains it (step_active_zoh always runs: the others start from its state).
     std::string filter;
@@ -92,6 +108,27 @@ struct Result {
     double per_step = 0.0;    // split entries: how many times the part runs in one step
     double share = kNaN;      // split entries: per_step * p50 / p50 of step_split_step, in %
     long rejected = -1;       // step entries: steps that did not return StepStatus::ok
+    StepStatus first_rejection = StepStatus::ok;
+    double agreement = kNaN;  // the peer: max relative difference of its qdd from ours (checked before timing)
+
+    bool failed() const { return rejected > 0; }
+    //! A failed entry keeps no figures: the times of rejected steps are not times of a step.
+    void mark_failed(long count, StepStatus status) {
+        rejected = count;
+        first_rejection = status;
+        if (count > 0) p50 = p99 = p999 = max = mean = kNaN;
+    }
+};
+
+//! Counts the rejected steps of one entry and remembers the first rejection's status.
+struct Rejections {
+    long count = 0;
+    StepStatus first = StepStatus::ok;
+    void record(StepStatus status) {
+        if (status == StepStatus::ok) return;
+        if (count++ == 0) first = status;
+    }
+    void apply(Result& r) const { r.mark_failed(count, first); }
 };
 
 void summarize(std::vector<double>& samples, Result& r) {
@@ -175,14 +212,44 @@ Rig make_rig(const std::shared_ptr<const RobotModel>& model, const Eigen::Vector
     return rig;
 }
 
-//! The measured tool pose of step k: a 5 cm circle at 0.2 Hz around the start pose (as natmotion_realtime_loop).
+//! The start configuration for the loaded robot: the LWR's benchmark pose (0.3, -0.6, 0.2, 1.2, -0.4, 0.8,
+//! 0.1, zeros beyond) when every entry lies inside the joint limits, else each joint at the middle of its
+//! range plus a fifth of its half range in the same pattern (normalised to the largest entry, 1.2), away
+//! from the limits and from the stretched-out singular poses of symmetric ranges. Continuous joints count
+//! as ranging over [-pi, pi].
+Eigen::VectorXd start_configuration(const RobotModel& m) {
+    const int n = m.dof();
+    const double pattern[] = {0.3, -0.6, 0.2, 1.2, -0.4, 0.8, 0.1};
+    Eigen::VectorXd q0 = Eigen::VectorXd::Zero(n);
+    for (int i = 0; i < n && i < 7; ++i) q0[i] = pattern[i];
+    bool inside = true;
+    for (int i = 0; i < n; ++i) inside = inside && q0[i] > m.lower_limits[i] && q0[i] < m.upper_limits[i];
+    if (inside) return q0;
+    for (int i = 0; i < n; ++i) {
+        const double lo = std::isfinite(m.lower_limits[i]) ? m.lower_limits[i] : -M_PI;
+        const double hi = std::isfinite(m.upper_limits[i]) ? m.upper_limits[i] : M_PI;
+        q0[i] = 0.5 * (lo + hi) + 0.2 * 0.5 * (hi - lo) * pattern[i % 7] / 1.2;
+    }
+    return q0;
+}
+
+//! Upper bound of the arm's reach: the summed lengths of the chain's segments (joint to joint), in [m].
+double chain_length(const RobotModel& m) {
+    double length = m.tool.p.Norm();
+    for (unsigned k = 0; k < m.chain.getNrOfSegments(); ++k) length += m.chain.getSegment(k).getFrameToTip().p.Norm();
+    return length;
+}
+
+//! The measured tool pose of step k: a circle at 0.2 Hz around the start pose (as natmotion_realtime_loop),
+//! radius 5 cm, or 5 % of the arm's length for arms shorter than 1 m, so that it stays inside the reach.
 struct Trajectory {
     KDL::Frame home;
+    double radius;               // [m]
     Eigen::Vector4d quaternion;  // w, x, y, z (held)
 
     KDL::Rotation rotation;      // the rotation RealtimeStep rebuilds from the quaternion
 
-    explicit Trajectory(const KDL::Frame& h) : home(h) {
+    Trajectory(const KDL::Frame& h, double reach) : home(h), radius(std::min(0.05, 0.05 * reach)) {
         double x, y, z, w;
         home.M.GetQuaternion(x, y, z, w);
         quaternion << w, x, y, z;
@@ -191,7 +258,7 @@ struct Trajectory {
     }
     Eigen::Vector3d position(long k) const {
         const double phase = 2.0 * M_PI * 0.2 * kDt * static_cast<double>(k);
-        return {home.p.x() + 0.05 * (std::cos(phase) - 1.0), home.p.y() + 0.05 * std::sin(phase), home.p.z()};
+        return {home.p.x() + radius * (std::cos(phase) - 1.0), home.p.y() + radius * std::sin(phase), home.p.z()};
     }
     KDL::Frame frame(long k) const {
         const Eigen::Vector3d p = position(k);
@@ -201,20 +268,9 @@ struct Trajectory {
 
 // --- the dynamics alone ----------------------------------------------------------------------------
 
-//! The 6-stage Dormand-Prince 5 tableau of cpp/src/simulation.cpp (fifth-order weights, b7 = 0).
-using Dp5 = odeint::explicit_generic_rk<6, 5, Eigen::VectorXd, double, Eigen::VectorXd, double,
-                                        odeint::vector_space_algebra>;
-Dp5 make_dp5() {
-    const boost::array<double, 1> a1 = {{1.0 / 5.0}};
-    const boost::array<double, 2> a2 = {{3.0 / 40.0, 9.0 / 40.0}};
-    const boost::array<double, 3> a3 = {{44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0}};
-    const boost::array<double, 4> a4 = {{19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0}};
-    const boost::array<double, 5> a5 = {{9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0}};
-    const boost::array<double, 6> b = {{35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0}};
-    const boost::array<double, 6> c = {{0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0}};
-    const Dp5::coef_a_type a = boost::fusion::make_vector(a1, a2, a3, a4, a5);
-    return Dp5(a, b, c);
-}
+//! The library's DP5 stepper (one tableau, cpp/src/internal/dormand_prince.hpp).
+using Dp5 = internal::DormandPrince5;
+using internal::make_dormand_prince5;
 
 //! dx/dt = [qd; A^-1 (0 - b - g)] of the unactuated, frictionless arm: A (natmotion CRBA, or KDL's
 //! JntToMass), b + g in one Newton-Euler pass, a fixed-size LLT solve (N = 7; Dynamic for other arms).
@@ -258,6 +314,47 @@ private:
     KDL::JntArray kdl_q_;
     KDL::JntSpaceInertiaMatrix kdl_a_;
 };
+
+//! dx/dt = [qd; qdd] of the unactuated, frictionless arm by natmotion's articulated-body algorithm
+//! (compute_forward_dynamics, tau = 0).
+class ArticulatedDynamics {
+public:
+    explicit ArticulatedDynamics(std::shared_ptr<const RobotModel> model)
+        : model_(model), data_(model), n_(model->dof()), tau_(Eigen::VectorXd::Zero(n_)) {}
+
+    void operator()(const Eigen::VectorXd& x, Eigen::VectorXd& dxdt, double) noexcept {
+        compute_forward_dynamics(*model_, data_, x.head(n_), x.tail(n_), tau_);
+        dxdt.head(n_) = x.tail(n_);
+        dxdt.tail(n_) = data_.qdd;
+    }
+
+private:
+    std::shared_ptr<const RobotModel> model_;
+    Data data_;
+    int n_;
+    Eigen::VectorXd tau_;
+};
+
+#ifdef NATMOTION_BENCH_PEER_PINOCCHIO
+//! The same right-hand side by Pinocchio's ABA (bench/peer_pinocchio.cpp).
+class PeerDynamics {
+public:
+    PeerDynamics(const RobotModel& model, bool world) : peer_(model, world), n_(model.dof()), tau_(Eigen::VectorXd::Zero(n_)),
+        qdd_(Eigen::VectorXd::Zero(n_)) {}
+
+    void operator()(const Eigen::VectorXd& x, Eigen::VectorXd& dxdt, double) noexcept {
+        peer_.forward_dynamics(x.head(n_), x.tail(n_), tau_, qdd_);
+        dxdt.head(n_) = x.tail(n_);
+        dxdt.tail(n_) = qdd_;
+    }
+    bench::PinocchioPeer& peer() { return peer_; }
+
+private:
+    bench::PinocchioPeer peer_;
+    int n_;
+    Eigen::VectorXd tau_, qdd_;
+};
+#endif
 
 //! A system that does nothing (out of line, like Simulation::operator()): the stepper's own cost.
 struct TrivialSystem {
@@ -339,6 +436,8 @@ bool write_json(const std::string& path, const std::vector<Result>& results, con
         if (r.per_step > 0.0) out << ", \"per_step\": " << json_number(r.per_step);
         if (std::isfinite(r.share)) out << ", \"share_pct\": " << json_number(r.share);
         if (r.rejected >= 0) out << ", \"rejected\": " << r.rejected;
+        if (r.failed()) out << ", \"failed\": true, \"first_rejection\": \"" << to_string(r.first_rejection) << "\"";
+        if (std::isfinite(r.agreement)) out << ", \"max_relative_difference_from_ours\": " << r.agreement;
         out << ", \"description\": \"" << json_escape(r.description) << "\"}" << (i + 1 < results.size() ? "," : "")
             << "\n";
     }
@@ -353,49 +452,36 @@ void print_row(const Result& r) {
         else std::snprintf(buffer, sizeof buffer, "%10s", "-");
         return std::string(buffer);
     };
-    std::printf("%-34s%s%s%s%s%s\n", r.name.c_str(), cell(r.p50).c_str(), cell(r.p99).c_str(), cell(r.p999).c_str(),
+    std::printf("%-44s%s%s%s%s%s\n", r.name.c_str(), cell(r.p50).c_str(), cell(r.p99).c_str(), cell(r.p999).c_str(),
                 cell(r.max).c_str(), cell(r.mean).c_str());
     std::fflush(stdout);
 }
 
 Options parse(int argc, char** argv) {
     Options o;
-    for (int i = 1; i < argc; ++i) {
-        const std::string arg = argv[i];
-        auto value = [&]() -> const char* {
-            if (i + 1 >= argc) {
-                std::fprintf(stderr, "natmotion_bench_step: %s needs a value\n", arg.c_str());
-                std::exit(2);
-            }
-            return argv[++i];
-        };
-        if (arg == "--steps") o.steps = bench::parse_long("natmotion_bench_step", "--steps", value());
-        else if (arg == "--warmup") o.warmup = bench::parse_long("natmotion_bench_step", "--warmup", value());
-        else if (arg == "--calls") o.calls = bench::parse_long("natmotion_bench_step", "--calls", value());
-        else if (arg == "--cpu") o.cpu = static_cast<int>(bench::parse_long("natmotion_bench_step", "--cpu", value()));
-        else if (arg == "--urdf") o.urdf = value();
-        else if (arg == "--json") o.json = value();
-        else if (arg == "--filter") o.filter = value();
-        else if (arg == "-h" || arg == "--help") {
-            std::printf(
-                "usage: natmotion_bench_step [--steps N] [--warmup N] [--calls N] [--cpu K] [--urdf PATH] [--json PATH]\n"
-                "                            [--filter SUBSTRING]\n"
-                "Latency of RealtimeStep::step (default active strategy, tool circling 5 cm at 0.2 Hz from\n"
-                "q0 = 0.3,-0.6,0.2,1.2,-0.4,0.8,0.1) and of a DP5 step of the dynamics alone, p50/p99/p99.9/max\n"
-                "in us over --steps steps (default 100000) after --warmup steps (default 2000); then the cost\n"
-                "split of the default step: the step and each of its parts timed --calls times (default 20000),\n"
-                "interleaved, the parts at the state the step started from. --cpu K pins the process to one\n"
-                "core. --filter runs only the entries whose name contains SUBSTRING (step_active_zoh always runs).\n");
-            std::exit(0);
-        } else {
-            std::fprintf(stderr, "natmotion_bench_step: unknown argument '%s' (try --help)\n", arg.c_str());
-            std::exit(2);
-        }
-    }
-    if (o.steps < 1 || o.warmup < 0 || o.calls < 1) {
-        std::fprintf(stderr, "natmotion_bench_step: --steps and --calls must be >= 1, --warmup >= 0\n");
-        std::exit(2);
-    }
+    bench::OptionParser parser(
+        "natmotion_bench_step",
+        "usage: natmotion_bench_step [--steps N] [--warmup N] [--calls N] [--cpu K] [--urdf PATH] [--base LINK]\n"
+        "                            [--tip LINK] [--json PATH] [--filter SUBSTRING]\n"
+        "Latency of RealtimeStep::step (default active strategy; the tool circling at 0.2 Hz around the\n"
+        "start pose, radius 5 cm or 5 % of the arm's length) and of a DP5 step of the dynamics alone\n"
+        "(ours and, when built by `make bench`, Pinocchio's ABA), p50/p99/p99.9/max in us over --steps steps\n"
+        "(default 100000) after --warmup steps (default 2000); then the cost split of the default step: the\n"
+        "step and each of its parts timed --calls times (default 20000), interleaved, the parts at the state\n"
+        "the step started from. A step entry with rejected steps is reported FAILED (exit status 1).\n"
+        "--urdf/--base/--tip: any arm (default the KUKA LWR 4+); --cpu K pins the process to one core;\n"
+        "--filter runs only the entries whose name contains SUBSTRING (step_active_zoh always runs).\n");
+    parser.integer("--steps", o.steps);
+    parser.integer("--warmup", o.warmup);
+    parser.integer("--calls", o.calls);
+    parser.integer("--cpu", o.cpu);
+    parser.text("--urdf", o.urdf);
+    parser.text("--base", o.base);
+    parser.text("--tip", o.tip);
+    parser.text("--json", o.json);
+    parser.text("--filter", o.filter);
+    parser.parse(argc, argv);
+    parser.require(o.steps >= 1 && o.warmup >= 0 && o.calls >= 1, "--steps and --calls must be >= 1, --warmup >= 0");
     return o;
 }
 
@@ -404,24 +490,29 @@ Options parse(int argc, char** argv) {
 int main(int argc, char** argv) {
     const Options options = parse(argc, argv);
     bench::pin_to_cpu("natmotion_bench_step", options.cpu);
-    const std::shared_ptr<const RobotModel> model = bench::load_model("natmotion_bench_step", options.urdf);
+    ModelOptions model_options;
+    model_options.base = options.base;
+    model_options.tip = options.tip;
+    const std::shared_ptr<const RobotModel> model = bench::load_model("natmotion_bench_step", options.urdf, model_options);
     if (!model) return 1;
     const RobotModel& m = *model;
     const int n = m.dof();
-    Eigen::VectorXd q0 = Eigen::VectorXd::Zero(n);
-    const double start[] = {0.3, -0.6, 0.2, 1.2, -0.4, 0.8, 0.1};
-    for (int i = 0; i < n && i < 7; ++i) q0[i] = std::clamp(start[i], m.lower_limits[i], m.upper_limits[i]);
+    const Eigen::VectorXd q0 = start_configuration(m);
     Data data(model);
     compute_kinematics(m, data, q0);
-    const Trajectory trajectory(data.tool_pose);
+    const Trajectory trajectory(data.tool_pose, chain_length(m));
 
     const long steps = options.steps;
     const long calls = options.calls;
     std::vector<Result> results;
-    std::printf("natmotion_bench_step: robot %s, %d dof, %ld steps per entry after %ld warm-up steps, "
+    std::printf("natmotion_bench_step: robot %s (%s to %s), %d dof, %ld steps per entry after %ld warm-up steps, "
                 "split parts %ld calls each\n",
-                m.robot_name.c_str(), n, steps, options.warmup, calls);
-    std::printf("%-34s%10s%10s%10s%10s%10s\n", "name", "p50 us", "p99 us", "p99.9 us", "max us", "mean us");
+                m.robot_name.c_str(), m.base_link.c_str(), m.tip_link.c_str(), n, steps, options.warmup, calls);
+    std::printf("start q0 =");
+    for (int i = 0; i < n; ++i) std::printf(" %.3f", q0[i]);
+    std::printf(" rad; tool circle radius %.1f cm at 0.2 Hz (arm length %.2f m)\n", 100.0 * trajectory.radius,
+                chain_length(m));
+    std::printf("%-44s%10s%10s%10s%10s%10s\n", "name", "p50 us", "p99 us", "p99.9 us", "max us", "mean us");
 
     auto wanted = [&](const std::string& name) {
         return options.filter.empty() || name.find(options.filter) != std::string::npos;
@@ -430,9 +521,9 @@ int main(int argc, char** argv) {
     // --- the real-time step and the dynamics alone, interleaved ---------------------------------------
     const std::string rig_what =
         "RealtimeStep::step, active strategy 0.5 c_mass + 0.5 c_friction_force normalised at q0 + joint_limits(0.1), "
-        "SentisGains defaults, two_task controller, DP5 1 ms; tool circling 5 cm at 0.2 Hz";
+        "SentisGains defaults, two_task controller, DP5 1 ms; tool circling at 0.2 Hz around the start pose";
     const std::string dynamics_what =
-        "one 1 ms DP5 step (odeint explicit_generic_rk, 6-stage tableau of simulation.cpp, std::ref system) of the "
+        "one 1 ms DP5 step (odeint explicit_generic_rk, the library's 6-stage tableau, std::ref system) of the "
         "unactuated arm alone from the default step's state, per stage ";
     const std::string solve_what = n == 7 ? " + 7x7 LLT solve" : " + LLT solve";
     Rig zoh = make_rig(model, q0, GradientTiming::zero_order_hold);
@@ -448,60 +539,115 @@ int main(int argc, char** argv) {
         crba = std::make_unique<ArmDynamics<Eigen::Dynamic>>(model, false);
         kdl = std::make_unique<ArmDynamics<Eigen::Dynamic>>(model, true);
     }
-    Dp5 dynamics_stepper = make_dp5(), kdl_stepper = make_dp5();
-    Eigen::VectorXd zoh_start = zoh.simulation->state(), x_dynamics = zoh_start, x_kdl = zoh_start;
+    ArticulatedDynamics articulated(model);
+    Dp5 dynamics_stepper = make_dormand_prince5(), crba_stepper = make_dormand_prince5(),
+        kdl_stepper = make_dormand_prince5();
+    Eigen::VectorXd zoh_start = zoh.simulation->state(), x_dynamics = zoh_start, x_crba = zoh_start, x_kdl = zoh_start;
     dynamics_stepper.adjust_size(x_dynamics);
+    crba_stepper.adjust_size(x_crba);
     kdl_stepper.adjust_size(x_kdl);
+#ifdef NATMOTION_BENCH_PEER_PINOCCHIO
+    // The peer: the same DP5 step with Pinocchio's ABA, on a Pinocchio model built from the same loaded
+    // chain; its dynamics are checked against ours first, so that the comparison is like for like.
+    // Two entries: Pinocchio's default Convention::LOCAL and its Convention::WORLD; the goals take the faster.
+    PeerDynamics peer(m, false), peer_world(m, true);
+    Dp5 peer_stepper = make_dormand_prince5(), peer_world_stepper = make_dormand_prince5();
+    Eigen::VectorXd x_peer = zoh_start, x_peer_world = zoh_start;
+    peer_stepper.adjust_size(x_peer);
+    peer_world_stepper.adjust_size(x_peer_world);
+    double peer_disagreement = 0.0;
+    {
+        std::mt19937 rng(5);
+        Data check(model);
+        Eigen::VectorXd qdd_peer(n);
+        for (int s = 0; s < 20; ++s) {
+            Eigen::VectorXd q(n), qd(n), tau(n);
+            for (int i = 0; i < n; ++i) {
+                const double lo = std::isfinite(m.lower_limits[i]) ? m.lower_limits[i] : -M_PI;
+                const double hi = std::isfinite(m.upper_limits[i]) ? m.upper_limits[i] : M_PI;
+                q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
+                qd[i] = std::normal_distribution<double>(0.0, 1.0)(rng);
+                tau[i] = std::normal_distribution<double>(0.0, 10.0)(rng);
+            }
+            // Ours by the Newton-Euler / CRBA path (KDL's RNE for b + g) and Pinocchio's ABA.
+            compute_mass_matrix(m, check, q);
+            compute_bias_torque(m, check, q, qd);
+            const Eigen::VectorXd qdd_ours = check.mass_llt.solve(tau - check.bias_torque);
+            for (PeerDynamics* p : {&peer, &peer_world}) {
+                p->peer().forward_dynamics(q, qd, tau, qdd_peer);
+                peer_disagreement = std::max(peer_disagreement, (qdd_peer - qdd_ours).norm() / qdd_ours.norm());
+            }
+        }
+        std::printf("peer check: Pinocchio ABA vs natmotion A^-1 (tau - b - g) at 20 random states: max relative "
+                    "difference %.2e\n", peer_disagreement);
+    }
+    const bool peer_agrees = peer_disagreement < 1e-9;
+#endif
     long k = 0;  // trajectory index of this iteration's step
-    long rejected_zoh = 0, rejected_every = 0, rejected_hold = 0;
+    Rejections rejected_zoh, rejected_every, rejected_hold;
     {
         std::vector<Part> parts;
         add_part(
             parts, "step_active_zoh", rig_what + ", gradient zero-order hold (default)",
             [&] { zoh_start = zoh.simulation->state(); },
-            [&] {
-                if (zoh.step->step(trajectory.position(k), trajectory.quaternion) != StepStatus::ok) ++rejected_zoh;
-            });
+            [&] { rejected_zoh.record(zoh.step->step(trajectory.position(k), trajectory.quaternion)); });
         if (wanted("step_active_every_stage")) {
             add_part(parts, "step_active_every_stage", rig_what + ", gradient at every stage", [] {}, [&] {
-                if (every.step->step(trajectory.position(k), trajectory.quaternion) != StepStatus::ok) ++rejected_every;
+                rejected_every.record(every.step->step(trajectory.position(k), trajectory.quaternion));
             });
         }
         if (wanted("step_active_zoh_hold")) {
             add_part(parts, "step_active_zoh_hold",
                      "the default step (zero-order hold) holding the start pose instead of circling (as "
                      "test_bench_step_python.py's step_python does)",
-                     [] {}, [&] {
-                         if (hold.step->step(hold_position, trajectory.quaternion) != StepStatus::ok) ++rejected_hold;
-                     });
+                     [] {}, [&] { rejected_hold.record(hold.step->step(hold_position, trajectory.quaternion)); });
         }
         auto dynamics_part = [&](const std::string& name, const std::string& what, Dp5& stepper, Eigen::VectorXd& x,
                                  auto* system) {
             if (!wanted(name) || system == nullptr) return;
             add_part(
-                parts, name, dynamics_what + what + solve_what, [&x, &zoh_start] { x = zoh_start; },
+                parts, name, dynamics_what + what, [&x, &zoh_start] { x = zoh_start; },
                 [&stepper, &x, system] { stepper.do_step(std::ref(*system), x, 0.0, kDt); }, [&x] { keep(x[0]); });
         };
-        const std::string crba_what = "compute_mass_matrix + compute_bias_torque";
-        const std::string kdl_what = "KDL JntToMass + compute_bias_torque";
+        const std::string crba_what = "compute_mass_matrix + compute_bias_torque" + solve_what;
+        const std::string kdl_what = "KDL JntToMass + compute_bias_torque" + solve_what;
+        dynamics_part("step_dynamics_only", "compute_forward_dynamics (natmotion's articulated-body algorithm)",
+                      dynamics_stepper, x_dynamics, &articulated);
         if (n == 7) {
-            dynamics_part("step_dynamics_only", crba_what, dynamics_stepper, x_dynamics, crba7.get());
+            dynamics_part("step_dynamics_only_crba", crba_what, crba_stepper, x_crba, crba7.get());
             dynamics_part("step_dynamics_only_kdl", kdl_what, kdl_stepper, x_kdl, kdl7.get());
         } else {
-            dynamics_part("step_dynamics_only", crba_what, dynamics_stepper, x_dynamics, crba.get());
+            dynamics_part("step_dynamics_only_crba", crba_what, crba_stepper, x_crba, crba.get());
             dynamics_part("step_dynamics_only_kdl", kdl_what, kdl_stepper, x_kdl, kdl.get());
         }
+#ifdef NATMOTION_BENCH_PEER_PINOCCHIO
+        dynamics_part("peer_pinocchio_dopri5_dynamics_only",
+                      "pinocchio::aba " + bench::PinocchioPeer::version() +
+                          " (header-only, this build's flags) on a Pinocchio model built from the same chain",
+                      peer_stepper, x_peer, &peer);
+        dynamics_part("peer_pinocchio_dopri5_dynamics_only_world",
+                      "pinocchio::aba " + bench::PinocchioPeer::version() +
+                          ", Convention::WORLD (header-only, this build's flags) on a Pinocchio model built from the "
+                          "same chain",
+                      peer_world_stepper, x_peer_world, &peer_world);
+#endif
         for (Result& r : run_interleaved(parts, options.warmup, steps, [&] { ++k; })) {
-            if (r.name == "step_active_zoh") r.rejected = rejected_zoh;
-            if (r.name == "step_active_every_stage") r.rejected = rejected_every;
-            if (r.name == "step_active_zoh_hold") r.rejected = rejected_hold;
+            if (r.name == "step_active_zoh") rejected_zoh.apply(r);
+            if (r.name == "step_active_every_stage") rejected_every.apply(r);
+            if (r.name == "step_active_zoh_hold") rejected_hold.apply(r);
+#ifdef NATMOTION_BENCH_PEER_PINOCCHIO
+            if (r.name.rfind("peer_", 0) == 0) r.agreement = peer_disagreement;
+#endif
             print_row(r);
             results.push_back(r);
         }
     }
-    if (rejected_zoh + rejected_every + rejected_hold > 0) {
-        std::fprintf(stderr, "natmotion_bench_step: steps rejected: %ld (zoh), %ld (every stage), %ld (hold)\n",
-                     rejected_zoh, rejected_every, rejected_hold);
+    for (const Rejections* r : {&rejected_zoh, &rejected_every, &rejected_hold}) {
+        if (r->count > 0) {
+            std::fprintf(stderr, "natmotion_bench_step: steps rejected: %ld (zoh), %ld (every stage), %ld (hold); "
+                         "first: %s\n", rejected_zoh.count, rejected_every.count, rejected_hold.count, to_string(r->first));
+            break;
+        }
     }
     const Result step_zoh = results[0];
     Result dynamics_only;
@@ -520,11 +666,12 @@ int main(int argc, char** argv) {
         NullSpaceController& controller = *zoh.controller;
         StepReplica replica(model);
         TrivialSystem trivial;
-        Dp5 stepper = make_dp5();
+        Dp5 stepper = make_dormand_prince5();
         Eigen::VectorXd x(2 * n), dxdt(2 * n), q(n), qd(n), start_state(2 * n);
         stepper.adjust_size(x);
         long j = 0;  // trajectory index of the split rig's next step
-        long rejected = 0, projection_steps = 0, replica_mismatch = 0;
+        Rejections rejected;
+        long projection_steps = 0, replica_mismatch = 0;
         std::vector<Part> parts;
         auto part = [&](std::string name, std::string description, std::function<void()> setup,
                         std::function<void()> call, std::function<void()> after = [] {}) {
@@ -539,7 +686,7 @@ int main(int argc, char** argv) {
             "(the reference of the shares)",
             [&] { start_state = split_rig.simulation->state(); },
             [&] {
-                if (split_rig.step->step(trajectory.position(j), trajectory.quaternion) != StepStatus::ok) ++rejected;
+                rejected.record(split_rig.step->step(trajectory.position(j), trajectory.quaternion));
             });
         // Simulation::step from the state RealtimeStep hands it (the start state with the velocity setting
         // applied); afterwards the projection is replayed (untimed) to count its Newton steps and to check
@@ -600,7 +747,7 @@ int main(int argc, char** argv) {
         Result& odeint_overhead = timed[6];
         Result& task_space = timed[7];
         Result& pose_check = timed[8];
-        step_ref.rejected = rejected;
+        rejected.apply(step_ref);
         const long replayed = calls + warmup;
         const double newton_steps = static_cast<double>(projection_steps) / static_cast<double>(replayed);
 
@@ -656,7 +803,10 @@ int main(int argc, char** argv) {
             print_row(r);
             results.push_back(r);
         }
-        if (rejected > 0) std::fprintf(stderr, "natmotion_bench_step: split rig: %ld steps rejected\n", rejected);
+        if (rejected.count > 0) {
+            std::fprintf(stderr, "natmotion_bench_step: split rig: %ld steps rejected (first: %s)\n", rejected.count,
+                         to_string(rejected.first));
+        }
 
         std::printf("\ncost split of the default step (step_split_step p50 %.2f us; part p50 x calls per step):\n",
                     step_ref.p50);
@@ -680,16 +830,48 @@ int main(int argc, char** argv) {
                     step_ref.p50 - simulation_step.p50);
     }  // the split
 
-    const double ratio = step_zoh.p50 / dynamics_only.p50;
     auto verdict = [](bool ok) { return ok ? "met" : "MISSED"; };
     std::printf("\ngoals for step_active_zoh:\n");
-    std::printf("  p50 %.2f us < %g us: %s\n", step_zoh.p50, kGoalP50, verdict(step_zoh.p50 < kGoalP50));
-    std::printf("  p99.9 %.2f us < %g us: %s\n", step_zoh.p999, kGoalP999, verdict(step_zoh.p999 < kGoalP999));
-    if (std::isfinite(ratio)) {
-        std::printf("  p50 / step_dynamics_only p50 = %.2f / %.2f = x%.2f < x%g: %s\n", step_zoh.p50, dynamics_only.p50,
-                    ratio, kGoalRatio, verdict(ratio < kGoalRatio));
+    bool any_failed = false;
+    for (const Result& r : results) {
+        if (!r.failed()) continue;
+        any_failed = true;
+        std::printf("  %s FAILED: %ld of %ld steps rejected (first: %s); not timed, no goal verdict\n", r.name.c_str(),
+                    r.rejected, r.calls + options.warmup, to_string(r.first_rejection));
     }
-    std::printf("  paper budget: p99 %.2f us < %g us: %s\n", step_zoh.p99, kBudgetP99, verdict(step_zoh.p99 < kBudgetP99));
+    if (!step_zoh.failed()) {
+        std::printf("  p50 %.2f us < %g us: %s\n", step_zoh.p50, kGoalP50, verdict(step_zoh.p50 < kGoalP50));
+        std::printf("  p99.9 %.2f us < %g us: %s\n", step_zoh.p999, kGoalP999, verdict(step_zoh.p999 < kGoalP999));
+        const double ratio = step_zoh.p50 / dynamics_only.p50;
+        if (std::isfinite(ratio)) {
+            std::printf("  p50 / step_dynamics_only p50 = %.2f / %.2f = x%.2f < x%g: %s\n", step_zoh.p50,
+                        dynamics_only.p50, ratio, kGoalRatio, verdict(ratio < kGoalRatio));
+        }
+        std::printf("  paper budget: p99 %.2f us < %g us: %s\n", step_zoh.p99, kBudgetP99,
+                    verdict(step_zoh.p99 < kBudgetP99));
+    }
+#ifdef NATMOTION_BENCH_PEER_PINOCCHIO
+    Result peer_result;  // the faster of the two conventions
+    for (const Result& r : results) {
+        if (r.name.rfind("peer_pinocchio_dopri5_dynamics_only", 0) == 0 && !(r.p50 >= peer_result.p50)) peer_result = r;
+    }
+    if (!peer_agrees) {
+        std::printf("  peer: Pinocchio's dynamics differ from ours (%.2e relative): no ratios\n", peer_disagreement);
+    } else if (std::isfinite(peer_result.p50)) {
+        std::printf("goals against the peer (%s p50 %.2f, p99.9 %.2f us, same run):\n", peer_result.name.c_str(),
+                    peer_result.p50, peer_result.p999);
+        if (!step_zoh.failed()) {
+            const double p50_ratio = step_zoh.p50 / peer_result.p50, tail_ratio = step_zoh.p999 / peer_result.p999;
+            std::printf("  step_active_zoh p50 x%.2f of the peer's p50 <= x%g: %s\n", p50_ratio, kGoalPeerP50,
+                        verdict(p50_ratio <= kGoalPeerP50));
+            std::printf("  step_active_zoh p99.9 x%.2f of the peer's p99.9 <= x%g: %s\n", tail_ratio, kGoalPeerP999,
+                        verdict(tail_ratio <= kGoalPeerP999));
+        }
+        const double dynamics_ratio = dynamics_only.p50 / peer_result.p50;
+        std::printf("  step_dynamics_only p50 x%.2f of the peer's p50 <= x%g: %s\n", dynamics_ratio, kGoalPeerDynamics,
+                    verdict(dynamics_ratio <= kGoalPeerDynamics));
+    }
+#endif
 
     if (!options.json.empty()) {
         if (!write_json(options.json, results, m)) {
@@ -698,5 +880,5 @@ int main(int argc, char** argv) {
         }
         std::printf("wrote %s\n", options.json.c_str());
     }
-    return 0;
+    return any_failed ? 1 : 0;
 }

@@ -8,6 +8,42 @@ namespace natmotion {
 
 namespace {
 void load(KDL::JntArray& target, const Eigen::Ref<const Eigen::VectorXd>& source) { target.data = source; }
+
+Vector6d to_vector(const KDL::Twist& t) {
+    Vector6d v;
+    v << t.vel.x(), t.vel.y(), t.vel.z(), t.rot.x(), t.rot.y(), t.rot.z();
+    return v;
+}
+
+//! Motion cross product a x b of spatial motions [linear; angular] at one point.
+Vector6d cross_motion(const Vector6d& a, const Vector6d& b) {
+    Vector6d r;
+    r.head<3>() = a.tail<3>().cross(b.head<3>()) + a.head<3>().cross(b.tail<3>());
+    r.tail<3>() = a.tail<3>().cross(b.tail<3>());
+    return r;
+}
+
+//! Force cross product v x* f of a spatial motion v and a spatial force f = [force; moment] at one point.
+Vector6d cross_force(const Vector6d& v, const Vector6d& f) {
+    Vector6d r;
+    r.head<3>() = v.tail<3>().cross(f.head<3>());
+    r.tail<3>() = v.tail<3>().cross(f.tail<3>()) + v.head<3>().cross(f.head<3>());
+    return r;
+}
+
+//! The 6x6 spatial inertia [[m 1, -[h]x], [[h]x, I_o]] of a rigid body (mass m, first moment h = m c,
+//! rotational inertia I_o about the reference point), acting on [linear; angular] motions.
+void spatial_inertia(const KDL::RigidBodyInertia& body, Matrix6d& out) {
+    const double m = body.getMass();
+    const KDL::Vector h = body.getCOG() * m;
+    const KDL::RotationalInertia rotational = body.getRotationalInertia();
+    Eigen::Matrix3d hx;
+    hx << 0.0, -h.z(), h.y(), h.z(), 0.0, -h.x(), -h.y(), h.x(), 0.0;
+    out.topLeftCorner<3, 3>() = m * Eigen::Matrix3d::Identity();
+    out.topRightCorner<3, 3>() = -hx;
+    out.bottomLeftCorner<3, 3>() = hx;
+    out.bottomRightCorner<3, 3>() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotational.data);
+}
 }  // namespace
 
 void compute_kinematics(const RobotModel&, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
@@ -84,6 +120,55 @@ void compute_bias_torque(const RobotModel&, Data& data, const Eigen::Ref<const E
     data.kdl_qdd.data.setZero();
     data.newton_euler_solver.CartToJnt(data.kdl_q, data.kdl_qd, data.kdl_qdd, data.kdl_wrenches, data.kdl_torque);
     data.bias_torque = data.kdl_torque.data;
+}
+
+void compute_forward_dynamics(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                              const Eigen::Ref<const Eigen::VectorXd>& qd,
+                              const Eigen::Ref<const Eigen::VectorXd>& tau) noexcept {
+    // Articulated-body algorithm in the base frame at the base origin (Featherstone 2008, ch. 7; the
+    // "world" form): joint i's axis S_i is data.joint_axes[i], body i's velocity v_i = v_{i-1} + S_i qd_i,
+    // its velocity-product acceleration c_i = v_{i-1} x S_i qd_i, and a body's articulated inertia adds
+    // into its parent's without a change of frame.
+    const int n = data.n;
+    if (!data.has_kinematics || data.q != q) compute_kinematics(model, data, q);
+    Vector6d velocity = Vector6d::Zero();
+    for (int i = 0; i < n; ++i) {
+        const Vector6d joint_velocity = to_vector(data.joint_axes[i]) * qd[i];
+        data.velocity_product[i] = cross_motion(velocity, joint_velocity);
+        velocity += joint_velocity;
+        Matrix6d& inertia = data.articulated_inertia[i];
+        spatial_inertia(data.body_frames[i] * model.chain.getSegment(i).getInertia(), inertia);
+        data.articulated_bias[i] = cross_force(velocity, inertia * velocity);
+    }
+    bool valid = true;
+    for (int i = n - 1; i >= 0; --i) {
+        const Vector6d axis = to_vector(data.joint_axes[i]);
+        const Matrix6d& inertia = data.articulated_inertia[i];
+        Vector6d& u_axis = data.articulated_axis[i];
+        u_axis.noalias() = inertia * axis;
+        const double d = axis.dot(u_axis);
+        const double u = tau[i] - axis.dot(data.articulated_bias[i]);
+        valid = valid && d > 0.0;
+        data.articulated_d[i] = d;
+        data.articulated_u[i] = u;
+        if (i == 0) break;
+        // The parent sees this body through its joint: I^a = I^A - U U^T / D, p^a = p^A + I^a c + U u / D.
+        Matrix6d reduced = inertia;
+        reduced.noalias() -= (u_axis / d) * u_axis.transpose();
+        data.articulated_bias[i - 1] += data.articulated_bias[i] + reduced * data.velocity_product[i] + u_axis * (u / d);
+        data.articulated_inertia[i - 1] += reduced;
+    }
+    // The base accelerates against gravity (spatial acceleration, the same at every point).
+    Vector6d acceleration;
+    acceleration << -model.gravity, Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; ++i) {
+        acceleration += data.velocity_product[i];
+        const double qdd = (data.articulated_u[i] - data.articulated_axis[i].dot(acceleration)) / data.articulated_d[i];
+        data.qdd[i] = qdd;
+        acceleration += to_vector(data.joint_axes[i]) * qdd;
+    }
+    data.forward_dynamics_valid = valid && data.qdd.allFinite();
+    if (!data.forward_dynamics_valid) data.qdd.setZero();  // no acceleration rather than NaN
 }
 
 void compute_jacobian_dot_qdot(const RobotModel&, Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {

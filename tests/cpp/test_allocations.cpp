@@ -267,6 +267,7 @@ TEST_CASE("kinematics, dynamics, operational space and derivatives allocate noth
         {"compute_mass_matrix", [&](int i) { compute_mass_matrix(m, d, w.q[i]); }},
         {"compute_coriolis", [&](int i) { compute_coriolis(m, d, w.q[i], w.qd[i]); }},
         {"compute_gravity", [&](int i) { compute_gravity(m, d, w.q[i]); }},
+        {"compute_forward_dynamics", [&](int i) { compute_forward_dynamics(m, d, w.q[i], w.qd[i], w.qd[(i + 1) % w.qd.size()]); }},
         {"compute_operational_space", [&](int i) { compute_operational_space(m, d, w.q[i]); }},
         {"compute_operational_blocks (v, w, full)",
          [&](int i) {

@@ -23,6 +23,7 @@ namespace natmotion {
 
 using Matrix6Xd = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
 
 struct Data {
     //! Sizes everything for the model (and copies its chain, see `chain`). One Data per thread; a
@@ -53,6 +54,17 @@ struct Data {
     Eigen::VectorXd gravity_torque;    //!< g(q), in [Nm]
     Eigen::VectorXd bias_torque;       //!< b(q, qd) + g(q) in one Newton-Euler pass, in [Nm]
     Eigen::Matrix<double, 6, 1> jdot_qdot;  //!< dJ/dt qd: tool acceleration at qdd = 0, [m/s^2; rad/s^2]
+
+    // --- forward dynamics by the articulated-body algorithm (compute_forward_dynamics) -------------
+    Eigen::VectorXd qdd;               //!< A^-1 (tau - b - g), in [rad/s^2]
+    //! false when an articulated inertia along the chain is not positive (A(q) not positive definite)
+    //! or a result is not finite; qdd is then zero.
+    bool forward_dynamics_valid = true;
+    //! Per body, base frame at the base origin, [linear; angular]: articulated inertia I^A, bias force
+    //! p^A, velocity-product acceleration c = v x S qd and U = I^A S; per joint D = S^T U, u = tau - S^T p^A.
+    std::vector<Matrix6d, Eigen::aligned_allocator<Matrix6d>> articulated_inertia;
+    std::vector<Vector6d, Eigen::aligned_allocator<Vector6d>> articulated_bias, velocity_product, articulated_axis;
+    Eigen::VectorXd articulated_d, articulated_u;
 
     // --- operational space (operational_space.hpp) ----------------------------------------------
     Eigen::Matrix<double, Eigen::Dynamic, 6> minv_jt;  //!< A^-1 J^T (n x 6)

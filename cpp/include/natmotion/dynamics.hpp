@@ -29,6 +29,16 @@ void compute_gravity(const RobotModel& model, Data& data, const Eigen::Ref<const
 void compute_bias_torque(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                          const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
 
+//! Forward dynamics qdd = A(q)^-1 (tau - b(q, qd) - g(q)) of the frictionless arm, in [rad/s^2] ->
+//! data.qdd, by the articulated-body algorithm (Featherstone) with every spatial quantity in the base
+//! frame at the base origin: O(n), no mass matrix, no factorisation. Runs compute_kinematics first
+//! unless data already holds the kinematics at this q. Equals A^-1 (tau - b - g) from
+//! compute_mass_matrix and compute_bias_torque (KDL's Newton-Euler) to rounding (tests/cpp/test_forward_dynamics.cpp).
+//! data.forward_dynamics_valid is false (and qdd zero) when A(q) is not positive definite.
+void compute_forward_dynamics(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                              const Eigen::Ref<const Eigen::VectorXd>& qd,
+                              const Eigen::Ref<const Eigen::VectorXd>& tau) noexcept;
+
 //! dJ/dt qd of the tool point (base frame, linear rows first) -> data.jdot_qdot: the tool's
 //! acceleration at qdd = 0, from a = sum_i (v_{i-1} x S_i) qd_i. Needs compute_kinematics at the same q.
 void compute_jacobian_dot_qdot(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;

@@ -808,6 +808,10 @@ int main(int argc, char** argv) {
                          to_string(rejected.first));
         }
 
+        if (step_ref.failed()) {
+            std::printf("\ncost split of the default step: FAILED (%ld steps rejected, first: %s), no shares\n",
+                        step_ref.rejected, to_string(step_ref.first_rejection));
+        } else {
         std::printf("\ncost split of the default step (step_split_step p50 %.2f us; part p50 x calls per step):\n",
                     step_ref.p50);
         std::printf("  %-58s%8s%10s%8s\n", "part", "x/step", "us/step", "%");
@@ -828,6 +832,7 @@ int main(int argc, char** argv) {
                     "step - Simulation::step = %.2f us (RealtimeStep's own part)\n",
                     simulation_step.p50, gradient.p50 + 6.0 * rhs.p50 + odeint_overhead.p50,
                     step_ref.p50 - simulation_step.p50);
+        }
     }  // the split
 
     auto verdict = [](bool ok) { return ok ? "met" : "MISSED"; };

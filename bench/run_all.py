@@ -2,7 +2,9 @@
 
 1. the C++ micro-benchmarks: <build-dir>/bench/natmotion_bench --json <tmp>
 2. the C++ real-time step benchmark: <build-dir>/bench/natmotion_bench_step --json <tmp>
-   (step_* entries, and step_split_* for the cost split of the default step)
+   (step_* entries, step_split_* for the cost split of the default step, and, when `make bench` built
+   it, the peer: peer_pinocchio_dopri5_dynamics_only[_world], the same DP5 step with Pinocchio's ABA;
+   our step and dynamics-only are printed as ratios to the faster peer entry of the same run)
 3. the Python ones (only when `import natmotion` works): pytest bench/test_bench_python.py --benchmark-json <tmp>,
    and pytest bench/test_bench_step_python.py, which writes bench/results/step_python.json (merged too)
 
@@ -47,6 +49,12 @@ STEP_GOAL_P50 = 40.0
 STEP_GOAL_P999 = 80.0
 STEP_GOAL_RATIO = 2.0  # p50 within 2x of step_dynamics_only of the same run
 STEP_BUDGET_P99 = 800.0  # Petersen 2015: worst case 0.8 ms of the 1 ms period
+# Goals against the peer of the same run (issue 14): step p50 and p99.9 within these multiples of the
+# peer's p50 and p99.9, our dynamics-only p50 within PEER_GOAL_DYNAMICS of the peer's.
+PEER_PREFIX = "peer_pinocchio_dopri5_dynamics_only"
+PEER_GOAL_P50 = 1.5
+PEER_GOAL_P999 = 3.0
+PEER_GOAL_DYNAMICS = 1.2
 # Python entries and the C++ entry each is compared with.
 PYTHON_COUNTERPART = {"step_python": "step_active_zoh_hold"}
 
@@ -90,9 +98,12 @@ def run_cpp(build_dir: Path, extra_args: list[str], executable: str = "natmotion
         cmd = [str(exe), "--json", str(out), *extra_args]
         print("$", " ".join(cmd), flush=True)
         result = subprocess.run(cmd)
-        if result.returncode != 0 or not out.exists():
+        if not out.exists():
             print(f"run_all: {executable} failed (exit {result.returncode})", file=sys.stderr)
             return {}
+        if result.returncode != 0:  # e.g. natmotion_bench_step with rejected steps: its entries say which failed
+            print(f"run_all: {executable} exit {result.returncode}; its failed entries are recorded as such",
+                  file=sys.stderr)
         raw = json.loads(out.read_text())
     entries = {}
     for name, entry in raw.items():
@@ -217,7 +228,22 @@ def fmt(value, width: int = 10, digits: int = 2) -> str:
 
 
 def is_step(name: str) -> bool:
-    return name.startswith("step_") or name.startswith("py_step") or name in PYTHON_COUNTERPART
+    return (name.startswith("step_") or name.startswith("py_step") or name.startswith("peer_")
+            or name in PYTHON_COUNTERPART)
+
+
+def fastest_peer(entries: dict) -> tuple:
+    """(name, entry) of the faster peer entry (p50), or (None, None) when the run had no peer."""
+    peers = [(n, e) for n, e in entries.items() if n.startswith(PEER_PREFIX) and isinstance(e.get("p50_us"), (int, float))]
+    return min(peers, key=lambda item: item[1]["p50_us"]) if peers else (None, None)
+
+
+def verdict(ok: bool) -> str:
+    return "met" if ok else "MISSED"
+
+
+def failed_note(e: dict) -> str:
+    return f"FAILED: {e.get('rejected')} steps rejected (first: {e.get('first_rejection', '?')}); not timed"
 
 
 def core_note(name: str, e: dict) -> str:
@@ -250,15 +276,24 @@ def print_step(entries: dict, fresh: set) -> None:
     if not rows:
         return
     order = ["step_active_zoh", "step_active_every_stage", "step_active_zoh_hold", "step_dynamics_only",
-             "step_dynamics_only_kdl"]
+             "step_dynamics_only_crba", "step_dynamics_only_kdl", PEER_PREFIX, PEER_PREFIX + "_world"]
     rows.sort(key=lambda n: (order.index(n) if n in order else len(order), n))
     print(f"\nreal-time step (one 1 ms control period), per call in us  (* = kept from an earlier run)")
     print(f"{'name':<44}{'p50':>9}{'p99':>9}{'p99.9':>9}{'max':>10}  note")
     dynamics = entries.get("step_dynamics_only", {}).get("p50_us")
+    peer_name, peer = fastest_peer(entries)
     for name in rows:
         e = entries[name]
         note = ""
-        if name in PYTHON_COUNTERPART and PYTHON_COUNTERPART[name] in entries:
+        if e.get("failed"):
+            note = failed_note(e)
+        elif peer and name.startswith("step_") and isinstance(e.get("p50_us"), (int, float)):
+            note = f"x{e['p50_us'] / peer['p50_us']:.2f} of the peer (p50)"
+            if name == "step_active_zoh":
+                note = "the default step; " + note
+        elif name.startswith(PEER_PREFIX):
+            note = f"Pinocchio ABA; qdd within {e.get('max_relative_difference_from_ours', float('nan')):.1e} of ours"
+        elif name in PYTHON_COUNTERPART and PYTHON_COUNTERPART[name] in entries:
             base = entries[PYTHON_COUNTERPART[name]].get("p50_us")
             if base:
                 note = f"Python; x{e.get('p50_us', 0.0) / base:.2f} of {PYTHON_COUNTERPART[name]}"
@@ -272,9 +307,9 @@ def print_step(entries: dict, fresh: set) -> None:
         print(f"{name + mark:<44}{fmt(e.get('p50_us'), 9)}{fmt(e.get('p99_us'), 9)}{fmt(e.get('p999_us'), 9)}"
               f"{fmt(e.get('max_us'), 10)}  {note}")
     default = entries.get("step_active_zoh")
-    if default:
-        def verdict(ok: bool) -> str:
-            return "met" if ok else "MISSED"
+    if default and default.get("failed"):
+        print("goals (step_active_zoh): none judged, " + failed_note(default))
+    elif default:
         p50, p99, p999 = default.get("p50_us"), default.get("p99_us"), default.get("p999_us")
         goals = [f"p50 {p50:.1f} < {STEP_GOAL_P50:g} {verdict(p50 < STEP_GOAL_P50)}",
                  f"p99.9 {p999:.1f} < {STEP_GOAL_P999:g} {verdict(p999 < STEP_GOAL_P999)}"]
@@ -283,6 +318,15 @@ def print_step(entries: dict, fresh: set) -> None:
             goals.append(f"x{ratio:.2f} of dynamics-only < x{STEP_GOAL_RATIO:g} {verdict(ratio < STEP_GOAL_RATIO)}")
         goals.append(f"paper p99 {p99:.1f} < {STEP_BUDGET_P99:g} {verdict(p99 < STEP_BUDGET_P99)}")
         print("goals (step_active_zoh): " + " | ".join(goals))
+    if peer and default and not default.get("failed"):
+        p50, p999 = default["p50_us"] / peer["p50_us"], default["p999_us"] / peer["p999_us"]
+        goals = [f"step p50 x{p50:.2f} <= x{PEER_GOAL_P50:g} {verdict(p50 <= PEER_GOAL_P50)}",
+                 f"step p99.9 x{p999:.2f} <= x{PEER_GOAL_P999:g} {verdict(p999 <= PEER_GOAL_P999)}"]
+        if dynamics:
+            ratio = dynamics / peer["p50_us"]
+            goals.append(f"dynamics-only p50 x{ratio:.2f} <= x{PEER_GOAL_DYNAMICS:g} "
+                         f"{verdict(ratio <= PEER_GOAL_DYNAMICS)}")
+        print(f"goals against the peer ({peer_name}, same run): " + " | ".join(goals))
 
 
 def print_split(entries: dict) -> None:

@@ -116,8 +116,7 @@ void NullSpaceController::compute(Data& data, const Eigen::Ref<const Eigen::Vect
     const RobotModel& model = *model_;
     q_ = q;
     qd_ = qd;
-    compute_kinematics(model, data, q);
-    compute_mass_matrix(model, data, q);
+    compute_mass_matrix(model, data, q);  // kinematics and A, unless data holds them at q (the step's first stage)
     if (with_bias) {
         compute_bias_torque(model, data, q, qd);
     } else {

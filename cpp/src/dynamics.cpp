@@ -75,7 +75,9 @@ void compute_mass_matrix(const RobotModel& model, Data& data, const Eigen::Ref<c
     // Composite-rigid-body algorithm in the base frame: A_ij = S_i . (C_max(i,j) S_j), C_m the inertia
     // of bodies m..n (checked against KDL's ChainDynParam::JntToMass in the tests; about 4x cheaper).
     const int n = data.n;
-    if (!data.has_kinematics || data.q != q) compute_kinematics(model, data, q);
+    const bool kinematics_current = data.has_kinematics && data.q == q;
+    if (kinematics_current && data.has_mass_matrix && data.mass_model == &model && data.mass_q == q) return;
+    if (!kinematics_current) compute_kinematics(model, data, q);
     for (int k = 0; k < n; ++k) data.composite[k] = data.body_frames[k] * model.chain.getSegment(k).getInertia();
     for (int k = n - 2; k >= 0; --k) data.composite[k] = data.composite[k] + data.composite[k + 1];
     for (int m = 0; m < n; ++m) {
@@ -96,6 +98,7 @@ void compute_mass_matrix(const RobotModel& model, Data& data, const Eigen::Ref<c
         data.mass_inverse.setZero();  // no acceleration from any torque, rather than NaN
     }
     data.mass_q = q;
+    data.mass_model = &model;
     data.has_mass_matrix = true;
 }
 

@@ -83,6 +83,9 @@ RealtimeStep::RealtimeStep(std::shared_ptr<Simulation> simulation, StepOptions o
         }
     }
     bounds_active_ = std::isfinite(m.joint_speed) || std::isfinite(m.link_speed) || std::isfinite(m.joint_acceleration);
+    share_start_ = simulation_->controller()->model() == simulation_->model();
+    start_link_positions_.assign(static_cast<std::size_t>(n_), KDL::Vector::Zero());
+    start_joint_axes_.assign(static_cast<std::size_t>(n_), KDL::Twist::Zero());
 }
 
 void RealtimeStep::reset(const Eigen::VectorXd& q) {
@@ -121,10 +124,10 @@ double RealtimeStep::max_link_speed(const Eigen::VectorXd& v) const noexcept {
     // S_j = (v_j, w_j) the joint's unit twist at the base origin (compute_kinematics).
     double largest = 0.0;
     for (int k = 0; k < n_; ++k) {
-        const KDL::Vector& p = data_.body_frames[k].p;
+        const KDL::Vector& p = start_link_positions_[k];
         KDL::Vector velocity = KDL::Vector::Zero();
         for (int j = 0; j <= k; ++j) {
-            const KDL::Twist& s = data_.joint_axes[j];
+            const KDL::Twist& s = start_joint_axes_[j];
             velocity += (s.vel + s.rot * p) * v[j];
         }
         largest = std::max(largest, velocity.Norm());
@@ -145,10 +148,7 @@ double RealtimeStep::speed_scale(const Eigen::VectorXd& v) const noexcept {
 void RealtimeStep::bound_self_motion() noexcept {
     const double dt = simulation_->options().dt;
     Eigen::VectorXd& state = simulation_->state();
-    // N = I - J_bar J at the step's start (data_ then holds its kinematics for the link speeds).
-    tool_task_space(saved_state_.head(n_));
-    nullspace_.noalias() = -j_bar_ * data_.jacobian;
-    nullspace_.diagonal().array() += 1.0;
+    // nullspace_ = N = I - J_bar J at the step's start (remember_start).
     // The step's displacement = the hand's part + dt qd_s.
     hand_motion_ = state.head(n_) - saved_state_.head(n_);
     raw_self_motion_.noalias() = nullspace_ * hand_motion_;
@@ -189,14 +189,23 @@ bool RealtimeStep::pose_from_input(const Eigen::Vector3d& position, const Eigen:
     return true;
 }
 
-void RealtimeStep::tool_task_space(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+void RealtimeStep::tool_task_space(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
     const RobotModel& model = *simulation_->model();
-    compute_kinematics(model, data_, q);
-    compute_mass_matrix(model, data_, q);
-    data_.minv_jt.noalias() = data_.mass_inverse.lazyProduct(data_.jacobian.transpose());
-    data_.lambda_inv.noalias() = data_.jacobian.lazyProduct(data_.minv_jt);
-    lambda_.compute(data_.lambda_inv);
-    j_bar_.noalias() = data_.minv_jt.lazyProduct(lambda_.inverse());
+    compute_kinematics(model, data, q);
+    compute_mass_matrix(model, data, q);
+    data.minv_jt.noalias() = data.mass_inverse.lazyProduct(data.jacobian.transpose());
+    data.lambda_inv.noalias() = data.jacobian.lazyProduct(data.minv_jt);
+    lambda_.compute(data.lambda_inv);
+    j_bar_.noalias() = data.minv_jt.lazyProduct(lambda_.inverse());
+}
+
+void RealtimeStep::remember_start(const Data& data) noexcept {
+    nullspace_.noalias() = -j_bar_ * data.jacobian;
+    nullspace_.diagonal().array() += 1.0;
+    for (int k = 0; k < n_; ++k) {
+        start_link_positions_[k] = data.body_frames[k].p;
+        start_joint_axes_[k] = data.joint_axes[k];
+    }
 }
 
 bool RealtimeStep::project(const KDL::Frame& pose) noexcept {
@@ -209,7 +218,7 @@ bool RealtimeStep::project(const KDL::Frame& pose) noexcept {
         rotation_error_ = error_.tail<3>().norm();
         if (position_error_ < options_.projection_tolerance && rotation_error_ < options_.projection_tolerance) return true;
         if (iteration == options_.projection_iterations) break;
-        tool_task_space(state.head(n_));
+        tool_task_space(data_, state.head(n_));
         correction_.noalias() = j_bar_ * error_;
         state.head(n_) += correction_;
     }
@@ -260,9 +269,11 @@ StepStatus RealtimeStep::step(const Eigen::Vector3d& position, const Eigen::Vect
         return reject(s);
     };
     // Give the simulated tool the hand's velocity, changing nothing in the null space.
-    tool_task_space(state.head(n_));
-    error_ = tool_twist_ - data_.jacobian * state.tail(n_);
+    Data& start = share_start_ ? simulation_->workspace() : data_;
+    tool_task_space(start, state.head(n_));
+    error_ = tool_twist_ - start.jacobian * state.tail(n_);
     state.tail(n_).noalias() += j_bar_ * error_;
+    if (bounds_active_) remember_start(start);
     simulation_->step();
     if (!state.allFinite()) return restore(StepStatus::simulation_diverged);
     if (!project(pose_)) return restore(StepStatus::projection_failed);
@@ -277,7 +288,7 @@ StepStatus RealtimeStep::step(const Eigen::Vector3d& position, const Eigen::Vect
         state = saved_state_;
         self_motion_.setZero();
         self_motion_link_speed_ = 0.0;
-        tool_task_space(state.head(n_));
+        tool_task_space(data_, state.head(n_));
         state.tail(n_).noalias() = j_bar_ * tool_twist_;
         if (!project(pose_) || !within_limits(state.head(n_))) {
             state = saved_state_;

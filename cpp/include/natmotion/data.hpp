@@ -38,6 +38,7 @@ struct Data {
     // --- kinematics and dynamics (dynamics.hpp) -------------------------------------------------
     Eigen::VectorXd q;                 //!< configuration the kinematic results belong to, in [rad]
     Eigen::VectorXd mass_q;            //!< configuration the mass matrix (and composites) belong to
+    const RobotModel* mass_model = nullptr;  //!< the model whose inertias the mass matrix was computed with
     bool has_kinematics = false;
     bool has_mass_matrix = false;
     KDL::Frame tool_pose;              //!< tool frame in the base frame

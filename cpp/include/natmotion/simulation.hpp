@@ -47,6 +47,9 @@ public:
     const std::shared_ptr<const RobotModel>& model() const { return model_; }
     //! Dynamics and controller quantities at the last evaluated stage.
     const Data& data() const { return data_; }
+    //! The same Data, writable: the real-time step computes the start-of-step kinematics and A in it,
+    //! so that the first stage (at the same q, same model) finds them there instead of recomputing.
+    Data& workspace() noexcept { return data_; }
     //! Number of right-hand-side evaluations so far.
     long evaluations() const { return evaluations_; }
 

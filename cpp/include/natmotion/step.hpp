@@ -114,13 +114,15 @@ public:
 private:
     bool pose_from_input(const Eigen::Vector3d& position, const Eigen::Vector4d& quaternion, StepStatus& status) noexcept;
     bool project(const KDL::Frame& pose) noexcept;
-    //! J and J_bar = A^-1 J^T Lambda of the tool at q -> data_.jacobian, j_bar_.
-    void tool_task_space(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+    //! J and J_bar = A^-1 J^T Lambda of the tool at q -> data.jacobian, j_bar_.
+    void tool_task_space(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+    //! N = I - J_bar J, link origins and joint axes at the step's start (data at the start q), for bound_self_motion.
+    void remember_start(const Data& data) noexcept;
     void start_from(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
     bool within_limits(const Eigen::Ref<const Eigen::VectorXd>& q) const noexcept;
-    //! Largest speed of a link frame origin at data_'s kinematics for joint velocity v, in [m/s].
+    //! Largest speed of a link frame origin at the step's start for joint velocity v, in [m/s].
     double max_link_speed(const Eigen::VectorXd& v) const noexcept;
-    //! Scale of v (<= 1) that meets the speed bounds at data_'s kinematics.
+    //! Scale of v (<= 1) that meets the speed bounds at the step's start.
     double speed_scale(const Eigen::VectorXd& v) const noexcept;
     //! Applies SelfMotionLimits to the step from saved_state_ to the simulated state (see the header).
     void bound_self_motion() noexcept;
@@ -129,6 +131,11 @@ private:
     StepOptions options_;
     int n_;
     Data data_;
+    //! The controller evaluates the simulation's own model: the start-of-step tool task space is then
+    //! computed in the simulation's Data (Simulation::workspace), where the first stage reuses it.
+    bool share_start_ = false;
+    std::vector<KDL::Vector> start_link_positions_;  // body frame origins at the step's start, base frame
+    std::vector<KDL::Twist> start_joint_axes_;       // joint twists S_j at the step's start
     DampedInverse lambda_;
     Eigen::MatrixXd j_bar_;
     KDL::Frame pose_;         // input of this step

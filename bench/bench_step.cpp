@@ -550,13 +550,18 @@ int main(int argc, char** argv) {
     // The peer: the same DP5 step with Pinocchio's ABA, on a Pinocchio model built from the same loaded
     // chain; its dynamics are checked against ours first, so that the comparison is like for like.
     // Two entries: Pinocchio's default Convention::LOCAL and its Convention::WORLD; the goals take the faster.
-    PeerDynamics peer(m, false), peer_world(m, true);
+    // Not for chains with coupled mimic followers (the peer maps one chain joint to one coordinate).
+    std::unique_ptr<PeerDynamics> peer_local, peer_global;
+    if (!m.coupled) {
+        peer_local = std::make_unique<PeerDynamics>(m, false);
+        peer_global = std::make_unique<PeerDynamics>(m, true);
+    }
     Dp5 peer_stepper = make_dormand_prince5(), peer_world_stepper = make_dormand_prince5();
     Eigen::VectorXd x_peer = zoh_start, x_peer_world = zoh_start;
     peer_stepper.adjust_size(x_peer);
     peer_world_stepper.adjust_size(x_peer_world);
     double peer_disagreement = 0.0;
-    {
+    if (peer_local) {
         std::mt19937 rng(5);
         Data check(model);
         Eigen::VectorXd qdd_peer(n);
@@ -573,7 +578,7 @@ int main(int argc, char** argv) {
             compute_mass_matrix(m, check, q);
             compute_bias_torque(m, check, q, qd);
             const Eigen::VectorXd qdd_ours = check.mass_llt.solve(tau - check.bias_torque);
-            for (PeerDynamics* p : {&peer, &peer_world}) {
+            for (PeerDynamics* p : {peer_local.get(), peer_global.get()}) {
                 p->peer().forward_dynamics(q, qd, tau, qdd_peer);
                 peer_disagreement = std::max(peer_disagreement, (qdd_peer - qdd_ours).norm() / qdd_ours.norm());
             }
@@ -581,7 +586,7 @@ int main(int argc, char** argv) {
         std::printf("peer check: Pinocchio ABA vs natmotion A^-1 (tau - b - g) at 20 random states: max relative "
                     "difference %.2e\n", peer_disagreement);
     }
-    const bool peer_agrees = peer_disagreement < 1e-9;
+    const bool peer_agrees = peer_local && peer_disagreement < 1e-9;
 #endif
     long k = 0;  // trajectory index of this iteration's step
     Rejections rejected_zoh, rejected_every, rejected_hold;
@@ -615,21 +620,21 @@ int main(int argc, char** argv) {
                       dynamics_stepper, x_dynamics, &articulated);
         if (n == 7) {
             dynamics_part("step_dynamics_only_crba", crba_what, crba_stepper, x_crba, crba7.get());
-            dynamics_part("step_dynamics_only_kdl", kdl_what, kdl_stepper, x_kdl, kdl7.get());
+            if (!m.coupled) dynamics_part("step_dynamics_only_kdl", kdl_what, kdl_stepper, x_kdl, kdl7.get());
         } else {
             dynamics_part("step_dynamics_only_crba", crba_what, crba_stepper, x_crba, crba.get());
-            dynamics_part("step_dynamics_only_kdl", kdl_what, kdl_stepper, x_kdl, kdl.get());
+            if (!m.coupled) dynamics_part("step_dynamics_only_kdl", kdl_what, kdl_stepper, x_kdl, kdl.get());
         }
 #ifdef NATMOTION_BENCH_PEER_PINOCCHIO
         dynamics_part("peer_pinocchio_dopri5_dynamics_only",
                       "pinocchio::aba " + bench::PinocchioPeer::version() +
                           " (header-only, this build's flags) on a Pinocchio model built from the same chain",
-                      peer_stepper, x_peer, &peer);
+                      peer_stepper, x_peer, peer_local.get());
         dynamics_part("peer_pinocchio_dopri5_dynamics_only_world",
                       "pinocchio::aba " + bench::PinocchioPeer::version() +
                           ", Convention::WORLD (header-only, this build's flags) on a Pinocchio model built from the "
                           "same chain",
-                      peer_world_stepper, x_peer_world, &peer_world);
+                      peer_world_stepper, x_peer_world, peer_global.get());
 #endif
         for (Result& r : run_interleaved(parts, options.warmup, steps, [&] { ++k; })) {
             if (r.name == "step_active_zoh") rejected_zoh.apply(r);
@@ -677,9 +682,12 @@ int main(int argc, char** argv) {
                         std::function<void()> call, std::function<void()> after = [] {}) {
             add_part(parts, std::move(name), std::move(description), std::move(setup), std::move(call), std::move(after));
         };
+        // Each part computes its dynamics afresh, as at a new stage: no A cached from the part before.
         auto load_state = [&] {
             q = start_state.head(n);
             qd = start_state.tail(n);
+            data.has_mass_matrix = false;
+            replica.data.has_mass_matrix = false;
         };
         part(
             "step_split_step", "RealtimeStep::step of the default rig, timed in the split's interleaved loop "
@@ -711,7 +719,11 @@ int main(int argc, char** argv) {
              "ActiveStrategy::begin_step, zero-order hold: Measure::value_and_gradient of the 3-term measure at q",
              load_state, [&] { zoh.strategy->begin_step(q, qd); });
         part("step_split_rhs", "Simulation::operator(): one right-hand side (controller compute + torque + A^-1 torque)",
-             [&] { x = start_state; }, [&] { simulation(x, dxdt, 0.0); }, [&] { keep(dxdt[n]); });
+             [&] {
+                 x = start_state;
+                 simulation.workspace().has_mass_matrix = false;
+             },
+             [&] { simulation(x, dxdt, 0.0); }, [&] { keep(dxdt[n]); });
         part("step_split_controller_compute",
              "NullSpaceController::compute at (q, qd): the controller's dynamics + the two-task recursion", load_state,
              [&] { controller.compute(data, q, qd); }, [&] { keep(controller.torque()[0]); });
@@ -860,7 +872,9 @@ int main(int argc, char** argv) {
     for (const Result& r : results) {
         if (r.name.rfind("peer_pinocchio_dopri5_dynamics_only", 0) == 0 && !(r.p50 >= peer_result.p50)) peer_result = r;
     }
-    if (!peer_agrees) {
+    if (!peer_local) {
+        std::printf("  peer: none for a chain with coupled mimic followers\n");
+    } else if (!peer_agrees) {
         std::printf("  peer: Pinocchio's dynamics differ from ours (%.2e relative): no ratios\n", peer_disagreement);
     } else if (std::isfinite(peer_result.p50)) {
         std::printf("goals against the peer (%s p50 %.2f, p99.9 %.2f us, same run):\n", peer_result.name.c_str(),

@@ -52,6 +52,7 @@ struct PinocchioPeer::Impl {
 };
 
 PinocchioPeer::PinocchioPeer(const natmotion::RobotModel& robot, bool world) : impl_(std::make_unique<Impl>()) {
+    if (robot.coupled) throw std::invalid_argument("peer: chains with coupled mimic followers are not mapped");
     pinocchio::Model& model = impl_->model;
     // carry: the previous segment's tip frame seen from the previous Pinocchio joint frame.
     KDL::Frame carry = KDL::Frame::Identity();

@@ -40,8 +40,11 @@ Rig make_rig(const std::shared_ptr<const RobotModel>& plant, const std::shared_p
 }  // namespace
 
 TEST_CASE("the step's shared start-of-step evaluation equals the general path to 1e-10 relative") {
-    const auto model = fixtures::lwr();
-    const auto copy = fixtures::lwr();  // a second model: the controller's, nothing shared
+  // The LWR, and the LWR with a coupled mimic follower (the shared evaluation runs through the coupling).
+  for (bool mimic : {false, true}) {
+    const auto model = mimic ? fixtures::lwr_with_mimic() : fixtures::lwr();
+    const auto copy = mimic ? fixtures::lwr_with_mimic() : fixtures::lwr();  // the controller's: nothing shared
+    std::printf("  %s\n", mimic ? "LWR 4+ with a mimic follower" : "LWR 4+");
     std::mt19937 rng(8);
     for (GradientTiming timing : {GradientTiming::zero_order_hold, GradientTiming::every_stage}) {
         for (int trial = 0; trial < 2; ++trial) {
@@ -77,6 +80,7 @@ TEST_CASE("the step's shared start-of-step evaluation equals the general path to
             CHECK(worst <= 1e-10);
         }
     }
+  }
 }
 
 TEST_MAIN()

@@ -162,4 +162,26 @@ TEST_CASE("compute_forward_dynamics reuses the kinematics at the same q and reco
     CHECK((d.qdd - fresh.qdd).norm() == 0.0);
 }
 
+TEST_CASE("a chain with a coupled mimic follower takes the general path: A^-1 (tau - b - g) of the coordinates") {
+    const auto model = fixtures::lwr_with_mimic();
+    const RobotModel& m = *model;
+    CHECK(m.coupled);
+    Data d(model), reference(model);
+    std::mt19937 rng(17);
+    double worst = 0.0;
+    for (int s = 0; s < kStates; ++s) {
+        const Eigen::VectorXd q = fixtures::random_configuration(m, rng);
+        const Eigen::VectorXd qd = random_vector(m.dof(), rng, 1.0), tau = random_vector(m.dof(), rng, 10.0);
+        compute_forward_dynamics(m, d, q, qd, tau);
+        CHECK(d.forward_dynamics_valid);
+        // The coupled A and b + g (tested against a reference chain in test_mimic.cpp), a dense solve.
+        compute_mass_matrix(m, reference, q);
+        compute_bias_torque(m, reference, q, qd);
+        const Eigen::VectorXd expected = reference.mass_matrix.ldlt().solve(tau - reference.bias_torque);
+        worst = std::max(worst, relative_error(d.qdd, expected));
+    }
+    std::printf("  LWR with a mimic follower: worst relative error %.2e\n", worst);
+    CHECK(worst <= kRelative);
+}
+
 TEST_MAIN()

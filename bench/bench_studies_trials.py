@@ -3,7 +3,8 @@ bench/results/studies_trials.json.
 
 - workspace study: time per optimization for the kinematic path (1000 poses, the issue's full size)
   and for the paper's controller (22) in simulation (a sample of poses), on all cores;
-- trial loop: simulated time over wall time of one trial per controller, one core (robot at 1 kHz
+- trial loop: simulated time over wall time, and over the process's CPU time (which a loaded machine
+  does not inflate by the time spent waiting for a core), of one trial per controller, one core (robot at 1 kHz
   plus, for active and elbow_up, the 1 ms step with its self-motion bounds), on the native plant and on
   the MuJoCo plant.
 
@@ -53,8 +54,9 @@ def trial_loop(plant: str = "native") -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         for controller, spec in specs.items():
             r = simulate.run_trial({"setup": setup, "spec": spec, "out_dir": tmp})
-            out[controller] = {"simulated_s": r["simulated_s"], "wall_s": r["wall_s"],
-                               "real_time_factor": r["simulated_s"] / r["wall_s"]}
+            out[controller] = {"simulated_s": r["simulated_s"], "wall_s": r["wall_s"], "cpu_s": r["cpu_s"],
+                               "real_time_factor": r["simulated_s"] / r["wall_s"],
+                               "real_time_factor_cpu": r["simulated_s"] / r["cpu_s"]}
     return out
 
 
@@ -83,7 +85,8 @@ def main() -> None:
     for plant, key in (("native", "trial_loop"), ("mujoco", "trial_loop_mujoco")):
         for controller, r in results.get(key, {}).items():
             print(f"trial loop {plant:6s} {controller:14s} {r['simulated_s']:5.1f} s simulated in {r['wall_s']:5.2f} s: "
-                  f"{r['real_time_factor']:5.1f}x real time (goal >= 20x)")
+                  f"{r['real_time_factor']:5.1f}x real time; {r['cpu_s']:5.2f} s of one core: "
+                  f"{r['real_time_factor_cpu']:5.1f}x real time per core (goal >= 50x)")
     OUT.parent.mkdir(exist_ok=True)
     OUT.write_text(json.dumps(results, indent=2) + "\n")
     print(f"wrote {OUT}")

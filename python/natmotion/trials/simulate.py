@@ -310,9 +310,10 @@ def run_trial(job: Dict[str, Any]) -> Dict[str, Any]:
     hold = int(round(PRE_ROLL / DT))
     sim.run(np.repeat(points[:1], hold, axis=0), np.zeros((hold, 3)), TOOL_NORMAL)
     position, velocity = minimum_jerk_path(points, spec.subject, rng)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     record = sim.run(position, velocity, TOOL_NORMAL)
     wall = time.perf_counter() - t0
+    cpu = time.process_time() - c0  # this process's core time: on a loaded machine wall time also counts waiting
     samples = np.asarray(record["samples"])
     path = os.path.join(job["out_dir"], f"s{spec.subject.index:02d}_{spec.controller}_p{spec.path}_r{spec.repetition}.csv")
     write_trial(path, samples[:, 0], samples[:, 1:4], samples[:, 4:8], samples[:, 8:11], samples[:, 11:14],
@@ -324,7 +325,7 @@ def run_trial(job: Dict[str, Any]) -> Dict[str, Any]:
     tool_path = float(np.sum(np.linalg.norm(np.diff(tool, axis=0), axis=1)))
     figures = {name: float(record.get(name, math.nan)) for name in SELF_MOTION_RECORD}  # nan: not from this plant
     return {"file": path, "subject": spec.subject.index, "controller": spec.controller, "path": spec.path,
-            "repetition": spec.repetition, "simulated_s": len(position) * DT, "wall_s": wall,
+            "repetition": spec.repetition, "simulated_s": len(position) * DT, "wall_s": wall, "cpu_s": cpu,
             "rejected_steps": record["rejected_steps"], "limited_steps": record["limited_steps"],
             "max_tool_speed": record["max_tool_speed"], "mean_joint_speed": record["mean_joint_speed"],
             "hand_path_length": hand_path, "tool_path_length": tool_path, "tool_path_ratio": tool_path / hand_path,

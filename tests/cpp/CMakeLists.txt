@@ -1,5 +1,5 @@
 foreach(name test_gradients test_model test_mimic test_planar test_operational_space test_friction test_allocations
-        test_pose)
+        test_pose test_forward_dynamics)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE natmotion::natmotion)
   target_compile_definitions(${name} PRIVATE NATMOTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -12,7 +12,7 @@ target_compile_options(test_allocations PRIVATE -fno-builtin-malloc -fno-builtin
 set_tests_properties(test_allocations PROPERTIES SKIP_RETURN_CODE 77)  # under AddressSanitizer
 
 # Controller, simulation and the real-time step.
-foreach(name test_controller test_step test_make_step test_posture_optimization test_validation)
+foreach(name test_controller test_step test_make_step test_posture_optimization test_validation test_fast_paths)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE natmotion::natmotion)
   target_compile_definitions(${name} PRIVATE NATMOTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

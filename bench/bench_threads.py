@@ -76,23 +76,28 @@ def main() -> None:
     robot = natmotion.models.lwr4plus()
     measures = natmotion.standard_measures(robot)
     kinematic = PostureOptimizationOptions(method=PostureOptimizationMethod.kinematic)
+    simulated = PostureOptimizationOptions(method=PostureOptimizationMethod.simulation, max_time=1.0)
     qs = configurations(robot, 64)
-    cases = [
+    cases = [  # each about 0.3-1 s of work in one thread
+        ("optimize_posture (simulation 1 s, c_mass)",
+         lambda q: optimize_posture(robot, measures["c_mass"], q, simulated), qs[:16]),
         ("optimize_posture (kinematic, c_mass)", lambda q: optimize_posture(robot, measures["c_mass"], q, kinematic),
-         qs[:16]),
-        ("Robot.operational_space", robot.operational_space, qs * 40),
-        ("Measure.value_and_gradient (c_friction_force)", measures["c_friction_force"].value_and_gradient, qs * 10),
-        ("Robot.forward_kinematics (holds the GIL)", robot.forward_kinematics, qs * 40),
+         qs * 10),
+        ("Robot.operational_space", robot.operational_space, qs * 1000),
+        ("Measure.value_and_gradient (c_friction_force)", measures["c_friction_force"].value_and_gradient, qs * 300),
+        ("Robot.forward_kinematics (holds the GIL)", robot.forward_kinematics, qs * 1000),
     ]
     rows = [measure(name, call, items, args.threads, args.repeat) for name, call, items in cases]
     result = {"cpus": os.cpu_count(), "threads": args.threads, "rows": rows}
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(result, indent=2) + "\n")
 
-    print(f"one shared Robot, {args.threads} threads, {os.cpu_count()} CPUs (best of {args.repeat})")
+    load = os.getloadavg()[0]
+    result["load_average"] = load
+    print(f"one shared Robot, {args.threads} threads, {os.cpu_count()} CPUs, load average {load:.1f} (best of {args.repeat})")
     print(f"{'call':48s} {'calls':>6s} {'1 thread [s]':>13s} {'threads [s]':>12s} {'speedup':>8s}")
     for r in rows:
         print(f"{r['call']:48s} {r['calls']:6d} {r['single_thread_s']:13.3f} {r['threaded_s']:12.3f} {r['speedup']:8.2f}")
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps(result, indent=2) + "\n")
     print(f"written to {args.out}")
 
 

@@ -56,6 +56,28 @@ OperationalSpace operational_space(const Robot& r, py::handle q_obj) {
     return os;
 }
 
+//! The partial derivatives d(.)/dq_k at q picked from the workspace by `field`, as an array [k, i, j].
+template <class Field>
+py::array_t<double> derivatives(const Robot& r, py::handle q_obj, Field field) {
+    const Vector q = r.q(q_obj);
+    const Robot::Workspace w(r);
+    {
+        py::gil_scoped_release release;
+        nm::compute_derivatives(*r.model, *w, q);
+    }
+    const auto& slices = field(*w);
+    const auto n = static_cast<py::ssize_t>(slices.size());
+    const py::ssize_t rows = n ? slices[0].rows() : 0, cols = n ? slices[0].cols() : 0;
+    py::array_t<double> out({n, rows, cols});
+    auto o = out.mutable_unchecked<3>();
+    for (py::ssize_t k = 0; k < n; ++k) {
+        for (py::ssize_t i = 0; i < rows; ++i) {
+            for (py::ssize_t j = 0; j < cols; ++j) o(k, i, j) = slices[k](i, j);
+        }
+    }
+    return out;
+}
+
 }  // namespace
 
 void bind_dynamics(py::module_& m, py::class_<Robot>& robot) {
@@ -200,42 +222,14 @@ damped flags).
     robot.def(
         "mass_matrix_derivatives",
         [](const Robot& r, py::handle q) {
-            const Vector qv = r.q(q);
-            const Robot::Workspace w(r);
-            {
-                py::gil_scoped_release release;
-                nm::compute_derivatives(*r.model, *w, qv);
-            }
-            const int n = r.dof();
-            py::array_t<double> out({n, n, n});
-            auto o = out.mutable_unchecked<3>();
-            for (int k = 0; k < n; ++k) {
-                for (int i = 0; i < n; ++i) {
-                    for (int j = 0; j < n; ++j) o(k, i, j) = w->dmass_dq[k](i, j);
-                }
-            }
-            return out;
+            return derivatives(r, q, [](const nm::Data& d) -> const auto& { return d.dmass_dq; });
         },
         "q"_a, "Analytic partial derivatives of A(q): array (n, n, n) with [k] = dA/dq_k, in [kg m^2/rad]. Releases the "
         "GIL while it computes.");
     robot.def(
         "jacobian_derivatives",
         [](const Robot& r, py::handle q) {
-            const Vector qv = r.q(q);
-            const Robot::Workspace w(r);
-            {
-                py::gil_scoped_release release;
-                nm::compute_derivatives(*r.model, *w, qv);
-            }
-            const int n = r.dof();
-            py::array_t<double> out({n, 6, n});
-            auto o = out.mutable_unchecked<3>();
-            for (int k = 0; k < n; ++k) {
-                for (int i = 0; i < 6; ++i) {
-                    for (int j = 0; j < n; ++j) o(k, i, j) = w->djacobian_dq[k](i, j);
-                }
-            }
-            return out;
+            return derivatives(r, q, [](const nm::Data& d) -> const auto& { return d.djacobian_dq; });
         },
         "q"_a, "Analytic partial derivatives of the tool Jacobian: array (n, 6, n) with [k] = dJ/dq_k. Releases the GIL "
         "while it computes.");

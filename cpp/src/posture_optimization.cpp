@@ -58,6 +58,7 @@ void simulate(const std::shared_ptr<const RobotModel>& model, const Measure& mea
     Eigen::LDLT<Matrix6> jjt;
     Eigen::VectorXd projected(model->dof());
     long resting = 0, k = 0;
+    double window_gradient = 0.0;  // |N grad c| when the current rest window began
     result.status = Status::time_limit;
     for (; k < max_steps; ++k) {
         const StepStatus step_status = step.step(position, quaternion);
@@ -76,7 +77,11 @@ void simulate(const std::shared_ptr<const RobotModel>& model, const Measure& mea
         if (still && !blocked && test_gradient) {
             // The gradient the strategy used in this step (at its start with zero-order hold, 1 ms ago).
             null_space_part(data.jacobian, jjt, strategy->last_gradient(), projected);
-            small_gradient = projected.norm() < options.rest_gradient_tolerance;
+            const double gradient = projected.norm();
+            // Below the tolerance and not growing: near a maximum or a saddle of c (a start there, say)
+            // |N grad c| grows as the arm drifts away, and the descent goes on.
+            small_gradient = gradient < options.rest_gradient_tolerance && (resting == 0 || gradient <= window_gradient);
+            if (resting == 0) window_gradient = gradient;
         }
         resting = still && small_gradient ? resting + 1 : 0;
         if (resting >= settle_steps) {

@@ -32,7 +32,8 @@ enum class PostureOptimizationMethod { simulation, kinematic };
 //! Why an optimisation stopped. N: the kinematic null-space projector at q (see above).
 enum class PostureOptimizationStatus {
     //! At a stationary point of c on the self-motion manifold. simulation: |N qd| < speed_tolerance and
-    //! |N grad c| < rest_gradient_tolerance, both throughout settle_time; kinematic: |N grad c| <
+    //! |N grad c| < rest_gradient_tolerance, both throughout settle_time, and |N grad c| not above its
+    //! value at the start of that time (it grows near a maximum or a saddle); kinematic: |N grad c| <
     //! gradient_tolerance.
     converged,
     //! simulation without a gradient test (rest_gradient_tolerance infinite): at rest, |N qd| <

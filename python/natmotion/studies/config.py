@@ -83,13 +83,14 @@ class StudyConfig:
     respect_joint_limits: bool = True
     #: simulation method: 1 ms control period; converged when the null-space velocity |N qd| < speed_tolerance
     #: and the null-space gradient |N grad c| < speed_tolerance kd / kp (the gradient that drives that speed in
-    #: the overdamped end of the descent (20), kd qd = -kp N grad c) both hold for settle_time. Why 1e-3 rad/s:
-    #: the end of the descent decays exponentially with time constants up to about 2 s on flat optima, so the
-    #: run stops within 1e-3 rad/s x 2 s = 2e-3 rad of the stationary point, a fifth of SAME_OPTIMUM_TOLERANCE
-    #: (1e-2 rad) by which the studies compare optima; a joint at that speed moves a point 1 m away by 1 mm/s.
+    #: the overdamped end of the descent (20), kd qd = -kp N grad c), not growing, both hold for settle_time.
+    #: Why 1e-4 rad/s: the end of the descent decays exponentially with time constants of about 1-2 s on the
+    #: common flat optima and far longer on a few, and the run stops about speed_tolerance x time constant from
+    #: the stationary point; 1e-3 rad/s (2e-3 rad at 2 s) was measured to lose 5 of the 4000 optima that agree
+    #: with the kinematic path within SAME_OPTIMUM_TOLERANCE (1e-2 rad), on optima flatter than that.
     dt: float = 1e-3
     max_time: float = 30.0
-    speed_tolerance: float = 1e-3
+    speed_tolerance: float = 1e-4
     settle_time: float = 0.1
     #: start poses are rejected when the smallest singular value of J J^T is below this
     singular_threshold: float = 1e-3

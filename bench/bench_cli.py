@@ -25,8 +25,11 @@ COMMANDS = {
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--runs", type=int, default=20, help="runs per command (default 20)")
-    parser.add_argument("--natmotion", default=str(Path(sys.executable).with_name("natmotion")),
-                        help="the console script (default: next to this Python)")
+    parser.add_argument(
+        "--natmotion",
+        default=str(Path(sys.executable).with_name("natmotion")),
+        help="the console script (default: next to this Python)",
+    )
     args = parser.parse_args()
     script = args.natmotion if Path(args.natmotion).is_file() else shutil.which("natmotion")
     if not script:

@@ -81,8 +81,8 @@ public:
                 std::printf("%s", usage_.c_str());
                 std::exit(0);
             }
-            const auto option = std::find_if(options_.begin(), options_.end(),
-                                             [&](const Option& o) { return arg == o.flag; });
+            const auto option =
+                std::find_if(options_.begin(), options_.end(), [&](const Option& o) { return arg == o.flag; });
             if (option == options_.end()) {
                 std::fprintf(stderr, "%s: unknown argument '%s' (try --help)\n", program_, arg.c_str());
                 std::exit(2);

@@ -5,6 +5,7 @@
 // reports percentiles of the per-call times. Usage:
 //   natmotion_bench [--calls N] [--warmup N] [--configs N] [--seed S] [--filter SUBSTRING]
 //                   [--cpu K] [--urdf PATH] [--json PATH] [--list]
+#include <sched.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,7 +16,6 @@
 #include <functional>
 #include <iostream>
 #include <random>
-#include <sched.h>
 #include <string>
 #include <vector>
 
@@ -127,8 +127,8 @@ bool write_json(const std::string& path, const std::vector<Result>& results, con
         out << "  \"" << json_escape(r.name) << "\": {\"p50_us\": " << r.p50 << ", \"p99_us\": " << r.p99
             << ", \"p999_us\": " << r.p999 << ", \"max_us\": " << r.max << ", \"mean_us\": " << r.mean
             << ", \"calls\": " << r.calls << ", \"robot\": \"" << json_escape(model.robot_name)
-            << "\", \"configurations\": " << options.configs << ", \"description\": \""
-            << json_escape(r.description) << "\"}" << (i + 1 < results.size() ? "," : "") << "\n";
+            << "\", \"configurations\": " << options.configs << ", \"description\": \"" << json_escape(r.description)
+            << "\"}" << (i + 1 < results.size() ? "," : "") << "\n";
     }
     out << "}\n";
     return static_cast<bool>(out);
@@ -152,7 +152,8 @@ Options parse(int argc, char** argv) {
     parser.text("--json", o.json);
     parser.toggle("--list", o.list);
     parser.parse(argc, argv);
-    parser.require(o.calls >= 1 && o.warmup >= 0 && o.configs >= 1, "--calls and --configs must be >= 1, --warmup >= 0");
+    parser.require(o.calls >= 1 && o.warmup >= 0 && o.configs >= 1,
+                   "--calls and --configs must be >= 1, --warmup >= 0");
     return o;
 }
 
@@ -304,28 +305,28 @@ int main(int argc, char** argv) {
     KDL::JntArray kdl_q(n);
     KDL::Jacobian kdl_jacobian(n);
     KDL::JntSpaceInertiaMatrix kdl_mass(n);
-    bench.run("kdl_jnt_to_jac", "reference: KDL ChainJntToJacSolver::JntToJac alone",
-              [&](int i) {
-                  kdl_q.data = q_of(i);
-                  kdl_jacobian_solver.JntToJac(kdl_q, kdl_jacobian);
-              });
+    bench.run("kdl_jnt_to_jac", "reference: KDL ChainJntToJacSolver::JntToJac alone", [&](int i) {
+        kdl_q.data = q_of(i);
+        kdl_jacobian_solver.JntToJac(kdl_q, kdl_jacobian);
+    });
     bench.run("mass_matrix", "compute_mass_matrix: A(q) (KDL) + Cholesky + A^-1",
               [&](int i) { compute_mass_matrix(m, data, q_of(i)); });
-    bench.run("kdl_jnt_to_mass", "reference: KDL ChainDynParam::JntToMass alone (data.dynamics_solver)",
-              [&](int i) {
-                  kdl_q.data = q_of(i);
-                  data.dynamics_solver.JntToMass(kdl_q, kdl_mass);
-              });
+    bench.run("kdl_jnt_to_mass", "reference: KDL ChainDynParam::JntToMass alone (data.dynamics_solver)", [&](int i) {
+        kdl_q.data = q_of(i);
+        data.dynamics_solver.JntToMass(kdl_q, kdl_mass);
+    });
     bench.run("coriolis", "compute_coriolis: b(q, qd) (KDL ChainDynParam::JntToCoriolis)",
               [&](int i) { compute_coriolis(m, data, q_of(i), qd_of(i)); });
     bench.run("gravity", "compute_gravity: g(q) (KDL ChainDynParam::JntToGravity)",
               [&](int i) { compute_gravity(m, data, q_of(i)); });
     bench.run("bias_torque", "compute_bias_torque: b(q, qd) + g(q) in one KDL Newton-Euler pass",
               [&](int i) { compute_bias_torque(m, data, q_of(i), qd_of(i)); });
-    bench.run("jacobian_dot_qdot", "compute_jacobian_dot_qdot: dJ/dt qd of the tool point, after an untimed "
-              "compute_kinematics at the same q",
-              [&](int i) { compute_kinematics(m, data, q_of(i)); },
-              [&](int i) { compute_jacobian_dot_qdot(m, data, qd_of(i)); });
+    bench.run(
+        "jacobian_dot_qdot",
+        "compute_jacobian_dot_qdot: dJ/dt qd of the tool point, after an untimed "
+        "compute_kinematics at the same q",
+        [&](int i) { compute_kinematics(m, data, q_of(i)); },
+        [&](int i) { compute_jacobian_dot_qdot(m, data, qd_of(i)); });
     bench.run("lambda_v_inv",
               "Lambda_v^-1 = Jv A^-1 Jv^T end to end from the public API: compute_kinematics + "
               "compute_mass_matrix + one product",
@@ -342,14 +343,15 @@ int main(int argc, char** argv) {
     // --- derivatives -----------------------------------------------------------------------------
     bench.run("derivatives", "compute_derivatives: dA/dq_k and dJ/dq_k for all k",
               [&](int i) { compute_derivatives(m, data, q_of(i)); });
-    bench.run("operational_space_derivatives",
-              "compute_operational_space_derivatives (linear + angular), after untimed operational space and "
-              "derivatives at the same q",
-              [&](int i) {
-                  compute_operational_space(m, data, q_of(i));
-                  compute_derivatives(m, data, q_of(i));
-              },
-              [&](int) { compute_operational_space_derivatives(data, true, true); });
+    bench.run(
+        "operational_space_derivatives",
+        "compute_operational_space_derivatives (linear + angular), after untimed operational space and "
+        "derivatives at the same q",
+        [&](int i) {
+            compute_operational_space(m, data, q_of(i));
+            compute_derivatives(m, data, q_of(i));
+        },
+        [&](int) { compute_operational_space_derivatives(data, true, true); });
 
     // --- measures --------------------------------------------------------------------------------
     for (std::size_t s = 0; s < singles.size(); ++s) {

@@ -34,9 +34,12 @@ def run_loop(loop: str, seconds: float, pin: bool) -> dict:
         command = ["taskset", "-c", str(os.cpu_count() - 1)] + command
     result = subprocess.run(command, capture_output=True, text=True, timeout=seconds * 5 + 60)
     out = result.stdout
-    record = {"command": " ".join(command), "exit_status": result.returncode,
-              "sched_fifo": "SCHED_FIFO not permitted" not in result.stderr,
-              "mlockall": "mlockall failed" not in result.stderr}
+    record = {
+        "command": " ".join(command),
+        "exit_status": result.returncode,
+        "sched_fifo": "SCHED_FIFO not permitted" not in result.stderr,
+        "mlockall": "mlockall failed" not in result.stderr,
+    }
     for key, pattern in LINE.items():
         match = pattern.search(out)
         if not match:
@@ -74,24 +77,36 @@ def main() -> int:
     if shutil.which("stress-ng") is None:
         print("bench_realtime: stress-ng is not installed (make bench-realtime installs it)", file=sys.stderr)
         return 2
-    print(f"realtime loop idle and under stress-ng on {platform.node()} ({os.cpu_count()} CPUs, "
-          f"kernel {platform.release()}):", flush=True)
+    print(
+        f"realtime loop idle and under stress-ng on {platform.node()} ({os.cpu_count()} CPUs, "
+        f"kernel {platform.release()}):",
+        flush=True,
+    )
     records = [
         condition("idle", args.loop, args.seconds, stress=False, pin=False),
         condition("stress-ng", args.loop, args.seconds, stress=True, pin=False),
         condition("stress-ng, pinned", args.loop, args.seconds, stress=True, pin=True),
     ]
     load_average = os.getloadavg()
-    report = {"kernel": platform.release(), "cpus": os.cpu_count(), "load_average_after": load_average,
-              "stress": " ".join(STRESS), "conditions": records}
+    report = {
+        "kernel": platform.release(),
+        "cpus": os.cpu_count(),
+        "load_average_after": load_average,
+        "stress": " ".join(STRESS),
+        "conditions": records,
+    }
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(report, indent=2) + "\n")
-    print(f"{'condition':20s} {'step p99.9':>10s} {'step max':>9s} {'wake p99.9':>10s} {'wake max':>9s} "
-          f"{'missed':>7s} {'FIFO':>5s}")
+    print(
+        f"{'condition':20s} {'step p99.9':>10s} {'step max':>9s} {'wake p99.9':>10s} {'wake max':>9s} "
+        f"{'missed':>7s} {'FIFO':>5s}"
+    )
     for r in records:
-        print(f"{r['condition']:20s} {r['step_us']['p99.9']:10.1f} {r['step_us']['max']:9.1f} "
-              f"{r['wakeup_us']['p99.9']:10.1f} {r['wakeup_us']['max']:9.1f} {r['missed_deadlines']:7d} "
-              f"{'yes' if r['sched_fifo'] else 'no':>5s}")
+        print(
+            f"{r['condition']:20s} {r['step_us']['p99.9']:10.1f} {r['step_us']['max']:9.1f} "
+            f"{r['wakeup_us']['p99.9']:10.1f} {r['wakeup_us']['max']:9.1f} {r['missed_deadlines']:7d} "
+            f"{'yes' if r['sched_fifo'] else 'no':>5s}"
+        )
     print(f"(latencies in us over {records[0]['steps']} steps each; results: {args.out})")
     return 0
 

@@ -37,6 +37,7 @@
 //
 // Usage: natmotion_bench_step [--steps N] [--warmup N] [--calls N] [--cpu K] [--urdf PATH] [--base LINK]
 //                             [--tip LINK] [--json PATH] [--filter SUBSTRING]
+#include <sched.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -48,7 +49,6 @@
 #include <limits>
 #include <memory>
 #include <random>
-#include <sched.h>
 #include <string>
 #include <vector>
 
@@ -104,10 +104,10 @@ struct Result {
     std::string description;
     long calls = 0;
     double p50 = kNaN, p99 = kNaN, p999 = kNaN, max = kNaN, mean = kNaN;
-    bool derived = false;     // p50 / mean from other entries (no per-call samples of its own)
-    double per_step = 0.0;    // split entries: how many times the part runs in one step
-    double share = kNaN;      // split entries: per_step * p50 / p50 of step_split_step, in %
-    long rejected = -1;       // step entries: steps that did not return StepStatus::ok
+    bool derived = false;   // p50 / mean from other entries (no per-call samples of its own)
+    double per_step = 0.0;  // split entries: how many times the part runs in one step
+    double share = kNaN;    // split entries: per_step * p50 / p50 of step_split_step, in %
+    long rejected = -1;     // step entries: steps that did not return StepStatus::ok
     StepStatus first_rejection = StepStatus::ok;
     double agreement = kNaN;  // the peer: max relative difference of its qdd from ours (checked before timing)
 
@@ -152,15 +152,17 @@ struct Part {
     std::vector<double> samples;
 };
 
-void add_part(std::vector<Part>& parts, std::string name, std::string description, std::function<void()> setup,
-              std::function<void()> call, std::function<void()> after = [] {}) {
+void add_part(
+    std::vector<Part>& parts, std::string name, std::string description, std::function<void()> setup,
+    std::function<void()> call, std::function<void()> after = [] {}) {
     parts.push_back({std::move(name), std::move(description), std::move(setup), std::move(call), std::move(after), {}});
 }
 
 //! Runs every part once per iteration, in order, for `warmup` untimed then `calls` timed iterations;
 //! next() runs after each iteration (it advances the trajectory). Interleaving gives every part the same
 //! machine conditions: on a shared 2-CPU virtual machine the speed drifts by 20 % over seconds.
-std::vector<Result> run_interleaved(std::vector<Part>& parts, long warmup, long calls, const std::function<void()>& next) {
+std::vector<Result> run_interleaved(std::vector<Part>& parts, long warmup, long calls,
+                                    const std::function<void()>& next) {
     for (auto& p : parts) p.samples.assign(static_cast<std::size_t>(calls), 0.0);
     for (long i = -warmup; i < calls; ++i) {
         for (auto& p : parts) {
@@ -172,7 +174,9 @@ std::vector<Result> run_interleaved(std::vector<Part>& parts, long warmup, long 
             asm volatile("" ::: "memory");
             const auto stop = Clock::now();
             asm volatile("" ::: "memory");
-            if (i >= 0) p.samples[static_cast<std::size_t>(i)] = std::chrono::duration<double, std::micro>(stop - start).count();
+            if (i >= 0)
+                p.samples[static_cast<std::size_t>(i)] =
+                    std::chrono::duration<double, std::micro>(stop - start).count();
             p.after();
         }
         next();
@@ -200,9 +204,9 @@ struct Rig {
 Rig make_rig(const std::shared_ptr<const RobotModel>& model, const Eigen::VectorXd& q0, GradientTiming timing) {
     Rig rig;
     Data data(model);
-    Measure measure(*model,
-                    {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5), MeasureTerm::joint_limits(0.1, 1.0)},
-                    std::make_shared<AtanFriction>(model->dof()));
+    Measure measure(
+        *model, {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5), MeasureTerm::joint_limits(0.1, 1.0)},
+        std::make_shared<AtanFriction>(model->dof()));
     measure.normalize_at(*model, data, q0);
     rig.strategy = std::make_shared<ActiveStrategy>(model, measure, SentisGains{}, timing);
     rig.controller = NullSpaceController::two_task(model, rig.strategy);
@@ -247,7 +251,7 @@ struct Trajectory {
     double radius;               // [m]
     Eigen::Vector4d quaternion;  // w, x, y, z (held)
 
-    KDL::Rotation rotation;      // the rotation RealtimeStep rebuilds from the quaternion
+    KDL::Rotation rotation;  // the rotation RealtimeStep rebuilds from the quaternion
 
     Trajectory(const KDL::Frame& h, double reach) : home(h), radius(std::min(0.05, 0.05 * reach)) {
         double x, y, z, w;
@@ -281,8 +285,15 @@ public:
     using Vector = Eigen::Matrix<double, N, 1>;
 
     ArmDynamics(std::shared_ptr<const RobotModel> model, bool kdl_mass)
-        : model_(model), data_(model), n_(model->dof()), kdl_mass_(kdl_mass), a_(n_, n_), llt_(n_), rhs_(n_),
-          kdl_q_(n_), kdl_a_(n_) {}
+        : model_(model),
+          data_(model),
+          n_(model->dof()),
+          kdl_mass_(kdl_mass),
+          a_(n_, n_),
+          llt_(n_),
+          rhs_(n_),
+          kdl_q_(n_),
+          kdl_a_(n_) {}
 
     void operator()(const Eigen::VectorXd& x, Eigen::VectorXd& dxdt, double) noexcept {
         const auto q = x.head(n_);
@@ -339,8 +350,8 @@ private:
 //! The same right-hand side by Pinocchio's ABA (bench/peer_pinocchio.cpp).
 class PeerDynamics {
 public:
-    PeerDynamics(const RobotModel& model, bool world) : peer_(model, world), n_(model.dof()), tau_(Eigen::VectorXd::Zero(n_)),
-        qdd_(Eigen::VectorXd::Zero(n_)) {}
+    PeerDynamics(const RobotModel& model, bool world)
+        : peer_(model, world), n_(model.dof()), tau_(Eigen::VectorXd::Zero(n_)), qdd_(Eigen::VectorXd::Zero(n_)) {}
 
     void operator()(const Eigen::VectorXd& x, Eigen::VectorXd& dxdt, double) noexcept {
         peer_.forward_dynamics(x.head(n_), x.tail(n_), tau_, qdd_);
@@ -367,7 +378,8 @@ struct TrivialSystem {
 // --- a replica of the parts of RealtimeStep::step around the simulation (cpp/src/step.cpp) ---------
 
 struct StepReplica {
-    StepReplica(std::shared_ptr<const RobotModel> m) : model(m), data(m), lambda(6, kFullSingularThreshold), n(m->dof()) {
+    StepReplica(std::shared_ptr<const RobotModel> m)
+        : model(m), data(m), lambda(6, kFullSingularThreshold), n(m->dof()) {
         j_bar = Eigen::MatrixXd::Zero(n, 6);
         correction = Eigen::VectorXd::Zero(n);
     }
@@ -493,7 +505,8 @@ int main(int argc, char** argv) {
     ModelOptions model_options;
     model_options.base = options.base;
     model_options.tip = options.tip;
-    const std::shared_ptr<const RobotModel> model = bench::load_model("natmotion_bench_step", options.urdf, model_options);
+    const std::shared_ptr<const RobotModel> model =
+        bench::load_model("natmotion_bench_step", options.urdf, model_options);
     if (!model) return 1;
     const RobotModel& m = *model;
     const int n = m.dof();
@@ -505,9 +518,10 @@ int main(int argc, char** argv) {
     const long steps = options.steps;
     const long calls = options.calls;
     std::vector<Result> results;
-    std::printf("natmotion_bench_step: robot %s (%s to %s), %d dof, %ld steps per entry after %ld warm-up steps, "
-                "split parts %ld calls each\n",
-                m.robot_name.c_str(), m.base_link.c_str(), m.tip_link.c_str(), n, steps, options.warmup, calls);
+    std::printf(
+        "natmotion_bench_step: robot %s (%s to %s), %d dof, %ld steps per entry after %ld warm-up steps, "
+        "split parts %ld calls each\n",
+        m.robot_name.c_str(), m.base_link.c_str(), m.tip_link.c_str(), n, steps, options.warmup, calls);
     std::printf("start q0 =");
     for (int i = 0; i < n; ++i) std::printf(" %.3f", q0[i]);
     std::printf(" rad; tool circle radius %.1f cm at 0.2 Hz (arm length %.2f m)\n", 100.0 * trajectory.radius,
@@ -583,8 +597,10 @@ int main(int argc, char** argv) {
                 peer_disagreement = std::max(peer_disagreement, (qdd_peer - qdd_ours).norm() / qdd_ours.norm());
             }
         }
-        std::printf("peer check: Pinocchio ABA vs natmotion A^-1 (tau - b - g) at 20 random states: max relative "
-                    "difference %.2e\n", peer_disagreement);
+        std::printf(
+            "peer check: Pinocchio ABA vs natmotion A^-1 (tau - b - g) at 20 random states: max relative "
+            "difference %.2e\n",
+            peer_disagreement);
     }
     const bool peer_agrees = peer_local && peer_disagreement < 1e-9;
 #endif
@@ -597,15 +613,16 @@ int main(int argc, char** argv) {
             [&] { zoh_start = zoh.simulation->state(); },
             [&] { rejected_zoh.record(zoh.step->step(trajectory.position(k), trajectory.quaternion)); });
         if (wanted("step_active_every_stage")) {
-            add_part(parts, "step_active_every_stage", rig_what + ", gradient at every stage", [] {}, [&] {
-                rejected_every.record(every.step->step(trajectory.position(k), trajectory.quaternion));
-            });
+            add_part(
+                parts, "step_active_every_stage", rig_what + ", gradient at every stage", [] {},
+                [&] { rejected_every.record(every.step->step(trajectory.position(k), trajectory.quaternion)); });
         }
         if (wanted("step_active_zoh_hold")) {
-            add_part(parts, "step_active_zoh_hold",
-                     "the default step (zero-order hold) holding the start pose instead of circling (as "
-                     "test_bench_step_python.py's step_python does)",
-                     [] {}, [&] { rejected_hold.record(hold.step->step(hold_position, trajectory.quaternion)); });
+            add_part(
+                parts, "step_active_zoh_hold",
+                "the default step (zero-order hold) holding the start pose instead of circling (as "
+                "test_bench_step_python.py's step_python does)",
+                [] {}, [&] { rejected_hold.record(hold.step->step(hold_position, trajectory.quaternion)); });
         }
         auto dynamics_part = [&](const std::string& name, const std::string& what, Dp5& stepper, Eigen::VectorXd& x,
                                  auto* system) {
@@ -649,8 +666,10 @@ int main(int argc, char** argv) {
     }
     for (const Rejections* r : {&rejected_zoh, &rejected_every, &rejected_hold}) {
         if (r->count > 0) {
-            std::fprintf(stderr, "natmotion_bench_step: steps rejected: %ld (zoh), %ld (every stage), %ld (hold); "
-                         "first: %s\n", rejected_zoh.count, rejected_every.count, rejected_hold.count, to_string(r->first));
+            std::fprintf(stderr,
+                         "natmotion_bench_step: steps rejected: %ld (zoh), %ld (every stage), %ld (hold); "
+                         "first: %s\n",
+                         rejected_zoh.count, rejected_every.count, rejected_hold.count, to_string(r->first));
             break;
         }
     }
@@ -678,9 +697,11 @@ int main(int argc, char** argv) {
         Rejections rejected;
         long projection_steps = 0, replica_mismatch = 0;
         std::vector<Part> parts;
-        auto part = [&](std::string name, std::string description, std::function<void()> setup,
+        auto part = [&](
+                        std::string name, std::string description, std::function<void()> setup,
                         std::function<void()> call, std::function<void()> after = [] {}) {
-            add_part(parts, std::move(name), std::move(description), std::move(setup), std::move(call), std::move(after));
+            add_part(parts, std::move(name), std::move(description), std::move(setup), std::move(call),
+                     std::move(after));
         };
         // Each part computes its dynamics afresh, as at a new stage: no A cached from the part before.
         auto load_state = [&] {
@@ -690,12 +711,11 @@ int main(int argc, char** argv) {
             replica.data.has_mass_matrix = false;
         };
         part(
-            "step_split_step", "RealtimeStep::step of the default rig, timed in the split's interleaved loop "
+            "step_split_step",
+            "RealtimeStep::step of the default rig, timed in the split's interleaved loop "
             "(the reference of the shares)",
             [&] { start_state = split_rig.simulation->state(); },
-            [&] {
-                rejected.record(split_rig.step->step(trajectory.position(j), trajectory.quaternion));
-            });
+            [&] { rejected.record(split_rig.step->step(trajectory.position(j), trajectory.quaternion)); });
         // Simulation::step from the state RealtimeStep hands it (the start state with the velocity setting
         // applied); afterwards the projection is replayed (untimed) to count its Newton steps and to check
         // the replica against the real step.
@@ -718,33 +738,38 @@ int main(int argc, char** argv) {
         part("step_split_measure_gradient",
              "ActiveStrategy::begin_step, zero-order hold: Measure::value_and_gradient of the 3-term measure at q",
              load_state, [&] { zoh.strategy->begin_step(q, qd); });
-        part("step_split_rhs", "Simulation::operator(): one right-hand side (controller compute + torque + A^-1 torque)",
-             [&] {
-                 x = start_state;
-                 simulation.workspace().has_mass_matrix = false;
-             },
-             [&] { simulation(x, dxdt, 0.0); }, [&] { keep(dxdt[n]); });
-        part("step_split_controller_compute",
-             "NullSpaceController::compute at (q, qd): the controller's dynamics + the two-task recursion", load_state,
-             [&] { controller.compute(data, q, qd); }, [&] { keep(controller.torque()[0]); });
-        part("step_split_controller_dynamics",
-             "the controller's dynamics per stage: compute_kinematics + compute_mass_matrix + compute_bias_torque + "
-             "compute_jacobian_dot_qdot",
-             load_state,
-             [&] {
-                 compute_kinematics(m, data, q);
-                 compute_mass_matrix(m, data, q);
-                 compute_bias_torque(m, data, q, qd);
-                 compute_jacobian_dot_qdot(m, data, qd);
-             },
-             [&] { keep(data.bias_torque[0] + data.jdot_qdot[0]); });
-        part("step_split_odeint_overhead",
-             "the DP5 explicit_generic_rk do_step with a system that does nothing (14 states)", [&] { x = start_state; },
-             [&] { stepper.do_step(std::ref(trivial), x, 0.0, kDt); }, [&] { keep(x[0]); });
-        part("step_split_tool_task_space",
-             "RealtimeStep's tool_task_space (replica): compute_kinematics + compute_mass_matrix + J A^-1 J^T + 6x6 "
-             "DampedInverse + J_bar",
-             load_state, [&] { replica.tool_task_space(q); }, [&] { keep(replica.j_bar(0, 0)); });
+        part(
+            "step_split_rhs", "Simulation::operator(): one right-hand side (controller compute + torque + A^-1 torque)",
+            [&] {
+                x = start_state;
+                simulation.workspace().has_mass_matrix = false;
+            },
+            [&] { simulation(x, dxdt, 0.0); }, [&] { keep(dxdt[n]); });
+        part(
+            "step_split_controller_compute",
+            "NullSpaceController::compute at (q, qd): the controller's dynamics + the two-task recursion", load_state,
+            [&] { controller.compute(data, q, qd); }, [&] { keep(controller.torque()[0]); });
+        part(
+            "step_split_controller_dynamics",
+            "the controller's dynamics per stage: compute_kinematics + compute_mass_matrix + compute_bias_torque + "
+            "compute_jacobian_dot_qdot",
+            load_state,
+            [&] {
+                compute_kinematics(m, data, q);
+                compute_mass_matrix(m, data, q);
+                compute_bias_torque(m, data, q, qd);
+                compute_jacobian_dot_qdot(m, data, qd);
+            },
+            [&] { keep(data.bias_torque[0] + data.jdot_qdot[0]); });
+        part(
+            "step_split_odeint_overhead",
+            "the DP5 explicit_generic_rk do_step with a system that does nothing (14 states)", [&] { x = start_state; },
+            [&] { stepper.do_step(std::ref(trivial), x, 0.0, kDt); }, [&] { keep(x[0]); });
+        part(
+            "step_split_tool_task_space",
+            "RealtimeStep's tool_task_space (replica): compute_kinematics + compute_mass_matrix + J A^-1 J^T + 6x6 "
+            "DampedInverse + J_bar",
+            load_state, [&] { replica.tool_task_space(q); }, [&] { keep(replica.j_bar(0, 0)); });
         part("step_split_pose_check", "one projection pose check (replica): compute_kinematics + pose_error",
              load_state, [&] { keep(replica.pose_check(q, trajectory.frame(j))); });
 
@@ -824,26 +849,28 @@ int main(int argc, char** argv) {
             std::printf("\ncost split of the default step: FAILED (%ld steps rejected, first: %s), no shares\n",
                         step_ref.rejected, to_string(step_ref.first_rejection));
         } else {
-        std::printf("\ncost split of the default step (step_split_step p50 %.2f us; part p50 x calls per step):\n",
-                    step_ref.p50);
-        std::printf("  %-58s%8s%10s%8s\n", "part", "x/step", "us/step", "%");
-        auto split_row = [&](const char* label, const Result& r) {
-            std::printf("  %-58s%8.2f%10.2f%7.1f%%\n", label, r.per_step, r.per_step * r.p50,
-                        100.0 * r.per_step * r.p50 / step_ref.p50);
-        };
-        split_row("measure gradient (ActiveStrategy::begin_step, ZOH)", gradient);
-        split_row("controller dynamics (kinematics, A, b + g, dJ/dt qd)", dynamics);
-        split_row("controller recursion + rhs glue (rhs - dynamics)", recursion);
-        split_row("odeint DP5 stepper alone", odeint_overhead);
-        split_row("RealtimeStep velocity setting + projection", realtime);
-        split_row("unattributed (step - the parts)", rest);
-        std::printf("  projection: %.2f Newton steps per step on average (the replica agrees with the real step on "
-                    "%ld of %ld steps)\n",
-                    newton_steps, replayed - replica_mismatch, replayed);
-        std::printf("  check: Simulation::step %.2f us vs gradient + 6 rhs + stepper %.2f us; "
-                    "step - Simulation::step = %.2f us (RealtimeStep's own part)\n",
-                    simulation_step.p50, gradient.p50 + 6.0 * rhs.p50 + odeint_overhead.p50,
-                    step_ref.p50 - simulation_step.p50);
+            std::printf("\ncost split of the default step (step_split_step p50 %.2f us; part p50 x calls per step):\n",
+                        step_ref.p50);
+            std::printf("  %-58s%8s%10s%8s\n", "part", "x/step", "us/step", "%");
+            auto split_row = [&](const char* label, const Result& r) {
+                std::printf("  %-58s%8.2f%10.2f%7.1f%%\n", label, r.per_step, r.per_step * r.p50,
+                            100.0 * r.per_step * r.p50 / step_ref.p50);
+            };
+            split_row("measure gradient (ActiveStrategy::begin_step, ZOH)", gradient);
+            split_row("controller dynamics (kinematics, A, b + g, dJ/dt qd)", dynamics);
+            split_row("controller recursion + rhs glue (rhs - dynamics)", recursion);
+            split_row("odeint DP5 stepper alone", odeint_overhead);
+            split_row("RealtimeStep velocity setting + projection", realtime);
+            split_row("unattributed (step - the parts)", rest);
+            std::printf(
+                "  projection: %.2f Newton steps per step on average (the replica agrees with the real step on "
+                "%ld of %ld steps)\n",
+                newton_steps, replayed - replica_mismatch, replayed);
+            std::printf(
+                "  check: Simulation::step %.2f us vs gradient + 6 rhs + stepper %.2f us; "
+                "step - Simulation::step = %.2f us (RealtimeStep's own part)\n",
+                simulation_step.p50, gradient.p50 + 6.0 * rhs.p50 + odeint_overhead.p50,
+                step_ref.p50 - simulation_step.p50);
         }
     }  // the split
 

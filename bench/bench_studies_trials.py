@@ -21,8 +21,6 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
-
 from natmotion.studies import StudyConfig, executor_for, run_workspace
 from natmotion.trials import simulate
 
@@ -36,9 +34,14 @@ def workspace(method: str, poses: int) -> dict:
         result = run_workspace(config, pool, progress=False)
         wall = time.perf_counter() - t0
     t = result.summary["timing"]
-    return {"poses": poses, "optimizations": t["optimizations"], "wall_s": wall, "workers": t["workers"],
-            "wall_per_optimization_ms": 1e3 * wall / t["optimizations"],
-            "core_per_optimization_ms": 1e3 * wall * t["workers"] / t["optimizations"]}
+    return {
+        "poses": poses,
+        "optimizations": t["optimizations"],
+        "wall_s": wall,
+        "workers": t["workers"],
+        "wall_per_optimization_ms": 1e3 * wall / t["optimizations"],
+        "core_per_optimization_ms": 1e3 * wall * t["workers"] / t["optimizations"],
+    }
 
 
 def trial_loop(plant: str = "native") -> dict:
@@ -54,9 +57,13 @@ def trial_loop(plant: str = "native") -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         for controller, spec in specs.items():
             r = simulate.run_trial({"setup": setup, "spec": spec, "out_dir": tmp})
-            out[controller] = {"simulated_s": r["simulated_s"], "wall_s": r["wall_s"], "cpu_s": r["cpu_s"],
-                               "real_time_factor": r["simulated_s"] / r["wall_s"],
-                               "real_time_factor_cpu": r["simulated_s"] / r["cpu_s"]}
+            out[controller] = {
+                "simulated_s": r["simulated_s"],
+                "wall_s": r["wall_s"],
+                "cpu_s": r["cpu_s"],
+                "real_time_factor": r["simulated_s"] / r["wall_s"],
+                "real_time_factor_cpu": r["simulated_s"] / r["cpu_s"],
+            }
     return out
 
 
@@ -79,14 +86,18 @@ def main() -> None:
         print("trial loop on the MuJoCo plant skipped: install 'natmotion[mujoco]'")
     for key in ("workspace_kinematic", "workspace_simulation")[: 0 if args.trials_only else 2]:
         r = results[key]
-        print(f"{key:22s} {r['poses']:5d} poses, {r['optimizations']:5d} optimizations in {r['wall_s']:7.1f} s "
-              f"on {r['workers']} cores: {r['core_per_optimization_ms']:8.2f} ms of one core per optimization"
-              + (f" -> 1000 poses in {r['wall_s'] * 1000 / r['poses']:.0f} s" if r["poses"] != 1000 else ""))
+        print(
+            f"{key:22s} {r['poses']:5d} poses, {r['optimizations']:5d} optimizations in {r['wall_s']:7.1f} s "
+            f"on {r['workers']} cores: {r['core_per_optimization_ms']:8.2f} ms of one core per optimization"
+            + (f" -> 1000 poses in {r['wall_s'] * 1000 / r['poses']:.0f} s" if r["poses"] != 1000 else "")
+        )
     for plant, key in (("native", "trial_loop"), ("mujoco", "trial_loop_mujoco")):
         for controller, r in results.get(key, {}).items():
-            print(f"trial loop {plant:6s} {controller:14s} {r['simulated_s']:5.1f} s simulated in {r['wall_s']:5.2f} s: "
-                  f"{r['real_time_factor']:5.1f}x real time; {r['cpu_s']:5.2f} s of one core: "
-                  f"{r['real_time_factor_cpu']:5.1f}x real time per core (goal >= 50x)")
+            print(
+                f"trial loop {plant:6s} {controller:14s} {r['simulated_s']:5.1f} s simulated in {r['wall_s']:5.2f} s: "
+                f"{r['real_time_factor']:5.1f}x real time; {r['cpu_s']:5.2f} s of one core: "
+                f"{r['real_time_factor_cpu']:5.1f}x real time per core (goal >= 50x)"
+            )
     OUT.parent.mkdir(exist_ok=True)
     OUT.write_text(json.dumps(results, indent=2) + "\n")
     print(f"wrote {OUT}")

@@ -20,9 +20,8 @@ import threading
 import time
 from pathlib import Path
 
-import numpy as np
-
 import natmotion
+import numpy as np
 from natmotion import PostureOptimizationMethod, PostureOptimizationOptions, optimize_posture
 
 OUT = Path(__file__).resolve().parent / "results" / "threads.json"
@@ -72,6 +71,7 @@ def python_progress(work) -> float:
 
 def measure(name, call, items, threads: int, repeat: int, alone: float) -> dict:
     """Best of `repeat` wall times of every item in one thread and split over `threads` threads."""
+
     def serial(_):
         for x in items:
             call(x)
@@ -83,8 +83,15 @@ def measure(name, call, items, threads: int, repeat: int, alone: float) -> dict:
     single = min(wall_time(serial, 1) for _ in range(repeat))
     threaded = min(wall_time(share, threads) for _ in range(repeat))
     progress = python_progress(lambda: serial(0)) / alone
-    return {"call": name, "calls": len(items), "threads": threads, "single_thread_s": single, "threaded_s": threaded,
-            "speedup": single / threaded, "python_thread_progress": progress}
+    return {
+        "call": name,
+        "calls": len(items),
+        "threads": threads,
+        "single_thread_s": single,
+        "threaded_s": threaded,
+        "speedup": single / threaded,
+        "python_thread_progress": progress,
+    }
 
 
 def main() -> None:
@@ -100,10 +107,16 @@ def main() -> None:
     simulated = PostureOptimizationOptions(method=PostureOptimizationMethod.simulation, max_time=1.0)
     qs = configurations(robot, 64)
     cases = [  # each about 0.3-1 s of work in one thread
-        ("optimize_posture (simulation 1 s, c_mass)",
-         lambda q: optimize_posture(robot, measures["c_mass"], q, simulated), qs[:16]),
-        ("optimize_posture (kinematic, c_mass)", lambda q: optimize_posture(robot, measures["c_mass"], q, kinematic),
-         qs * 10),
+        (
+            "optimize_posture (simulation 1 s, c_mass)",
+            lambda q: optimize_posture(robot, measures["c_mass"], q, simulated),
+            qs[:16],
+        ),
+        (
+            "optimize_posture (kinematic, c_mass)",
+            lambda q: optimize_posture(robot, measures["c_mass"], q, kinematic),
+            qs * 10,
+        ),
         ("Robot.operational_space", robot.operational_space, qs * 1000),
         ("Measure.value_and_gradient (c_friction_force)", measures["c_friction_force"].value_and_gradient, qs * 300),
         ("Robot.forward_kinematics (holds the GIL)", robot.forward_kinematics, qs * 1000),
@@ -114,13 +127,19 @@ def main() -> None:
 
     load = os.getloadavg()[0]
     result["load_average"] = load
-    print(f"one shared Robot, {args.threads} threads, {os.cpu_count()} CPUs, load average {load:.1f} (best of {args.repeat})")
+    print(
+        f"one shared Robot, {args.threads} threads, {os.cpu_count()} CPUs, load average {load:.1f} (best of {args.repeat})"
+    )
     print(f"{'call':48s} {'calls':>6s} {'1 thread [s]':>13s} {'threads [s]':>12s} {'speedup':>8s} {'py thread':>9s}")
     for r in rows:
-        print(f"{r['call']:48s} {r['calls']:6d} {r['single_thread_s']:13.3f} {r['threaded_s']:12.3f} {r['speedup']:8.2f} "
-              f"{r['python_thread_progress']:9.2f}")
-    print("py thread: a counting Python thread's rate while the calls run, over its rate alone (GIL released during "
-          "long calls: near 1 even on one free core; held: low)")
+        print(
+            f"{r['call']:48s} {r['calls']:6d} {r['single_thread_s']:13.3f} {r['threaded_s']:12.3f} {r['speedup']:8.2f} "
+            f"{r['python_thread_progress']:9.2f}"
+        )
+    print(
+        "py thread: a counting Python thread's rate while the calls run, over its rate alone (GIL released during "
+        "long calls: near 1 even on one free core; held: low)"
+    )
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(result, indent=2) + "\n")
     print(f"written to {args.out}")

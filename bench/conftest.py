@@ -23,5 +23,6 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
     tr.section("natmotion per-call latency (single calls, us)")
     tr.write_line(f"{'name':<48}{'p50':>10}{'p99':>10}{'p99.9':>10}{'max':>10}{'calls':>8}")
     for entry, f in rows:
-        tr.write_line(f"{entry:<48}{f['p50_us']:10.3f}{f['p99_us']:10.3f}{f['p999_us']:10.3f}{f['max_us']:10.3f}"
-                      f"{f['calls']:8d}")
+        tr.write_line(
+            f"{entry:<48}{f['p50_us']:10.3f}{f['p99_us']:10.3f}{f['p999_us']:10.3f}{f['max_us']:10.3f}{f['calls']:8d}"
+        )

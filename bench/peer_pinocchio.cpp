@@ -87,14 +87,16 @@ PinocchioPeer::PinocchioPeer(const natmotion::RobotModel& robot, bool world) : i
                 case 0: id = model.addJoint(parent, pinocchio::JointModelRX(), placement, name); break;
                 case 1: id = model.addJoint(parent, pinocchio::JointModelRY(), placement, name); break;
                 case 2: id = model.addJoint(parent, pinocchio::JointModelRZ(), placement, name); break;
-                default: id = model.addJoint(parent, pinocchio::JointModelRevoluteUnaligned(unaligned), placement, name);
+                default:
+                    id = model.addJoint(parent, pinocchio::JointModelRevoluteUnaligned(unaligned), placement, name);
             }
         } else {
             switch (aligned) {
                 case 0: id = model.addJoint(parent, pinocchio::JointModelPX(), placement, name); break;
                 case 1: id = model.addJoint(parent, pinocchio::JointModelPY(), placement, name); break;
                 case 2: id = model.addJoint(parent, pinocchio::JointModelPZ(), placement, name); break;
-                default: id = model.addJoint(parent, pinocchio::JointModelPrismaticUnaligned(unaligned), placement, name);
+                default:
+                    id = model.addJoint(parent, pinocchio::JointModelPrismaticUnaligned(unaligned), placement, name);
             }
         }
         // KDL holds the lumped inertia in the tip frame about the tip origin; Pinocchio wants it in the

@@ -102,8 +102,10 @@ def run_cpp(build_dir: Path, extra_args: list[str], executable: str = "natmotion
             print(f"run_all: {executable} failed (exit {result.returncode})", file=sys.stderr)
             return {}
         if result.returncode != 0:  # e.g. natmotion_bench_step with rejected steps: its entries say which failed
-            print(f"run_all: {executable} exit {result.returncode}; its failed entries are recorded as such",
-                  file=sys.stderr)
+            print(
+                f"run_all: {executable} exit {result.returncode}; its failed entries are recorded as such",
+                file=sys.stderr,
+            )
         raw = json.loads(out.read_text())
     entries = {}
     for name, entry in raw.items():
@@ -125,8 +127,18 @@ def python_available() -> bool:
 def run_python(rounds: int | None) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "python.json"
-        cmd = [sys.executable, "-m", "pytest", str(BENCH_DIR / "test_bench_python.py"), "-q", "-p", "no:cacheprovider",
-               "--benchmark-only", "--benchmark-sort=name", f"--benchmark-json={out}"]
+        cmd = [
+            sys.executable,
+            "-m",
+            "pytest",
+            str(BENCH_DIR / "test_bench_python.py"),
+            "-q",
+            "-p",
+            "no:cacheprovider",
+            "--benchmark-only",
+            "--benchmark-sort=name",
+            f"--benchmark-json={out}",
+        ]
         env = dict(os.environ)
         if rounds:
             env["NATMOTION_BENCH_ROUNDS"] = str(rounds)
@@ -228,13 +240,16 @@ def fmt(value, width: int = 10, digits: int = 2) -> str:
 
 
 def is_step(name: str) -> bool:
-    return (name.startswith("step_") or name.startswith("py_step") or name.startswith("peer_")
-            or name in PYTHON_COUNTERPART)
+    return (
+        name.startswith("step_") or name.startswith("py_step") or name.startswith("peer_") or name in PYTHON_COUNTERPART
+    )
 
 
 def fastest_peer(entries: dict) -> tuple:
     """(name, entry) of the faster peer entry (p50), or (None, None) when the run had no peer."""
-    peers = [(n, e) for n, e in entries.items() if n.startswith(PEER_PREFIX) and isinstance(e.get("p50_us"), (int, float))]
+    peers = [
+        (n, e) for n, e in entries.items() if n.startswith(PEER_PREFIX) and isinstance(e.get("p50_us"), (int, float))
+    ]
     return min(peers, key=lambda item: item[1]["p50_us"]) if peers else (None, None)
 
 
@@ -261,24 +276,34 @@ def print_core(entries: dict, fresh: set) -> None:
     names = sorted({n.removeprefix("py_") for n in entries if not is_step(n)})
     if not names:
         return
-    print(f"\ncore algorithms, per call in us  (* = kept from an earlier run)")
+    print("\ncore algorithms, per call in us  (* = kept from an earlier run)")
     print(f"{'name':<44}{'C++ p50':>9}{'p99':>9}{'p99.9':>9}{'max':>10}{'Py p50':>9}{'Py p99':>9}  note")
     for name in names:
         c, py = entries.get(name, {}), entries.get("py_" + name, {})
         kept = [key for key in (name, "py_" + name) if key in entries and key not in fresh]
         mark = "*" if kept else ""
-        print(f"{name + mark:<44}{fmt(c.get('p50_us'), 9)}{fmt(c.get('p99_us'), 9)}{fmt(c.get('p999_us'), 9)}"
-              f"{fmt(c.get('max_us'), 10)}{fmt(py.get('p50_us'), 9)}{fmt(py.get('p99_us'), 9)}  {core_note(name, c)}")
+        print(
+            f"{name + mark:<44}{fmt(c.get('p50_us'), 9)}{fmt(c.get('p99_us'), 9)}{fmt(c.get('p999_us'), 9)}"
+            f"{fmt(c.get('max_us'), 10)}{fmt(py.get('p50_us'), 9)}{fmt(py.get('p99_us'), 9)}  {core_note(name, c)}"
+        )
 
 
 def print_step(entries: dict, fresh: set) -> None:
     rows = [n for n in entries if is_step(n) and not n.startswith("step_split_")]
     if not rows:
         return
-    order = ["step_active_zoh", "step_active_every_stage", "step_active_zoh_hold", "step_dynamics_only",
-             "step_dynamics_only_crba", "step_dynamics_only_kdl", PEER_PREFIX, PEER_PREFIX + "_world"]
+    order = [
+        "step_active_zoh",
+        "step_active_every_stage",
+        "step_active_zoh_hold",
+        "step_dynamics_only",
+        "step_dynamics_only_crba",
+        "step_dynamics_only_kdl",
+        PEER_PREFIX,
+        PEER_PREFIX + "_world",
+    ]
     rows.sort(key=lambda n: (order.index(n) if n in order else len(order), n))
-    print(f"\nreal-time step (one 1 ms control period), per call in us  (* = kept from an earlier run)")
+    print("\nreal-time step (one 1 ms control period), per call in us  (* = kept from an earlier run)")
     print(f"{'name':<44}{'p50':>9}{'p99':>9}{'p99.9':>9}{'max':>10}  note")
     dynamics = entries.get("step_dynamics_only", {}).get("p50_us")
     peer_name, peer = fastest_peer(entries)
@@ -304,15 +329,19 @@ def print_step(entries: dict, fresh: set) -> None:
         elif name == "step_dynamics_only_kdl":
             note = "issue's plain-KDL reference: 24 us p50, 50 us p99"
         mark = "*" if name not in fresh else ""
-        print(f"{name + mark:<44}{fmt(e.get('p50_us'), 9)}{fmt(e.get('p99_us'), 9)}{fmt(e.get('p999_us'), 9)}"
-              f"{fmt(e.get('max_us'), 10)}  {note}")
+        print(
+            f"{name + mark:<44}{fmt(e.get('p50_us'), 9)}{fmt(e.get('p99_us'), 9)}{fmt(e.get('p999_us'), 9)}"
+            f"{fmt(e.get('max_us'), 10)}  {note}"
+        )
     default = entries.get("step_active_zoh")
     if default and default.get("failed"):
         print("goals (step_active_zoh): none judged, " + failed_note(default))
     elif default:
         p50, p99, p999 = default.get("p50_us"), default.get("p99_us"), default.get("p999_us")
-        goals = [f"p50 {p50:.1f} < {STEP_GOAL_P50:g} {verdict(p50 < STEP_GOAL_P50)}",
-                 f"p99.9 {p999:.1f} < {STEP_GOAL_P999:g} {verdict(p999 < STEP_GOAL_P999)}"]
+        goals = [
+            f"p50 {p50:.1f} < {STEP_GOAL_P50:g} {verdict(p50 < STEP_GOAL_P50)}",
+            f"p99.9 {p999:.1f} < {STEP_GOAL_P999:g} {verdict(p999 < STEP_GOAL_P999)}",
+        ]
         if dynamics:
             ratio = p50 / dynamics
             goals.append(f"x{ratio:.2f} of dynamics-only < x{STEP_GOAL_RATIO:g} {verdict(ratio < STEP_GOAL_RATIO)}")
@@ -320,12 +349,15 @@ def print_step(entries: dict, fresh: set) -> None:
         print("goals (step_active_zoh): " + " | ".join(goals))
     if peer and default and not default.get("failed"):
         p50, p999 = default["p50_us"] / peer["p50_us"], default["p999_us"] / peer["p999_us"]
-        goals = [f"step p50 x{p50:.2f} <= x{PEER_GOAL_P50:g} {verdict(p50 <= PEER_GOAL_P50)}",
-                 f"step p99.9 x{p999:.2f} <= x{PEER_GOAL_P999:g} {verdict(p999 <= PEER_GOAL_P999)}"]
+        goals = [
+            f"step p50 x{p50:.2f} <= x{PEER_GOAL_P50:g} {verdict(p50 <= PEER_GOAL_P50)}",
+            f"step p99.9 x{p999:.2f} <= x{PEER_GOAL_P999:g} {verdict(p999 <= PEER_GOAL_P999)}",
+        ]
         if dynamics:
             ratio = dynamics / peer["p50_us"]
-            goals.append(f"dynamics-only p50 x{ratio:.2f} <= x{PEER_GOAL_DYNAMICS:g} "
-                         f"{verdict(ratio <= PEER_GOAL_DYNAMICS)}")
+            goals.append(
+                f"dynamics-only p50 x{ratio:.2f} <= x{PEER_GOAL_DYNAMICS:g} {verdict(ratio <= PEER_GOAL_DYNAMICS)}"
+            )
         print(f"goals against the peer ({peer_name}, same run): " + " | ".join(goals))
 
 
@@ -333,12 +365,14 @@ def print_split(entries: dict) -> None:
     reference = entries.get("step_split_step")
     if not reference:
         return
-    parts = [("measure gradient (ZOH, once)", "step_split_measure_gradient"),
-             ("controller dynamics (6 stages)", "step_split_controller_dynamics"),
-             ("controller recursion + rhs glue (6 stages)", "step_split_controller_recursion"),
-             ("odeint DP5 stepper", "step_split_odeint_overhead"),
-             ("RealtimeStep velocity setting + projection", "step_split_realtime_projection"),
-             ("unattributed", "step_split_unattributed")]
+    parts = [
+        ("measure gradient (ZOH, once)", "step_split_measure_gradient"),
+        ("controller dynamics (6 stages)", "step_split_controller_dynamics"),
+        ("controller recursion + rhs glue (6 stages)", "step_split_controller_recursion"),
+        ("odeint DP5 stepper", "step_split_odeint_overhead"),
+        ("RealtimeStep velocity setting + projection", "step_split_realtime_projection"),
+        ("unattributed", "step_split_unattributed"),
+    ]
     print(f"\ncost split of the default step (step_split_step p50 {reference.get('p50_us', 0.0):.2f} us, same run)")
     print(f"{'part':<44}{'x/step':>9}{'p50':>9}{'us/step':>9}{'share':>10}")
     for label, name in parts:

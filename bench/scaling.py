@@ -55,9 +55,13 @@ def load_average() -> List[float]:
 
 def percentiles(seconds: Sequence[float]) -> Dict[str, float]:
     us = np.sort(np.asarray(seconds)) * 1e6
-    return {"p50_us": float(np.percentile(us, 50)), "p90_us": float(np.percentile(us, 90)),
-            "p99_us": float(np.percentile(us, 99)),
-            "mean_us": float(us.mean()), "calls": int(us.size)}
+    return {
+        "p50_us": float(np.percentile(us, 50)),
+        "p90_us": float(np.percentile(us, 90)),
+        "p99_us": float(np.percentile(us, 99)),
+        "mean_us": float(us.mean()),
+        "calls": int(us.size),
+    }
 
 
 def time_calls(call: Callable[[Any], Any], inputs: Sequence[Any], calls: int, warmup: int) -> Dict[str, float]:
@@ -78,12 +82,14 @@ def starts(robot, count: int, seed: int) -> List[np.ndarray]:
     from natmotion.studies.optimize import sample_start_configurations
 
     del robot  # the spec loads its own copy
-    return sample_start_configurations(StudyConfig(robot=RobotSpec(name=None, urdf=URDFS.current)), count,
-                                       np.random.default_rng(seed))
+    return sample_start_configurations(
+        StudyConfig(robot=RobotSpec(name=None, urdf=URDFS.current)), count, np.random.default_rng(seed)
+    )
 
 
 class URDFS:
     """The generated URDF files (a temporary folder) and the one being measured."""
+
     folder = Path(tempfile.mkdtemp(prefix="natmotion_scaling_"))
     current = ""
 
@@ -101,9 +107,11 @@ def dynamics(robot, q0: np.ndarray, calls: int) -> Dict[str, Any]:
     rng = np.random.default_rng(1)
     qs = [rng.uniform(robot.lower_limits, robot.upper_limits) for _ in range(256)]
     measure = default_active_measure(robot, q0)
-    return {"mass_matrix": time_calls(robot.mass_matrix, qs, calls, calls // 10),
-            "operational_space": time_calls(robot.operational_space, qs, calls, calls // 10),
-            "measure_gradient": time_calls(measure.value_and_gradient, qs, calls, calls // 10)}
+    return {
+        "mass_matrix": time_calls(robot.mass_matrix, qs, calls, calls // 10),
+        "operational_space": time_calls(robot.operational_space, qs, calls, calls // 10),
+        "measure_gradient": time_calls(measure.value_and_gradient, qs, calls, calls // 10),
+    }
 
 
 def step(robot, q0: np.ndarray, steps: int) -> Dict[str, Any]:
@@ -155,9 +163,15 @@ def optimisation(robot, poses: List[np.ndarray], method: str) -> Dict[str, Any]:
         wall.append(time.perf_counter() - w0)
         iterations.append(max(result.iterations, 1))
         converged += bool(result.converged)
-    return {"method": method, "optimizations": len(poses), "median_cpu_ms": 1e3 * float(np.median(cpu)),
-            "median_wall_ms": 1e3 * float(np.median(wall)), "median_iterations": float(np.median(iterations)),
-            "cpu_per_iteration_us": 1e6 * float(np.median(np.divide(cpu, iterations))), "converged": converged}
+    return {
+        "method": method,
+        "optimizations": len(poses),
+        "median_cpu_ms": 1e3 * float(np.median(cpu)),
+        "median_wall_ms": 1e3 * float(np.median(wall)),
+        "median_iterations": float(np.median(iterations)),
+        "cpu_per_iteration_us": 1e6 * float(np.median(np.divide(cpu, iterations))),
+        "converged": converged,
+    }
 
 
 def workspace_study(urdf: str, poses: int, executor, repeats: int = 1, method: str = "kinematic") -> Dict[str, Any]:
@@ -176,12 +190,21 @@ def workspace_study(urdf: str, poses: int, executor, repeats: int = 1, method: s
         result = run_workspace(config, executor, progress=False)
         runs.append((time.perf_counter() - w0, time.process_time() - c0))
     wall, cpu = min(runs)  # the least disturbed run of a loaded machine
-    iterations = sum(r[f"{o}_iterations"] for r in result.rows for o in ("mass_min", "mass_max", "friction_min",
-                                                                           "friction_max"))
-    return {"poses": poses, "method": method, "optimizations": result.summary["timing"]["optimizations"],
-            "wall_s": wall, "walls_s": [r[0] for r in runs], "cpu_s": cpu, "wall_per_pose_ms": 1e3 * wall / poses,
-            "cpu_per_pose_ms": 1e3 * cpu / poses, "iterations": int(iterations),
-            "cpu_per_iteration_us": 1e6 * cpu / max(iterations, 1)}
+    iterations = sum(
+        r[f"{o}_iterations"] for r in result.rows for o in ("mass_min", "mass_max", "friction_min", "friction_max")
+    )
+    return {
+        "poses": poses,
+        "method": method,
+        "optimizations": result.summary["timing"]["optimizations"],
+        "wall_s": wall,
+        "walls_s": [r[0] for r in runs],
+        "cpu_s": cpu,
+        "wall_per_pose_ms": 1e3 * wall / poses,
+        "cpu_per_pose_ms": 1e3 * cpu / poses,
+        "iterations": int(iterations),
+        "cpu_per_iteration_us": 1e6 * cpu / max(iterations, 1),
+    }
 
 
 def unless_unsupported(function: Callable[..., Dict[str, Any]], *args: Any) -> Dict[str, Any]:
@@ -239,20 +262,26 @@ def by_poses(poses: int, simulation_poses: int, repeats: int) -> Dict[str, Any]:
         from distributed import Client, LocalCluster
     except ImportError:
         for method, _, _ in runs:
-            out[f"{method}_dask_local_cluster_2"] = {"skipped": "the dask extra is not installed "
-                                                                "(pip install 'natmotion[dask]')"}
+            out[f"{method}_dask_local_cluster_2"] = {
+                "skipped": "the dask extra is not installed (pip install 'natmotion[dask]')"
+            }
     else:
         print("  workspace study, Dask LocalCluster of 2 workers", flush=True)
-        with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                          silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+        with (
+            LocalCluster(
+                n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
+            ) as cluster,
+            Client(cluster) as client,
+        ):
             client.run(os.nice, 10)
             for method, count, times in runs:
                 before = client.run(time.process_time)
                 out[f"{method}_dask_local_cluster_2"] = workspace_study("", count, client.get_executor(), times, method)
                 after = client.run(time.process_time)
                 # the workers' CPU time over the warm-up and every run, per run
-                out[f"{method}_dask_local_cluster_2"]["workers_cpu_s_per_run"] = \
-                    sum(after[w] - before[w] for w in after) / (times + 2.0 / count)
+                out[f"{method}_dask_local_cluster_2"]["workers_cpu_s_per_run"] = sum(
+                    after[w] - before[w] for w in after
+                ) / (times + 2.0 / count)
     for method, _, _ in runs:
         base = out[f"{method}_process_pool_1"]["wall_s"]
         for key in (f"{method}_process_pool_2", f"{method}_dask_local_cluster_2"):
@@ -263,29 +292,39 @@ def by_poses(poses: int, simulation_poses: int, repeats: int) -> Dict[str, Any]:
 
 
 def table(result: Dict[str, Any]) -> str:
-    lines = ["joints | A(q) us | op. space us | gradient us | step p50 / p90 us | optimize kinematic: CPU ms "
-             "(iterations), us/iteration | optimize simulation: CPU ms, us/control step | study: CPU ms/pose, "
-             "us/iteration",
-             "---|---|---|---|---|---|---|---"]
+    lines = [
+        "joints | A(q) us | op. space us | gradient us | step p50 / p90 us | optimize kinematic: CPU ms "
+        "(iterations), us/iteration | optimize simulation: CPU ms, us/control step | study: CPU ms/pose, "
+        "us/iteration",
+        "---|---|---|---|---|---|---|---",
+    ]
     for n, e in result["joints"].items():
         d, s = e["dynamics"], e["step"]
         step_text = s.get("failed") or f"{s['p50_us']:.0f} / {s['p90_us']:.0f}"
         k, m, w = e["optimize_kinematic"], e["optimize_simulation"], e["workspace_study_1_worker"]
         simulation_text = m.get("failed") or f"{m['median_cpu_ms']:.0f}, {m['cpu_per_iteration_us']:.0f}"
-        lines.append(f"{n} | {d['mass_matrix']['p50_us']:.1f} | {d['operational_space']['p50_us']:.1f} | "
-                     f"{d['measure_gradient']['p50_us']:.1f} | {step_text} | {k['median_cpu_ms']:.1f} "
-                     f"({k['median_iterations']:.0f}), {k['cpu_per_iteration_us']:.0f} | {simulation_text} | "
-                     f"{w['cpu_per_pose_ms']:.0f}, {w['cpu_per_iteration_us']:.0f}")
+        lines.append(
+            f"{n} | {d['mass_matrix']['p50_us']:.1f} | {d['operational_space']['p50_us']:.1f} | "
+            f"{d['measure_gradient']['p50_us']:.1f} | {step_text} | {k['median_cpu_ms']:.1f} "
+            f"({k['median_iterations']:.0f}), {k['cpu_per_iteration_us']:.0f} | {simulation_text} | "
+            f"{w['cpu_per_pose_ms']:.0f}, {w['cpu_per_iteration_us']:.0f}"
+        )
     p = result["poses"]
     lines += ["", "workspace study, LWR 4+ | poses | wall s | speed-up vs 1 worker", "---|---|---|---"]
     for method in ("kinematic", "simulation"):
         e = p[f"{method}_in_process"]
         lines.append(f"{method}, in this process (CPU s) | {e['poses']} | {e['cpu_s']:.1f} | ")
-        for key, label in (("process_pool_1", "process pool, 1 worker"), ("process_pool_2", "process pool, 2 workers"),
-                           ("dask_local_cluster_2", "Dask LocalCluster, 2 workers")):
+        for key, label in (
+            ("process_pool_1", "process pool, 1 worker"),
+            ("process_pool_2", "process pool, 2 workers"),
+            ("dask_local_cluster_2", "Dask LocalCluster, 2 workers"),
+        ):
             e = p[f"{method}_{key}"]
-            lines.append(f"{method}, {label} | {e['poses']} | {e['wall_s']:.1f} | {e.get('speedup_vs_1_worker', 1.0):.2f}"
-                         if "wall_s" in e else f"{method}, {label} | | {e['skipped']} |")
+            lines.append(
+                f"{method}, {label} | {e['poses']} | {e['wall_s']:.1f} | {e.get('speedup_vs_1_worker', 1.0):.2f}"
+                if "wall_s" in e
+                else f"{method}, {label} | | {e['skipped']} |"
+            )
     return "\n".join(lines)
 
 
@@ -295,8 +334,12 @@ def main(argv=None) -> int:
     parser.add_argument("--poses", type=int, default=8, help="start poses per arm: optimisations and study")
     parser.add_argument("--simulation-poses", type=int, default=2, help="start poses of the simulation method")
     parser.add_argument("--study-poses", type=int, default=1000, help="poses of the workers comparison (kinematic)")
-    parser.add_argument("--study-simulation-poses", type=int, default=16,
-                        help="poses of the workers comparison by the simulation method")
+    parser.add_argument(
+        "--study-simulation-poses",
+        type=int,
+        default=16,
+        help="poses of the workers comparison by the simulation method",
+    )
     parser.add_argument("--repeats", type=int, default=3, help="runs per executor (the shortest counts)")
     parser.add_argument("--calls", type=int, default=2000, help="timed calls per dynamics entry")
     parser.add_argument("--steps", type=int, default=3000, help="timed steps per arm")
@@ -304,17 +347,30 @@ def main(argv=None) -> int:
     parser.add_argument("--out", default=str(OUT), help="JSON file (default bench/results/scaling.json)")
     args = parser.parse_args(argv)
     if args.quick:
-        (args.poses, args.simulation_poses, args.study_poses, args.study_simulation_poses, args.calls, args.steps,
-         args.repeats) = 2, 1, 4, 2, 100, 200, 1
+        (
+            args.poses,
+            args.simulation_poses,
+            args.study_poses,
+            args.study_simulation_poses,
+            args.calls,
+            args.steps,
+            args.repeats,
+        ) = 2, 1, 4, 2, 100, 200, 1
     os.nice(10)
     import natmotion
 
     result: Dict[str, Any] = {
-        "machine": {"cpu_model": next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo")
-                                       if line.startswith("model name")), platform.processor()),
-                    "nproc": os.cpu_count(), "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-                    "python": platform.python_version(), "natmotion": natmotion.__version__,
-                    "load_at_start": load_average()},
+        "machine": {
+            "cpu_model": next(
+                (line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
+                platform.processor(),
+            ),
+            "nproc": os.cpu_count(),
+            "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+            "python": platform.python_version(),
+            "natmotion": natmotion.__version__,
+            "load_at_start": load_average(),
+        },
         "parameters": vars(args),
     }
     print(f"scaling: joints {args.joints}, load average {result['machine']['load_at_start']}", flush=True)
@@ -324,8 +380,10 @@ def main(argv=None) -> int:
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(result, indent=2) + "\n")
     print(table(result))
-    print(f"load average (1, 5, 15 min) at start {result['machine']['load_at_start']}, "
-          f"at end {result['machine']['load_at_end']}; written {args.out}")
+    print(
+        f"load average (1, 5, 15 min) at start {result['machine']['load_at_start']}, "
+        f"at end {result['machine']['load_at_end']}; written {args.out}"
+    )
     return 0
 
 

@@ -31,11 +31,13 @@ GRAVITY = 9.81  #: [m/s^2]
 
 
 def _inertial(mass: float, radius: float, length: float) -> str:
-    axial = 0.5 * mass * radius ** 2
-    transverse = mass * (3.0 * radius ** 2 + length ** 2) / 12.0
-    return (f'    <inertial><origin xyz="0 0 {length / 2:.6g}"/><mass value="{mass:.6g}"/>'
-            f'<inertia ixx="{transverse:.6g}" iyy="{transverse:.6g}" izz="{axial:.6g}" ixy="0" ixz="0" iyz="0"/>'
-            '</inertial>\n')
+    axial = 0.5 * mass * radius**2
+    transverse = mass * (3.0 * radius**2 + length**2) / 12.0
+    return (
+        f'    <inertial><origin xyz="0 0 {length / 2:.6g}"/><mass value="{mass:.6g}"/>'
+        f'<inertia ixx="{transverse:.6g}" iyy="{transverse:.6g}" izz="{axial:.6g}" ixy="0" ixz="0" iyz="0"/>'
+        "</inertial>\n"
+    )
 
 
 def serial_chain_urdf(joints: int) -> str:
@@ -44,10 +46,9 @@ def serial_chain_urdf(joints: int) -> str:
         raise ValueError(f"joints: must be an int >= 2, got {joints!r}")
     length = REACH / joints
     radii = [BASE_RADIUS + (TIP_RADIUS - BASE_RADIUS) * i / (joints - 1) for i in range(joints)]
-    volume = sum(r ** 2 for r in radii) * length
-    masses = [LINK_MASS * r ** 2 * length / volume for r in radii]
-    parts: List[str] = [f'<?xml version="1.0"?>\n<robot name="serial_chain_{joints}">\n',
-                        '  <link name="base"/>\n']
+    volume = sum(r**2 for r in radii) * length
+    masses = [LINK_MASS * r**2 * length / volume for r in radii]
+    parts: List[str] = [f'<?xml version="1.0"?>\n<robot name="serial_chain_{joints}">\n', '  <link name="base"/>\n']
     for i in range(joints):
         # Static torque at joint i with the rest of the arm held horizontal: each later link's mass at
         # its centre, the tool at the end.
@@ -56,16 +57,20 @@ def serial_chain_urdf(joints: int) -> str:
         effort = max(10.0, 2.0 * GRAVITY * lever)
         axis, limit = ("0 0 1", ROLL_LIMIT) if i % 2 == 0 else ("0 1 0", PITCH_LIMIT)
         parent = "base" if i == 0 else f"link_{i}"
-        parts.append(f'  <joint name="joint_{i + 1}" type="revolute">\n'
-                     f'    <parent link="{parent}"/><child link="link_{i + 1}"/>\n'
-                     f'    <origin xyz="0 0 {0.0 if i == 0 else length:.6g}"/><axis xyz="{axis}"/>\n'
-                     f'    <limit lower="{-limit:.6f}" upper="{limit:.6f}" velocity="{VELOCITY_LIMIT}" '
-                     f'effort="{effort:.4g}"/>\n  </joint>\n')
-        parts.append(f'  <link name="link_{i + 1}">\n' + _inertial(masses[i], radii[i], length) + '  </link>\n')
-    parts.append(f'  <joint name="tool_mount" type="fixed">\n    <parent link="link_{joints}"/><child link="tool"/>\n'
-                 f'    <origin xyz="0 0 {length:.6g}"/>\n  </joint>\n')
-    parts.append('  <link name="tool">\n' + _inertial(TOOL_MASS, TOOL_RADIUS, TOOL_LENGTH) + '  </link>\n')
-    parts.append('</robot>\n')
+        parts.append(
+            f'  <joint name="joint_{i + 1}" type="revolute">\n'
+            f'    <parent link="{parent}"/><child link="link_{i + 1}"/>\n'
+            f'    <origin xyz="0 0 {0.0 if i == 0 else length:.6g}"/><axis xyz="{axis}"/>\n'
+            f'    <limit lower="{-limit:.6f}" upper="{limit:.6f}" velocity="{VELOCITY_LIMIT}" '
+            f'effort="{effort:.4g}"/>\n  </joint>\n'
+        )
+        parts.append(f'  <link name="link_{i + 1}">\n' + _inertial(masses[i], radii[i], length) + "  </link>\n")
+    parts.append(
+        f'  <joint name="tool_mount" type="fixed">\n    <parent link="link_{joints}"/><child link="tool"/>\n'
+        f'    <origin xyz="0 0 {length:.6g}"/>\n  </joint>\n'
+    )
+    parts.append('  <link name="tool">\n' + _inertial(TOOL_MASS, TOOL_RADIUS, TOOL_LENGTH) + "  </link>\n")
+    parts.append("</robot>\n")
     return "".join(parts)
 
 

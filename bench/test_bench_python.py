@@ -86,12 +86,15 @@ def run(benchmark, entry, description, target, configurations, with_qd=False, re
 @pytest.fixture
 def timed(benchmark, configurations, per_call_report):
     """timed(entry, description, target, with_qd=False): benchmark single calls of target."""
+
     def timed_run(entry, description, target, with_qd=False):
         run(benchmark, entry, description, target, configurations, with_qd=with_qd, report=per_call_report)
+
     return timed_run
 
 
 # --- baseline, kinematics, dynamics ------------------------------------------------------------
+
 
 def test_timer_overhead(timed):
     timed("py_timer_overhead", "a Python no-op taking q (floor of every figure)", lambda q: None)
@@ -114,27 +117,35 @@ def test_gravity(timed, robot):
 
 
 def test_operational_space(timed, robot):
-    timed("py_operational_space", "Robot.operational_space(q): compute_operational_space + copies",
-          robot.operational_space)
-
+    timed(
+        "py_operational_space",
+        "Robot.operational_space(q): compute_operational_space + copies",
+        robot.operational_space,
+    )
 
 
 def test_lambda_v_inv(timed, robot):
-    timed("py_lambda_v_inv", "Robot.operational_space(q).lambda_v_inv (3 x 3 array)",
-          lambda q: robot.operational_space(q).lambda_v_inv)
-
+    timed(
+        "py_lambda_v_inv",
+        "Robot.operational_space(q).lambda_v_inv (3 x 3 array)",
+        lambda q: robot.operational_space(q).lambda_v_inv,
+    )
 
 
 def test_mass_matrix_derivatives(timed, robot):
-    timed("py_mass_matrix_derivatives", "Robot.mass_matrix_derivatives(q): compute_derivatives + (n, n, n)",
-          robot.mass_matrix_derivatives)
-
+    timed(
+        "py_mass_matrix_derivatives",
+        "Robot.mass_matrix_derivatives(q): compute_derivatives + (n, n, n)",
+        robot.mass_matrix_derivatives,
+    )
 
 
 def test_jacobian_derivatives(timed, robot):
-    timed("py_jacobian_derivatives", "Robot.jacobian_derivatives(q): compute_derivatives + (n, 6, n)",
-          robot.jacobian_derivatives)
-
+    timed(
+        "py_jacobian_derivatives",
+        "Robot.jacobian_derivatives(q): compute_derivatives + (n, 6, n)",
+        robot.jacobian_derivatives,
+    )
 
 
 # --- measures ----------------------------------------------------------------------------------
@@ -170,6 +181,7 @@ def combined_measure(robot, q0):
 
 def central_difference(measure, n, h=1e-6):
     """14-evaluation (2 per joint) central-difference gradient, written in Python."""
+
     def gradient(q):
         g = np.empty(n)
         x = np.array(q, dtype=float)
@@ -181,6 +193,7 @@ def central_difference(measure, n, h=1e-6):
             x[k] = q[k]
             g[k] = (plus - minus) / (2.0 * h)
         return g
+
     return gradient
 
 
@@ -203,20 +216,26 @@ def test_value_combined(timed, robot, configurations):
 
 def test_grad_combined_analytic(timed, robot, configurations):
     measure = combined_measure(robot, configurations[0][0])
-    timed("py_grad_combined_analytic", "Measure.value_and_gradient(q), 50/50 normalised mass + friction",
-          measure.value_and_gradient)
-
+    timed(
+        "py_grad_combined_analytic",
+        "Measure.value_and_gradient(q), 50/50 normalised mass + friction",
+        measure.value_and_gradient,
+    )
 
 
 def test_grad_c_mass_central_difference(timed, robot):
     measure = single_measure(robot, "c_mass")
-    timed("py_grad_c_mass_central_difference", "14 Measure.value calls from a Python loop, c_mass",
-          central_difference(measure, robot.dof))
-
+    timed(
+        "py_grad_c_mass_central_difference",
+        "14 Measure.value calls from a Python loop, c_mass",
+        central_difference(measure, robot.dof),
+    )
 
 
 def test_grad_combined_central_difference(timed, robot, configurations):
     measure = combined_measure(robot, configurations[0][0])
-    timed("py_grad_combined_central_difference", "14 Measure.value calls from a Python loop, combined",
-          central_difference(measure, robot.dof))
-
+    timed(
+        "py_grad_combined_central_difference",
+        "14 Measure.value calls from a Python loop, combined",
+        central_difference(measure, robot.dof),
+    )

@@ -85,12 +85,14 @@ def test_step_python(benchmark):
         "calls": len(us),
         "source": "python",
         "description": "RealtimeStep.step() from Python, LWR 4+ holding a pose, default active strategy "
-                       "(make_step), one call per sample",
+        "(make_step), one call per sample",
     }
     benchmark.extra_info.update(entry="step_python", **figures)
-    print(f"\nstep_python ({len(us)} calls, {platform.python_implementation()} {platform.python_version()}): "
-          f"p50 {figures['p50_us']:.1f} us, p99 {figures['p99_us']:.1f} us, p99.9 {figures['p999_us']:.1f} us, "
-          f"max {figures['max_us']:.1f} us (budget p99 < {BUDGET_P99_US:.0f} us)")
+    print(
+        f"\nstep_python ({len(us)} calls, {platform.python_implementation()} {platform.python_version()}): "
+        f"p50 {figures['p50_us']:.1f} us, p99 {figures['p99_us']:.1f} us, p99.9 {figures['p999_us']:.1f} us, "
+        f"max {figures['max_us']:.1f} us (budget p99 < {BUDGET_P99_US:.0f} us)"
+    )
 
     RESULT.parent.mkdir(parents=True, exist_ok=True)
     RESULT.write_text(json.dumps({"step_python": figures}, indent=2) + "\n")

@@ -132,8 +132,8 @@ KDL::Frame to_frame(py::handle obj, const std::string& name) {
     const Eigen::Matrix3d r = t.topLeftCorner<3, 3>();
     const double error = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
     if (error > 1e-6) {
-        throw py::value_error(name + " rotation (upper-left 3x3 block) must be orthonormal, max |R^T R - I| = " +
-                              number(error));
+        throw py::value_error(
+            name + " rotation (upper-left 3x3 block) must be orthonormal, max |R^T R - I| = " + number(error));
     }
     if (r.determinant() < 0.0) {
         throw py::value_error(name + " rotation (upper-left 3x3 block) must be a proper rotation (det +1), got det -1");

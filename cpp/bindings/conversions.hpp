@@ -5,11 +5,11 @@
 #include <memory>
 #include <string>
 
-#include <Eigen/Core>
-#include <kdl/frames.hpp>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>  // in every file: type casters must be the same in all of them
+#include <Eigen/Core>
+#include <kdl/frames.hpp>
 
 #include "natmotion/model.hpp"
 
@@ -95,7 +95,7 @@ Eigen::Matrix4d frame_matrix(const KDL::Frame& f);
 //! A field of an options struct S that has a validate(): the setter assigns on a copy and keeps it only
 //! when S::validate() accepts it (ValueError naming the field, the value and the bound otherwise).
 template <class S, class T>
-void validated_field(py::class_<S>& c, const char* name, T S::*field, const char* doc) {
+void validated_field(py::class_<S>& c, const char* name, T S::* field, const char* doc) {
     c.def_property(
         name, [field](const S& s) { return s.*field; },
         [field](S& s, T v) {
@@ -108,7 +108,7 @@ void validated_field(py::class_<S>& c, const char* name, T S::*field, const char
 }
 
 template <class S>
-void checked_field(py::class_<S>& c, const char* name, double S::*field, bool zero_ok, const char* doc) {
+void checked_field(py::class_<S>& c, const char* name, double S::* field, bool zero_ok, const char* doc) {
     c.def_property(
         name, [field](const S& s) { return s.*field; },
         [field, name, zero_ok](S& s, double v) { s.*field = positive(v, name, zero_ok); }, doc);

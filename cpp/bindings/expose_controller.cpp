@@ -69,9 +69,7 @@ nm::GradientTiming timing_arg(py::handle obj) {
     return obj.cast<nm::GradientTiming>();
 }
 
-nm::SentisGains gains_arg(py::handle obj) {
-    return object_arg<nm::SentisGains>(obj, "gains", "a SentisGains");
-}
+nm::SentisGains gains_arg(py::handle obj) { return object_arg<nm::SentisGains>(obj, "gains", "a SentisGains"); }
 
 std::string gains_repr(const nm::SentisGains& g) {
     return "SentisGains(kp=" + number(g.kp) + ", kd=" + number(g.kd) + ", w_max=" + number(g.w_max) + ")";
@@ -124,8 +122,8 @@ shared by several controllers.
                                    "'active', 'fixed_posture', 'elbow_up' or 'damped'.");
     strategy.def("__repr__", [](const nm::RedundancyStrategy& s) { return "<natmotion." + s.name() + " strategy>"; });
 
-    py::class_<PyActiveStrategy, nm::RedundancyStrategy, std::shared_ptr<PyActiveStrategy>> active(
-        m, "ActiveStrategy", R"doc(
+    py::class_<PyActiveStrategy, nm::RedundancyStrategy, std::shared_ptr<PyActiveStrategy>> active(m, "ActiveStrategy",
+                                                                                                   R"doc(
 The 'active' strategy: gradient descent (20) on a posture measure c(q) (any weighted
 combination, eq. 18), F_p = -kd (qd - v w_des), w_des = -(kp/kd) grad c, v = min(1, w_max/|w_des|).
 
@@ -144,27 +142,28 @@ gains: SentisGains. timing: GradientTiming.
                    }
                    return std::make_shared<PyActiveStrategy>(robot, r, pm, gains_arg(g), timing_arg(timing));
                }),
-               "robot"_a, "measure"_a, "gains"_a = nm::SentisGains{},
-               "timing"_a = nm::GradientTiming::zero_order_hold,
+               "robot"_a, "measure"_a, "gains"_a = nm::SentisGains{}, "timing"_a = nm::GradientTiming::zero_order_hold,
                "ActiveStrategy(robot, measure, gains=SentisGains(), timing=GradientTiming.zero_order_hold).");
     active.def_property_readonly(
         "measure",
         [](const PyActiveStrategy& s) {
             Robot* r = s.robot.cast<Robot*>();
-            py::object out = py::cast(new PyMeasure{r, s.friction, s.measure()}, py::return_value_policy::take_ownership);
+            py::object out =
+                py::cast(new PyMeasure{r, s.friction, s.measure()}, py::return_value_policy::take_ownership);
             py::detail::keep_alive_impl(out, s.robot);
             return out;
         },
         "A copy of the measure the strategy descends (evaluated on the robot's workspace).");
-    active.def_property_readonly("robot", [](const PyActiveStrategy& s) { return s.robot; },
-                                 "The Robot the strategy was made for.");
+    active.def_property_readonly(
+        "robot", [](const PyActiveStrategy& s) { return s.robot; }, "The Robot the strategy was made for.");
     active.def_property_readonly(
         "gains", [](const PyActiveStrategy& s) { return nm::SentisGains(s.gains()); }, "The SentisGains (a copy).");
     active.def_property_readonly("timing", &nm::ActiveStrategy::timing, "The GradientTiming.");
     active.def_property_readonly("last_value", &nm::ActiveStrategy::last_value,
                                  "Measure value c(q) at the last gradient evaluation (0 before any).");
-    active.def_property_readonly("last_gradient", [](const PyActiveStrategy& s) { return vector_out(s.last_gradient()); },
-                                 "Measure gradient dc/dq (n,) at the last evaluation, per [rad] (zeros before any).");
+    active.def_property_readonly(
+        "last_gradient", [](const PyActiveStrategy& s) { return vector_out(s.last_gradient()); },
+        "Measure gradient dc/dq (n,) at the last evaluation, per [rad] (zeros before any).");
 
     py::class_<nm::FixedPostureStrategy, nm::RedundancyStrategy, std::shared_ptr<nm::FixedPostureStrategy>> fixed(
         m, "FixedPostureStrategy", R"doc(
@@ -188,8 +187,9 @@ damping_ratio: zeta (finite, >= 0; default 0.1).
               }),
               "target"_a, "stiffness"_a = 100.0, "damping_ratio"_a = 0.1,
               "FixedPostureStrategy(target [rad], stiffness=100 [Nm/rad], damping_ratio=0.1).");
-    fixed.def_property_readonly("target", [](const nm::FixedPostureStrategy& s) { return vector_out(s.target()); },
-                                "The posture q* (n,), in [rad].");
+    fixed.def_property_readonly(
+        "target", [](const nm::FixedPostureStrategy& s) { return vector_out(s.target()); },
+        "The posture q* (n,), in [rad].");
 
     py::class_<nm::ElbowUpStrategy, nm::RedundancyStrategy, std::shared_ptr<nm::ElbowUpStrategy>> elbow(
         m, "ElbowUpStrategy", R"doc(
@@ -272,13 +272,12 @@ redundancy strategy.
 
 PostureTask(dof, strategy): dof joints (the robot's); strategy: a RedundancyStrategy for dof joints.
 )doc");
-    posture.def(py::init([](int dof, py::object s) {
-                    return std::make_shared<nm::PostureTask>(dof, strategy_arg(s));
-                }),
+    posture.def(py::init([](int dof, py::object s) { return std::make_shared<nm::PostureTask>(dof, strategy_arg(s)); }),
                 "dof"_a, "strategy"_a, "PostureTask(dof, strategy).");
     posture.def_property_readonly("strategy", &nm::PostureTask::strategy, "The RedundancyStrategy.");
-    posture.def_property_readonly("posture_force", [](const nm::PostureTask& t) { return vector_out(t.posture_force()); },
-                                  "F_p of the last evaluation, before projection (n,), in [Nm].");
+    posture.def_property_readonly(
+        "posture_force", [](const nm::PostureTask& t) { return vector_out(t.posture_force()); },
+        "F_p of the last evaluation, before projection (n,), in [Nm].");
 
     // --- NullSpaceController --------------------------------------------------------------------
     py::class_<PyController, std::shared_ptr<PyController>> controller(m, "NullSpaceController", R"doc(
@@ -332,25 +331,24 @@ compute() evaluates into the controller's own workspace; the quantities of the l
             c.begin_step(to_vector(q, "q", n), to_vector(qd, "qd", n));
         },
         "q"_a, "qd"_a, "Start a control period at (q, qd): forwards to the tasks (zero-order-hold gradients).");
-    controller.def_property_readonly("torque", [](const PyController& c) { return vector_out(c.torque()); },
-                                     "Gamma of the last evaluation (n,), in [Nm]. After a Simulation step of the "
-                                     "controller's own model this is Gamma - (b + g): the simulation lets b + g "
-                                     "cancel and does not compute them (call compute() for Gamma itself).");
+    controller.def_property_readonly(
+        "torque", [](const PyController& c) { return vector_out(c.torque()); },
+        "Gamma of the last evaluation (n,), in [Nm]. After a Simulation step of the "
+        "controller's own model this is Gamma - (b + g): the simulation lets b + g "
+        "cancel and does not compute them (call compute() for Gamma itself).");
     controller.def(
-        "task_torque",
-        [](const PyController& c, int k) { return vector_out(c.task_torque(task_index(c, k))); }, "k"_a,
+        "task_torque", [](const PyController& c, int k) { return vector_out(c.task_torque(task_index(c, k))); }, "k"_a,
         "Projected torque of task k alone, J_{k|prec}^T F_{k|prec} (n,), in [Nm], from the last evaluation "
         "(without its b + g share after a Simulation step, see torque).");
     controller.def(
-        "nullspace_after",
-        [](const PyController& c, int k) { return matrix_out(c.nullspace_after(task_index(c, k))); }, "k"_a,
-        "N_prec after task k (n, n): the null space left to the tasks below it, from the last evaluation.");
+        "nullspace_after", [](const PyController& c, int k) { return matrix_out(c.nullspace_after(task_index(c, k))); },
+        "k"_a, "N_prec after task k (n, n): the null space left to the tasks below it, from the last evaluation.");
     controller.def_property_readonly(
         "tasks", [](const PyController& c) { return c.tasks(); }, "The tasks, highest priority first.");
-    controller.def_property_readonly("robot", [](const PyController& c) { return c.robot; },
-                                     "The Robot the controller was made for.");
-    controller.def_property_readonly("dof", [](const PyController& c) { return c.model()->dof(); },
-                                     "Number of joints (n).");
+    controller.def_property_readonly(
+        "robot", [](const PyController& c) { return c.robot; }, "The Robot the controller was made for.");
+    controller.def_property_readonly(
+        "dof", [](const PyController& c) { return c.model()->dof(); }, "Number of joints (n).");
     controller.def("__repr__", [](const PyController& c) {
         std::string s = "<natmotion.NullSpaceController";
         for (std::size_t k = 0; k < c.tasks().size(); ++k) s += (k ? ", " : " [") + c.tasks()[k]->name();

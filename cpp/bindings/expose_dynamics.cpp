@@ -96,38 +96,52 @@ damped flags).
         os_class.def_property_readonly(name, getter, doc);
     };
     os_prop("q", [](const OperationalSpace& o) { return vector_out(o.q); }, "Configuration q, in [rad] (n,).");
-    os_prop("tool_pose", [](const OperationalSpace& o) { return matrix_out(o.tool_pose); },
-            "Tool frame in the base frame, 4x4 homogeneous transform (position in [m]).");
-    os_prop("jacobian", [](const OperationalSpace& o) { return matrix_out(o.jacobian); },
-            "J = [Jv; Jw] of the tool point in the base frame (6, n); Jv in [m/rad], Jw in [1].");
-    os_prop("mass_matrix", [](const OperationalSpace& o) { return matrix_out(o.mass_matrix); },
-            "Joint-space mass matrix A(q) (n, n), in [kg m^2].");
-    os_prop("lambda_v_inv", [](const OperationalSpace& o) { return matrix_out(o.lambda_v_inv); },
-            "Lambda_v^-1 = Jv A^-1 Jv^T (3, 3), in [1/kg].");
-    os_prop("lambda_w_inv", [](const OperationalSpace& o) { return matrix_out(o.lambda_w_inv); },
-            "Lambda_w^-1 = Jw A^-1 Jw^T (3, 3), in [1/(kg m^2)].");
-    os_prop("lambda_v", [](const OperationalSpace& o) { return matrix_out(o.lambda_v); },
-            "Tool mass matrix Lambda_v (3, 3), in [kg] (singularity-damped inverse of lambda_v_inv).");
-    os_prop("lambda_w", [](const OperationalSpace& o) { return matrix_out(o.lambda_w); },
-            "Tool rotational inertia Lambda_w (3, 3), in [kg m^2] (singularity-damped).");
-    os_prop("lambda_inv", [](const OperationalSpace& o) { return matrix_out(o.lambda_inv); },
-            "Full Lambda^-1 = J A^-1 J^T (6, 6), linear block first.");
-    os_prop("lambda_", [](const OperationalSpace& o) { return matrix_out(o.lambda); },
-            "Full 6x6 operational-space inertia Lambda (singularity-damped inverse of lambda_inv).");
-    os_prop("jv_bar", [](const OperationalSpace& o) { return matrix_out(o.jv_bar); },
-            "Dynamically consistent inverse Jv_bar = A^-1 Jv^T Lambda_v (n, 3), in [rad/m].");
-    os_prop("jw_bar", [](const OperationalSpace& o) { return matrix_out(o.jw_bar); },
-            "Dynamically consistent inverse Jw_bar = A^-1 Jw^T Lambda_w (n, 3).");
-    os_prop("j_bar", [](const OperationalSpace& o) { return matrix_out(o.j_bar); },
-            "Dynamically consistent inverse of the full task J_bar = A^-1 J^T Lambda (n, 6).");
-    os_prop("nullspace", [](const OperationalSpace& o) { return matrix_out(o.nullspace); },
-            "Dynamically consistent null-space projector N = I - J_bar J (n, n).");
-    os_prop("damped_v", [](const OperationalSpace& o) { return o.damped_v; },
-            "True when Lambda_v is damped (an eigenvalue of lambda_v_inv is below the singular threshold).");
-    os_prop("damped_w", [](const OperationalSpace& o) { return o.damped_w; },
-            "True when Lambda_w is damped.");
-    os_prop("damped", [](const OperationalSpace& o) { return o.damped; },
-            "True when the full Lambda is damped (the configuration is at or near a singularity).");
+    os_prop(
+        "tool_pose", [](const OperationalSpace& o) { return matrix_out(o.tool_pose); },
+        "Tool frame in the base frame, 4x4 homogeneous transform (position in [m]).");
+    os_prop(
+        "jacobian", [](const OperationalSpace& o) { return matrix_out(o.jacobian); },
+        "J = [Jv; Jw] of the tool point in the base frame (6, n); Jv in [m/rad], Jw in [1].");
+    os_prop(
+        "mass_matrix", [](const OperationalSpace& o) { return matrix_out(o.mass_matrix); },
+        "Joint-space mass matrix A(q) (n, n), in [kg m^2].");
+    os_prop(
+        "lambda_v_inv", [](const OperationalSpace& o) { return matrix_out(o.lambda_v_inv); },
+        "Lambda_v^-1 = Jv A^-1 Jv^T (3, 3), in [1/kg].");
+    os_prop(
+        "lambda_w_inv", [](const OperationalSpace& o) { return matrix_out(o.lambda_w_inv); },
+        "Lambda_w^-1 = Jw A^-1 Jw^T (3, 3), in [1/(kg m^2)].");
+    os_prop(
+        "lambda_v", [](const OperationalSpace& o) { return matrix_out(o.lambda_v); },
+        "Tool mass matrix Lambda_v (3, 3), in [kg] (singularity-damped inverse of lambda_v_inv).");
+    os_prop(
+        "lambda_w", [](const OperationalSpace& o) { return matrix_out(o.lambda_w); },
+        "Tool rotational inertia Lambda_w (3, 3), in [kg m^2] (singularity-damped).");
+    os_prop(
+        "lambda_inv", [](const OperationalSpace& o) { return matrix_out(o.lambda_inv); },
+        "Full Lambda^-1 = J A^-1 J^T (6, 6), linear block first.");
+    os_prop(
+        "lambda_", [](const OperationalSpace& o) { return matrix_out(o.lambda); },
+        "Full 6x6 operational-space inertia Lambda (singularity-damped inverse of lambda_inv).");
+    os_prop(
+        "jv_bar", [](const OperationalSpace& o) { return matrix_out(o.jv_bar); },
+        "Dynamically consistent inverse Jv_bar = A^-1 Jv^T Lambda_v (n, 3), in [rad/m].");
+    os_prop(
+        "jw_bar", [](const OperationalSpace& o) { return matrix_out(o.jw_bar); },
+        "Dynamically consistent inverse Jw_bar = A^-1 Jw^T Lambda_w (n, 3).");
+    os_prop(
+        "j_bar", [](const OperationalSpace& o) { return matrix_out(o.j_bar); },
+        "Dynamically consistent inverse of the full task J_bar = A^-1 J^T Lambda (n, 6).");
+    os_prop(
+        "nullspace", [](const OperationalSpace& o) { return matrix_out(o.nullspace); },
+        "Dynamically consistent null-space projector N = I - J_bar J (n, n).");
+    os_prop(
+        "damped_v", [](const OperationalSpace& o) { return o.damped_v; },
+        "True when Lambda_v is damped (an eigenvalue of lambda_v_inv is below the singular threshold).");
+    os_prop("damped_w", [](const OperationalSpace& o) { return o.damped_w; }, "True when Lambda_w is damped.");
+    os_prop(
+        "damped", [](const OperationalSpace& o) { return o.damped; },
+        "True when the full Lambda is damped (the configuration is at or near a singularity).");
     os_class.def(
         "as_dict",
         [](const OperationalSpace& o) {
@@ -206,8 +220,7 @@ damped flags).
             nm::compute_coriolis(*r.model, *w, qv, qdv);
             return vector_out(w->coriolis);
         },
-        "q"_a, "qd"_a,
-        "Coriolis and centrifugal torques b(q, qd) = C(q, qd) qd (n,), in [Nm]; qd in [rad/s].");
+        "q"_a, "qd"_a, "Coriolis and centrifugal torques b(q, qd) = C(q, qd) qd (n,), in [Nm]; qd in [rad/s].");
     robot.def(
         "gravity_torque",
         [](const Robot& r, py::handle q) {
@@ -224,14 +237,16 @@ damped flags).
         [](const Robot& r, py::handle q) {
             return derivatives(r, q, [](const nm::Data& d) -> const auto& { return d.dmass_dq; });
         },
-        "q"_a, "Analytic partial derivatives of A(q): array (n, n, n) with [k] = dA/dq_k, in [kg m^2/rad]. Releases the "
+        "q"_a,
+        "Analytic partial derivatives of A(q): array (n, n, n) with [k] = dA/dq_k, in [kg m^2/rad]. Releases the "
         "GIL while it computes.");
     robot.def(
         "jacobian_derivatives",
         [](const Robot& r, py::handle q) {
             return derivatives(r, q, [](const nm::Data& d) -> const auto& { return d.djacobian_dq; });
         },
-        "q"_a, "Analytic partial derivatives of the tool Jacobian: array (n, 6, n) with [k] = dJ/dq_k. Releases the GIL "
+        "q"_a,
+        "Analytic partial derivatives of the tool Jacobian: array (n, 6, n) with [k] = dJ/dq_k. Releases the GIL "
         "while it computes.");
 }
 

@@ -23,11 +23,12 @@ py::object friction_eval(const nm::FrictionModel& f, py::handle qd_obj, std::opt
         }
     } else if (a.ndim() == 0 || a.shape(a.ndim() - 1) != dof) {
         if (a.ndim() == 1) {
-            throw py::value_error("qd must have " + std::to_string(dof) + " entries, got " + std::to_string(a.shape(0)));
+            throw py::value_error("qd must have " + std::to_string(dof) + " entries, got " +
+                                  std::to_string(a.shape(0)));
         }
-        throw py::value_error("qd must have " + std::to_string(dof) + " entries along its last axis, got " +
-                              (a.ndim() == 0 ? std::string("a scalar (pass joint= for one joint)")
-                                             : "shape " + shape_string(a)));
+        throw py::value_error(
+            "qd must have " + std::to_string(dof) + " entries along its last axis, got " +
+            (a.ndim() == 0 ? std::string("a scalar (pass joint= for one joint)") : "shape " + shape_string(a)));
     }
     check_finite(a, "qd");
     std::vector<py::ssize_t> shape(a.shape(), a.shape() + a.ndim());
@@ -115,10 +116,12 @@ tau_max must be finite and >= 0, beta finite and > 0.
              }),
              "tau_max"_a, "beta"_a = nm::AtanFriction::kDefaultBeta,
              "Per-joint tau_max [Nm] (array); beta [s/rad]: scalar or array of the same length.");
-    atan.def_property_readonly("tau_max", [](const nm::AtanFriction& f) { return vector_out(f.tau_max()); },
-                               "Sliding torque per joint, in [Nm].");
-    atan.def_property_readonly("beta", [](const nm::AtanFriction& f) { return vector_out(f.beta()); },
-                               "Slope parameter per joint, in [s/rad].");
+    atan.def_property_readonly(
+        "tau_max", [](const nm::AtanFriction& f) { return vector_out(f.tau_max()); },
+        "Sliding torque per joint, in [Nm].");
+    atan.def_property_readonly(
+        "beta", [](const nm::AtanFriction& f) { return vector_out(f.beta()); },
+        "Slope parameter per joint, in [s/rad].");
 
     py::class_<nm::CoulombViscousFriction, nm::FrictionModel, std::shared_ptr<nm::CoulombViscousFriction>> cv(
         m, "CoulombViscousFriction", R"doc(
@@ -156,10 +159,12 @@ smoothing: smoothing speed in [rad/s] (finite, >= 0); 0 gives the sign function,
         },
         "robot"_a, "smoothing"_a = 1e-3,
         "The friction the robot's URDF states: coulomb = robot.urdf_friction, viscous = robot.urdf_damping.");
-    cv.def_property_readonly("coulomb", [](const nm::CoulombViscousFriction& f) { return vector_out(f.coulomb()); },
-                             "Coulomb torque per joint, in [Nm].");
-    cv.def_property_readonly("viscous", [](const nm::CoulombViscousFriction& f) { return vector_out(f.viscous()); },
-                             "Viscous coefficient per joint, in [Nm s/rad].");
+    cv.def_property_readonly(
+        "coulomb", [](const nm::CoulombViscousFriction& f) { return vector_out(f.coulomb()); },
+        "Coulomb torque per joint, in [Nm].");
+    cv.def_property_readonly(
+        "viscous", [](const nm::CoulombViscousFriction& f) { return vector_out(f.viscous()); },
+        "Viscous coefficient per joint, in [Nm s/rad].");
     cv.def_property_readonly("smoothing", &nm::CoulombViscousFriction::smoothing,
                              "Smoothing speed of the Coulomb part, in [rad/s] (0: sign function).");
 }

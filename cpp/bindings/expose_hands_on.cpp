@@ -16,7 +16,8 @@ namespace {
 //! A RobotTorqueController with its own workspace (used under the GIL, like a Robot).
 struct PyTorqueController {
     PyTorqueController(std::shared_ptr<const nm::RobotModel> m, nm::NullSpaceImpedance impedance,
-                       std::shared_ptr<const nm::FrictionModel> friction = nullptr, nm::TorqueCompensation compensation = {})
+                       std::shared_ptr<const nm::FrictionModel> friction = nullptr,
+                       nm::TorqueCompensation compensation = {})
         : controller(m, impedance, std::move(friction), compensation), data(std::make_unique<nm::Data>(std::move(m))) {}
 
     nm::RobotTorqueController controller;
@@ -54,37 +55,38 @@ self_motion_friction: the robot supplies the friction the arm's self-motion adds
 being the plant's: "measured" (N qd), "commanded" (the step's self-motion velocity) or "off";
 tool_acceleration_compensation: it adds J^T (-Lambda dJ/dt qd) (robot_torque.hpp).
 )doc");
-    hands_on.def(py::init([](py::object robot, py::object friction, py::object step, py::object fixed_target,
-                             double null_stiffness, double null_damping_ratio, double null_damping_stiffness,
-                             double hand_stiffness, double hand_damping, double hand_tilt_stiffness,
-                             double hand_tilt_damping, double dt, int substeps, int record_every, py::handle tool_axis,
-                             const std::string& self_motion_friction, bool tool_acceleration_compensation) {
-                     const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
-                     auto f = shared_arg<nm::FrictionModel>(friction, "friction", "a FrictionModel or None", true);
-                     auto s = shared_arg<nm::RealtimeStep>(step, "step", "a RealtimeStep or None", true);
-                     Vector target;
-                     if (!fixed_target.is_none()) target = to_vector(fixed_target, "fixed_target", r.dof());
-                     if (!s && fixed_target.is_none()) throw py::value_error("give a step or a fixed_target");
-                     nm::NullSpaceImpedance ns{null_stiffness, null_damping_ratio, null_damping_stiffness};
-                     nm::HandImpedance hand{hand_stiffness, hand_damping, hand_tilt_stiffness, hand_tilt_damping};
-                     nm::HandsOnOptions o;
-                     o.dt = dt;
-                     o.substeps = substeps;
-                     o.record_every = record_every;
-                     o.tool_axis = to_vector(tool_axis, "tool_axis", 3);
-                     o.robot_compensation = nm::TorqueCompensation{self_motion_friction_arg(self_motion_friction),
-                                                                   tool_acceleration_compensation};
-                     return std::make_shared<nm::HandsOnSimulation>(r.model, f, s, target, ns, hand, o);
-                 }),
-                 "robot"_a, py::kw_only(), "friction"_a = py::none(), "step"_a = py::none(), "fixed_target"_a = py::none(),
-                 "null_stiffness"_a = 100.0, "null_damping_ratio"_a = 0.1, "null_damping_stiffness"_a = 100.0,
-                 "hand_stiffness"_a = 300.0, "hand_damping"_a = 15.0, "hand_tilt_stiffness"_a = 2.0,
-                 "hand_tilt_damping"_a = 0.1, "dt"_a = 1e-3, "substeps"_a = 2, "record_every"_a = 10,
-                 "tool_axis"_a = py::make_tuple(0.0, 0.0, 1.0),
-                 "self_motion_friction"_a = self_motion_friction_name(nm::TorqueCompensation{}.self_motion_friction),
-                 "tool_acceleration_compensation"_a = nm::TorqueCompensation{}.tool_acceleration);
-    hands_on.def("reset", [](nm::HandsOnSimulation& h, py::handle q) { h.reset(to_vector(q, "q", h.q().size())); },
-                 "q"_a, "The arm at rest at q [rad] (the step reset there).");
+    hands_on.def(
+        py::init([](py::object robot, py::object friction, py::object step, py::object fixed_target,
+                    double null_stiffness, double null_damping_ratio, double null_damping_stiffness,
+                    double hand_stiffness, double hand_damping, double hand_tilt_stiffness, double hand_tilt_damping,
+                    double dt, int substeps, int record_every, py::handle tool_axis,
+                    const std::string& self_motion_friction, bool tool_acceleration_compensation) {
+            const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
+            auto f = shared_arg<nm::FrictionModel>(friction, "friction", "a FrictionModel or None", true);
+            auto s = shared_arg<nm::RealtimeStep>(step, "step", "a RealtimeStep or None", true);
+            Vector target;
+            if (!fixed_target.is_none()) target = to_vector(fixed_target, "fixed_target", r.dof());
+            if (!s && fixed_target.is_none()) throw py::value_error("give a step or a fixed_target");
+            nm::NullSpaceImpedance ns{null_stiffness, null_damping_ratio, null_damping_stiffness};
+            nm::HandImpedance hand{hand_stiffness, hand_damping, hand_tilt_stiffness, hand_tilt_damping};
+            nm::HandsOnOptions o;
+            o.dt = dt;
+            o.substeps = substeps;
+            o.record_every = record_every;
+            o.tool_axis = to_vector(tool_axis, "tool_axis", 3);
+            o.robot_compensation =
+                nm::TorqueCompensation{self_motion_friction_arg(self_motion_friction), tool_acceleration_compensation};
+            return std::make_shared<nm::HandsOnSimulation>(r.model, f, s, target, ns, hand, o);
+        }),
+        "robot"_a, py::kw_only(), "friction"_a = py::none(), "step"_a = py::none(), "fixed_target"_a = py::none(),
+        "null_stiffness"_a = 100.0, "null_damping_ratio"_a = 0.1, "null_damping_stiffness"_a = 100.0,
+        "hand_stiffness"_a = 300.0, "hand_damping"_a = 15.0, "hand_tilt_stiffness"_a = 2.0, "hand_tilt_damping"_a = 0.1,
+        "dt"_a = 1e-3, "substeps"_a = 2, "record_every"_a = 10, "tool_axis"_a = py::make_tuple(0.0, 0.0, 1.0),
+        "self_motion_friction"_a = self_motion_friction_name(nm::TorqueCompensation{}.self_motion_friction),
+        "tool_acceleration_compensation"_a = nm::TorqueCompensation{}.tool_acceleration);
+    hands_on.def(
+        "reset", [](nm::HandsOnSimulation& h, py::handle q) { h.reset(to_vector(q, "q", h.q().size())); }, "q"_a,
+        "The arm at rest at q [rad] (the step reset there).");
     hands_on.def(
         "run",
         [](nm::HandsOnSimulation& h, py::array_t<double, py::array::c_style | py::array::forcecast> position,
@@ -127,10 +129,13 @@ tool_acceleration_compensation: it adds J^T (-Lambda dJ/dt qd) (robot_torque.hpp
         "'mean_commanded_self_motion_speed', 'max_commanded_self_motion_speed' [rad/s], and the mean joint friction "
         "power 'friction_power' = tau_f . qd and 'self_motion_friction_power' = tau_f . qd_s [W]}. Releases the GIL "
         "while it runs: meanwhile no other thread may use this HandsOnSimulation or its step.");
-    hands_on.def_property_readonly("q", [](const nm::HandsOnSimulation& h) { return vector_out(h.q()); }, "Arm q [rad].");
-    hands_on.def_property_readonly("qd", [](const nm::HandsOnSimulation& h) { return vector_out(h.qd()); }, "Arm qd [rad/s].");
-    hands_on.def_property_readonly("q_desired", [](const nm::HandsOnSimulation& h) { return vector_out(h.q_desired()); },
-                                   "Last null-space target q_D [rad].");
+    hands_on.def_property_readonly(
+        "q", [](const nm::HandsOnSimulation& h) { return vector_out(h.q()); }, "Arm q [rad].");
+    hands_on.def_property_readonly(
+        "qd", [](const nm::HandsOnSimulation& h) { return vector_out(h.qd()); }, "Arm qd [rad/s].");
+    hands_on.def_property_readonly(
+        "q_desired", [](const nm::HandsOnSimulation& h) { return vector_out(h.q_desired()); },
+        "Last null-space target q_D [rad].");
 
     py::class_<PyTorqueController> torque_controller(m, "RobotTorqueController", R"doc(
 The robot's own 1 kHz joint-torque law: tau_cmd = b + g + N^T (K (q_D - q) - D qd), D_i = 2 zeta
@@ -141,28 +146,29 @@ control period. The same law drives HandsOnSimulation's arm.
 RobotTorqueController(robot, *, stiffness=100 [Nm/rad], damping_ratio=0.1, damping_stiffness=100 [Nm/rad],
 friction=None, self_motion_friction="off", tool_acceleration=False).
 )doc");
-    torque_controller.def(py::init([](py::object robot, double stiffness, double damping_ratio, double damping_stiffness,
-                                      py::object friction, const std::string& self_motion_friction,
-                                      bool tool_acceleration) {
-                              const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
-                              auto f = shared_arg<nm::FrictionModel>(friction, "friction", "a FrictionModel or None", true);
-                              return std::make_unique<PyTorqueController>(
-                                  r.model, nm::NullSpaceImpedance{stiffness, damping_ratio, damping_stiffness}, f,
-                                  nm::TorqueCompensation{self_motion_friction_arg(self_motion_friction), tool_acceleration});
-                          }),
-                          "robot"_a, py::kw_only(), "stiffness"_a = 100.0, "damping_ratio"_a = 0.1,
-                          "damping_stiffness"_a = 100.0, "friction"_a = py::none(),
-                          "self_motion_friction"_a = self_motion_friction_name(nm::TorqueCompensation{}.self_motion_friction),
-                          "tool_acceleration"_a = nm::TorqueCompensation{}.tool_acceleration,
-                          "friction: the robot's model of its joint friction (None: none) for self_motion_friction: "
-                          "tau += tau_f(qd_h + qd_s) - tau_f(qd_h), qd_s the measured ('measured') or the step's "
-                          "('commanded') self-motion velocity, or 'off'; "
-                          "tool_acceleration: tau += J^T (-Lambda dJ/dt qd) (robot_torque.hpp).");
+    torque_controller.def(
+        py::init([](py::object robot, double stiffness, double damping_ratio, double damping_stiffness,
+                    py::object friction, const std::string& self_motion_friction, bool tool_acceleration) {
+            const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
+            auto f = shared_arg<nm::FrictionModel>(friction, "friction", "a FrictionModel or None", true);
+            return std::make_unique<PyTorqueController>(
+                r.model, nm::NullSpaceImpedance{stiffness, damping_ratio, damping_stiffness}, f,
+                nm::TorqueCompensation{self_motion_friction_arg(self_motion_friction), tool_acceleration});
+        }),
+        "robot"_a, py::kw_only(), "stiffness"_a = 100.0, "damping_ratio"_a = 0.1, "damping_stiffness"_a = 100.0,
+        "friction"_a = py::none(),
+        "self_motion_friction"_a = self_motion_friction_name(nm::TorqueCompensation{}.self_motion_friction),
+        "tool_acceleration"_a = nm::TorqueCompensation{}.tool_acceleration,
+        "friction: the robot's model of its joint friction (None: none) for self_motion_friction: "
+        "tau += tau_f(qd_h + qd_s) - tau_f(qd_h), qd_s the measured ('measured') or the step's "
+        "('commanded') self-motion velocity, or 'off'; "
+        "tool_acceleration: tau += J^T (-Lambda dJ/dt qd) (robot_torque.hpp).");
     torque_controller.def(
         "torque",
         [](PyTorqueController& c, py::handle q, py::handle qd, py::handle q_desired) {
             const int n = c.controller.dof();
-            const Vector qv = to_vector(q, "q", n), qdv = to_vector(qd, "qd", n), target = to_vector(q_desired, "q_desired", n);
+            const Vector qv = to_vector(q, "q", n), qdv = to_vector(qd, "qd", n),
+                         target = to_vector(q_desired, "q_desired", n);
             c.controller.compute(*c.data, qv, qdv, target);
             return vector_out(c.controller.torque());
         },
@@ -184,22 +190,23 @@ friction=None, self_motion_friction="off", tool_acceleration=False).
             const nm::StepStatus status =
                 step.step(Eigen::Vector3d(pose.p.x(), pose.p.y(), pose.p.z()), Eigen::Vector4d(w, x, y, z), qv.data());
             c.controller.compute(*c.data, qv, qdv, step.q_desired(), step.self_motion_velocity());
-            return py::make_tuple(vector_out(c.controller.torque()),
-                                  py::reinterpret_borrow<py::object>(status_objects()[static_cast<std::size_t>(status)]));
+            return py::make_tuple(
+                vector_out(c.controller.torque()),
+                py::reinterpret_borrow<py::object>(status_objects()[static_cast<std::size_t>(status)]));
         },
         "step"_a, "q"_a, "qd"_a,
         "One control period as on the robot: the tool pose measured by the robot's model at q feeds the "
         "RealtimeStep (q as its measured q), whose q_desired is the target of tau_cmd. Returns (tau_cmd (n,) in "
         "[Nm], StepStatus).");
-    torque_controller.def_property_readonly("stiffness", [](const PyTorqueController& c) { return c.controller.impedance().stiffness; },
-                                            "K, in [Nm/rad].");
-    torque_controller.def_property_readonly("damping_ratio", [](const PyTorqueController& c) { return c.controller.impedance().damping_ratio; },
-                                            "zeta.");
-    torque_controller.def_property_readonly("damping_stiffness",
-                                            [](const PyTorqueController& c) { return c.controller.impedance().damping_stiffness; },
-                                            "K_d of the damping law, in [Nm/rad].");
-    torque_controller.def_property_readonly("dof", [](const PyTorqueController& c) { return c.controller.dof(); },
-                                            "Number of joints (n).");
+    torque_controller.def_property_readonly(
+        "stiffness", [](const PyTorqueController& c) { return c.controller.impedance().stiffness; }, "K, in [Nm/rad].");
+    torque_controller.def_property_readonly(
+        "damping_ratio", [](const PyTorqueController& c) { return c.controller.impedance().damping_ratio; }, "zeta.");
+    torque_controller.def_property_readonly(
+        "damping_stiffness", [](const PyTorqueController& c) { return c.controller.impedance().damping_stiffness; },
+        "K_d of the damping law, in [Nm/rad].");
+    torque_controller.def_property_readonly(
+        "dof", [](const PyTorqueController& c) { return c.controller.dof(); }, "Number of joints (n).");
     torque_controller.def("__repr__", [](const PyTorqueController& c) {
         const nm::NullSpaceImpedance& i = c.controller.impedance();
         return "RobotTorqueController(stiffness=" + number(i.stiffness) + ", damping_ratio=" + number(i.damping_ratio) +
@@ -228,7 +235,8 @@ HandImpedance(stiffness=300 [N/m], damping=15 [N s/m], tilt_stiffness=2 [Nm/rad]
         "wrench",
         [](const nm::HandImpedance& h, py::handle tool_position, py::handle tool_axis, py::handle tool_twist,
            py::handle hand_position, py::handle hand_velocity, py::handle normal) {
-            const Eigen::Vector3d p = to_vector(tool_position, "tool_position", 3), a = to_vector(tool_axis, "tool_axis", 3);
+            const Eigen::Vector3d p = to_vector(tool_position, "tool_position", 3),
+                                  a = to_vector(tool_axis, "tool_axis", 3);
             const Eigen::Matrix<double, 6, 1> twist = to_vector(tool_twist, "tool_twist", 6);
             const Eigen::Vector3d hp = to_vector(hand_position, "hand_position", 3),
                                   hv = to_vector(hand_velocity, "hand_velocity", 3), n = to_vector(normal, "normal", 3);

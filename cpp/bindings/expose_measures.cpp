@@ -112,9 +112,12 @@ py::tuple kind_descriptions() {
         if (k.exponent) parameters["exponent"] = py::dict("default"_a = 1, "values"_a = py::make_tuple(1, -1));
         if (k.speed.used) parameters["speed"] = parameter_dict(k.speed);
         if (k.margin.used) parameters["margin"] = parameter_dict(k.margin);
-        const char* block = k.block == nm::MeasureBlock::linear ? "linear" : k.block == nm::MeasureBlock::angular ? "angular" : nullptr;
+        const char* block = k.block == nm::MeasureBlock::linear    ? "linear"
+                            : k.block == nm::MeasureBlock::angular ? "angular"
+                                                                   : nullptr;
         kinds.append(py::dict("name"_a = k.name, "value"_a = k.value, "equation"_a = k.equation,
-                              "value_unit"_a = k.value_unit, "block"_a = block ? py::object(py::str(block)) : py::none(),
+                              "value_unit"_a = k.value_unit,
+                              "block"_a = block ? py::object(py::str(block)) : py::none(),
                               "uses_friction"_a = k.uses_friction(), "parameters"_a = parameters));
     }
     return py::tuple(kinds);
@@ -124,8 +127,8 @@ py::tuple kind_descriptions() {
 std::string kinds_doc() {
     std::string doc;
     for (const nm::MeasureKindTraits& k : nm::kMeasureKinds) {
-        doc += "  " + std::string(k.name) + ": " + k.value + (*k.equation ? std::string(" ") + k.equation : std::string()) +
-               ", [" + k.value_unit + "]\n";
+        doc += "  " + std::string(k.name) + ": " + k.value +
+               (*k.equation ? std::string(" ") + k.equation : std::string()) + ", [" + k.value_unit + "]\n";
     }
     return doc;
 }
@@ -177,18 +180,22 @@ void bind_measures(py::module_& m) {
     term.def_property_readonly("kind", &nm::MeasureTerm::name,
                                "The term's kind: the name of its entry in MeasureTerm.KINDS.");
     term.def_property_readonly("name", &nm::MeasureTerm::name, "Same as kind.");
-    term.def_property_readonly("weight", [](const nm::MeasureTerm& t) { return t.weight; },
-                               "Weight of the term in the measure.");
-    term.def_property_readonly("scale", [](const nm::MeasureTerm& t) { return t.scale; },
-                               "The term enters as weight * value / scale (1 unless set by Measure.normalize_at).");
-    term.def_property_readonly("direction", [](const nm::MeasureTerm& t) { return vector_out(t.direction); },
-                               "Unit direction u in the base frame (3,) (directional kinds; x otherwise).");
-    term.def_property_readonly("exponent", [](const nm::MeasureTerm& t) { return t.exponent; },
-                               "+1 or -1 (directional mass/inertia).");
-    term.def_property_readonly("speed", [](const nm::MeasureTerm& t) { return t.speed; },
-                               "Potential speed of the friction kinds, in [m/s] (force) or [rad/s] (torque).");
-    term.def_property_readonly("margin", [](const nm::MeasureTerm& t) { return t.margin; },
-                               "joint_limits: margin as a fraction of each joint's range.");
+    term.def_property_readonly(
+        "weight", [](const nm::MeasureTerm& t) { return t.weight; }, "Weight of the term in the measure.");
+    term.def_property_readonly(
+        "scale", [](const nm::MeasureTerm& t) { return t.scale; },
+        "The term enters as weight * value / scale (1 unless set by Measure.normalize_at).");
+    term.def_property_readonly(
+        "direction", [](const nm::MeasureTerm& t) { return vector_out(t.direction); },
+        "Unit direction u in the base frame (3,) (directional kinds; x otherwise).");
+    term.def_property_readonly(
+        "exponent", [](const nm::MeasureTerm& t) { return t.exponent; }, "+1 or -1 (directional mass/inertia).");
+    term.def_property_readonly(
+        "speed", [](const nm::MeasureTerm& t) { return t.speed; },
+        "Potential speed of the friction kinds, in [m/s] (force) or [rad/s] (torque).");
+    term.def_property_readonly(
+        "margin", [](const nm::MeasureTerm& t) { return t.margin; },
+        "joint_limits: margin as a fraction of each joint's range.");
     term.def_property_readonly("uses_friction", &nm::MeasureTerm::uses_friction,
                                "True for the friction kinds (they need a FrictionModel).");
     term.def("__repr__", &term_repr);
@@ -210,7 +217,8 @@ Raises ValueError for an empty or invalid term list or a missing or mis-sized fr
                 "robot"_a, "terms"_a, "friction"_a = py::none(), py::keep_alive<1, 2>(),
                 "Measure(robot, terms, friction=None); see the class documentation.");
     measure.def(
-        "value", [](const PyMeasure& pm, py::handle q) {
+        "value",
+        [](const PyMeasure& pm, py::handle q) {
             const Vector qv = pm.robot->q(q);
             const Robot::Workspace w(*pm.robot);
             const double c = pm.measure.value(*pm.robot->model, *w, qv);
@@ -265,8 +273,8 @@ Raises ValueError for an empty or invalid term list or a missing or mis-sized fr
             return std::vector<nm::MeasureTerm>(pm.measure.terms().begin(), pm.measure.terms().end());
         },
         "Copies of the terms, with their current scales.");
-    measure.def_property_readonly("friction", [](const PyMeasure& pm) { return pm.friction; },
-                                  "The FrictionModel, or None.");
+    measure.def_property_readonly(
+        "friction", [](const PyMeasure& pm) { return pm.friction; }, "The FrictionModel, or None.");
     measure.def_property_readonly(
         "robot", [](const PyMeasure& pm) { return pm.robot; }, py::return_value_policy::reference,
         "The Robot the measure evaluates on.");

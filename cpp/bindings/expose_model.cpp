@@ -129,9 +129,8 @@ they compute, so such calls from several threads run in parallel.
     robot.def_static(
         "from_urdf",
         [](py::object path, std::optional<std::string> base, std::optional<std::string> tip, py::object tool,
-           py::object gravity, std::optional<std::map<std::string, double>> locked, bool strict) {
-            return load(true, path_string(path), base, tip, tool, gravity, locked, strict);
-        },
+           py::object gravity, std::optional<std::map<std::string, double>> locked,
+           bool strict) { return load(true, path_string(path), base, tip, tool, gravity, locked, strict); },
         "path"_a, "base"_a = py::none(), "tip"_a = py::none(), "tool"_a = py::none(), "gravity"_a = py::none(),
         "locked"_a = py::none(), "strict"_a = true,
         (std::string("Load a robot from a URDF file.\n\npath: the URDF file (str or os.PathLike).\n") + kLoadArgs +
@@ -140,9 +139,8 @@ they compute, so such calls from several threads run in parallel.
     robot.def_static(
         "from_urdf_string",
         [](const std::string& xml, std::optional<std::string> base, std::optional<std::string> tip, py::object tool,
-           py::object gravity, std::optional<std::map<std::string, double>> locked, bool strict) {
-            return load(false, xml, base, tip, tool, gravity, locked, strict);
-        },
+           py::object gravity, std::optional<std::map<std::string, double>> locked,
+           bool strict) { return load(false, xml, base, tip, tool, gravity, locked, strict); },
         "xml"_a, "base"_a = py::none(), "tip"_a = py::none(), "tool"_a = py::none(), "gravity"_a = py::none(),
         "locked"_a = py::none(), "strict"_a = true,
         (std::string("Load a robot from URDF text.\n\nxml: the URDF document.\n") + kLoadArgs + ".").c_str());
@@ -150,45 +148,61 @@ they compute, so such calls from several threads run in parallel.
     robot.def_property_readonly("dof", &Robot::dof,
                                 "Number of coordinates (n): the movable chain joints that follow no other joint.");
     robot.def_property_readonly("name", [](const Robot& r) { return r.model->robot_name; }, "The URDF robot name.");
-    robot.def_property_readonly("joint_names", [](const Robot& r) { return r.model->joint_names; },
-                                "Names of the coordinates' joints, base to tip (the order of q).");
-    robot.def_property_readonly("chain_joint_names", [](const Robot& r) { return r.model->chain_joint_names; },
-                                "Names of every movable chain joint, base to tip: the coordinates and the mimic "
-                                "joints coupled to them (docs/robot-model.md 5.3).");
-    robot.def_property_readonly("chain_coordinates", [](const Robot& r) { return r.model->chain_coordinate; },
-                                "For each chain joint (chain_joint_names), the index in q of the coordinate it "
-                                "moves with: q_chain = multiplier * q[index] + offset.");
-    robot.def_property_readonly("uncoupled_followers", [](const Robot& r) { return r.model->uncoupled_followers; },
-                                "Mimic joints off the chain whose leader is a coordinate: locked at their offset (the "
-                                "leader at 0), they do not move with it (a branch the chain cannot carry).");
-    robot.def_property_readonly("base_link", [](const Robot& r) { return r.model->base_link; },
-                                "Base link of the chain (the frame of every Cartesian quantity).");
-    robot.def_property_readonly("tip_link", [](const Robot& r) { return r.model->tip_link; },
-                                "Tip link of the chain (the tool transform follows it).");
-    robot.def_property_readonly("lower_limits", [](const Robot& r) { return vector_out(r.model->lower_limits); },
-                                "Lower position limits (n,), in [rad] ([m] for prismatic); -inf for continuous joints. "
-                                "Coupled mimic joints' limits are translated to their leader and intersected.");
-    robot.def_property_readonly("upper_limits", [](const Robot& r) { return vector_out(r.model->upper_limits); },
-                                "Upper position limits (n,), in [rad] ([m] for prismatic); +inf for continuous joints.");
-    robot.def_property_readonly("velocity_limits", [](const Robot& r) { return vector_out(r.model->velocity_limits); },
-                                "Velocity limits (n,), in [rad/s]; +inf where the URDF gives none. A coupled mimic "
-                                "joint's limit / |multiplier| where smaller.");
-    robot.def_property_readonly("effort_limits", [](const Robot& r) { return vector_out(r.model->effort_limits); },
-                                "Effort limits (n,), in [Nm]; +inf where the URDF gives none.");
-    robot.def_property_readonly("urdf_friction", [](const Robot& r) { return vector_out(r.model->urdf_friction); },
-                                "URDF <dynamics friction> per coordinate (Coulomb), in [Nm]; 0 where absent. A coupled "
-                                "mimic joint adds |multiplier| * its friction.");
-    robot.def_property_readonly("urdf_damping", [](const Robot& r) { return vector_out(r.model->urdf_damping); },
-                                "URDF <dynamics damping> per coordinate (viscous), in [Nm s/rad]; 0 where absent. A "
-                                "coupled mimic joint adds multiplier^2 * its damping.");
-    robot.def_property_readonly("gravity", [](const Robot& r) { return vector_out(r.model->gravity); },
-                                "Gravity acceleration in the base frame (3,), in [m/s^2].");
-    robot.def_property_readonly("tool", [](const Robot& r) { return matrix_out(frame_matrix(r.model->tool)); },
-                                "Tool transform after the tip link, 4x4 homogeneous (position in [m]).");
-    robot.def_property_readonly("moving_mass", [](const Robot& r) { return r.model->moving_mass; },
-                                "Total mass moved by the joints (lumped bodies included), in [kg].");
-    robot.def_property_readonly("lumped_links", [](const Robot& r) { return r.model->lumped_links; },
-                                "Names of the off-chain links lumped into a chain link.");
+    robot.def_property_readonly(
+        "joint_names", [](const Robot& r) { return r.model->joint_names; },
+        "Names of the coordinates' joints, base to tip (the order of q).");
+    robot.def_property_readonly(
+        "chain_joint_names", [](const Robot& r) { return r.model->chain_joint_names; },
+        "Names of every movable chain joint, base to tip: the coordinates and the mimic "
+        "joints coupled to them (docs/robot-model.md 5.3).");
+    robot.def_property_readonly(
+        "chain_coordinates", [](const Robot& r) { return r.model->chain_coordinate; },
+        "For each chain joint (chain_joint_names), the index in q of the coordinate it "
+        "moves with: q_chain = multiplier * q[index] + offset.");
+    robot.def_property_readonly(
+        "uncoupled_followers", [](const Robot& r) { return r.model->uncoupled_followers; },
+        "Mimic joints off the chain whose leader is a coordinate: locked at their offset (the "
+        "leader at 0), they do not move with it (a branch the chain cannot carry).");
+    robot.def_property_readonly(
+        "base_link", [](const Robot& r) { return r.model->base_link; },
+        "Base link of the chain (the frame of every Cartesian quantity).");
+    robot.def_property_readonly(
+        "tip_link", [](const Robot& r) { return r.model->tip_link; },
+        "Tip link of the chain (the tool transform follows it).");
+    robot.def_property_readonly(
+        "lower_limits", [](const Robot& r) { return vector_out(r.model->lower_limits); },
+        "Lower position limits (n,), in [rad] ([m] for prismatic); -inf for continuous joints. "
+        "Coupled mimic joints' limits are translated to their leader and intersected.");
+    robot.def_property_readonly(
+        "upper_limits", [](const Robot& r) { return vector_out(r.model->upper_limits); },
+        "Upper position limits (n,), in [rad] ([m] for prismatic); +inf for continuous joints.");
+    robot.def_property_readonly(
+        "velocity_limits", [](const Robot& r) { return vector_out(r.model->velocity_limits); },
+        "Velocity limits (n,), in [rad/s]; +inf where the URDF gives none. A coupled mimic "
+        "joint's limit / |multiplier| where smaller.");
+    robot.def_property_readonly(
+        "effort_limits", [](const Robot& r) { return vector_out(r.model->effort_limits); },
+        "Effort limits (n,), in [Nm]; +inf where the URDF gives none.");
+    robot.def_property_readonly(
+        "urdf_friction", [](const Robot& r) { return vector_out(r.model->urdf_friction); },
+        "URDF <dynamics friction> per coordinate (Coulomb), in [Nm]; 0 where absent. A coupled "
+        "mimic joint adds |multiplier| * its friction.");
+    robot.def_property_readonly(
+        "urdf_damping", [](const Robot& r) { return vector_out(r.model->urdf_damping); },
+        "URDF <dynamics damping> per coordinate (viscous), in [Nm s/rad]; 0 where absent. A "
+        "coupled mimic joint adds multiplier^2 * its damping.");
+    robot.def_property_readonly(
+        "gravity", [](const Robot& r) { return vector_out(r.model->gravity); },
+        "Gravity acceleration in the base frame (3,), in [m/s^2].");
+    robot.def_property_readonly(
+        "tool", [](const Robot& r) { return matrix_out(frame_matrix(r.model->tool)); },
+        "Tool transform after the tip link, 4x4 homogeneous (position in [m]).");
+    robot.def_property_readonly(
+        "moving_mass", [](const Robot& r) { return r.model->moving_mass; },
+        "Total mass moved by the joints (lumped bodies included), in [kg].");
+    robot.def_property_readonly(
+        "lumped_links", [](const Robot& r) { return r.model->lumped_links; },
+        "Names of the off-chain links lumped into a chain link.");
     robot.def_property(
         "block_singular_threshold", &Robot::block_singular_threshold,
         [](Robot& r, double t) { r.set_singular_thresholds(t, r.full_singular_threshold()); },

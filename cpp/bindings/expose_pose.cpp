@@ -99,8 +99,9 @@ max_iterations: Newton steps at most, >= 1 (default 30).
     py::class_<nm::PoseProjectionResult> result(m, "PoseProjectionResult", "Result of project_to_pose().");
     result.def_readonly("status", &nm::PoseProjectionResult::status, "PoseProjectionStatus.");
     result.def_property_readonly("converged", &nm::PoseProjectionResult::converged, "status == converged.");
-    result.def_property_readonly("q", [](const nm::PoseProjectionResult& r) { return vector_out(r.q); },
-                                 "The projected configuration (n,), in [rad] (the last iterate when not converged).");
+    result.def_property_readonly(
+        "q", [](const nm::PoseProjectionResult& r) { return vector_out(r.q); },
+        "The projected configuration (n,), in [rad] (the last iterate when not converged).");
     result.def_readonly("position_error", &nm::PoseProjectionResult::position_error, "|p_target - p(q)|, in [m].");
     result.def_readonly("rotation_error", &nm::PoseProjectionResult::rotation_error,
                         "Rotation angle left, in [rad] (tool_axis: the angle between the tool z axes).");
@@ -114,7 +115,8 @@ max_iterations: Newton steps at most, >= 1 (default 30).
     m.def(
         "project_to_pose",
         [](Robot& robot, py::handle target, py::handle q0, const nm::PoseProjectionOptions& options) {
-            return nm::project_to_pose(*robot.model, *robot.data, to_frame(target, "target"), robot.q(q0, "q0"), options);
+            return nm::project_to_pose(*robot.model, *robot.data, to_frame(target, "target"), robot.q(q0, "q0"),
+                                       options);
         },
         "robot"_a, "target"_a, "q0"_a, "options"_a = nm::PoseProjectionOptions{}, R"doc(
 q0 carried onto the tool pose `target` (4x4 homogeneous transform, base frame) by Newton steps

@@ -71,7 +71,8 @@ Kinematic method:
     po_options.def_property(
         "respect_joint_limits", [](const nm::PostureOptimizationOptions& o) { return o.respect_joint_limits; },
         [](nm::PostureOptimizationOptions& o, py::handle v) {
-            if (!py::isinstance<py::bool_>(v)) throw py::type_error("respect_joint_limits must be a bool, got " + type_name(v));
+            if (!py::isinstance<py::bool_>(v))
+                throw py::type_error("respect_joint_limits must be a bool, got " + type_name(v));
             o.respect_joint_limits = v.cast<bool>();
         },
         "Stop at a joint limit (True) or ignore the limits after q0.");
@@ -147,8 +148,9 @@ optimization stopped (status).
                            "The StepStatus of the rejected step when status is step_rejected (ok otherwise).");
     po_result.def_readonly("gradient_norm", &nm::PostureOptimizationResult::gradient_norm,
                            "|N grad c| at q, in [units of c per rad].");
-    po_result.def_property_readonly("q", [](const nm::PostureOptimizationResult& r) { return vector_out(r.q); },
-                                    "Final configuration (n,), in [rad].");
+    po_result.def_property_readonly(
+        "q", [](const nm::PostureOptimizationResult& r) { return vector_out(r.q); },
+        "Final configuration (n,), in [rad].");
     po_result.def_readonly("value", &nm::PostureOptimizationResult::value, "Measure at q.");
     po_result.def_readonly("initial_value", &nm::PostureOptimizationResult::initial_value, "Measure at q0.");
     po_result.def_readonly("time", &nm::PostureOptimizationResult::time, "Simulated time used, in [s].");
@@ -179,13 +181,15 @@ optimization stopped (status).
                                       " joints, robot has " + std::to_string(r.dof()));
             }
             const Vector q = to_vector(q0, "q0", r.dof());
-            const auto o = object_arg<nm::PostureOptimizationOptions>(options, "options", "a PostureOptimizationOptions");
+            const auto o =
+                object_arg<nm::PostureOptimizationOptions>(options, "options", "a PostureOptimizationOptions");
             const nm::Measure measure_copy = pm.measure;  // normalize_at may change the Measure meanwhile
             py::gil_scoped_release release;  // long-running, touches no Python object: threads may run studies
             return nm::optimize_posture(r.model, measure_copy, q, o);
         },
         "robot"_a, "measure"_a, "q0"_a, "options"_a = nm::PostureOptimizationOptions{},
-        "Local optimum of the measure for the tool pose of q0 (docs/method.md eqs. 19-20). method simulation: the arm is "
+        "Local optimum of the measure for the tool pose of q0 (docs/method.md eqs. 19-20). method simulation: the arm "
+        "is "
         "simulated under the controller (22) with the active strategy while the real-time step holds the tool at "
         "the pose of q0, until it comes to rest (or max_time); method kinematic: steepest descent along the "
         "self-motion with pose correction. q0 in [rad], within the joint limits. Returns a "

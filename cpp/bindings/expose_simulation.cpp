@@ -50,8 +50,7 @@ The state starts at q = 0, qd = 0, time 0; use reset().
             const Vector qdv = qd.is_none() ? Vector::Zero(n) : to_vector(qd, "qd", n);
             s.reset(qv, qdv);
         },
-        "q"_a, "qd"_a = py::none(),
-        "Set the state: q in [rad], qd in [rad/s] (None: at rest); time restarts at 0.");
+        "q"_a, "qd"_a = py::none(), "Set the state: q in [rad], qd in [rad/s] (None: at rest); time restarts at 0.");
     simulation.def("step", &nm::Simulation::step, "Advance one control period (dt seconds).");
     simulation.def(
         "run",
@@ -64,20 +63,20 @@ The state starts at q = 0, qd = 0, time 0; use reset().
         "Advance `steps` control periods in one C++ loop (returns nothing; read q, qd, time after). Releases the "
         "GIL while it runs: meanwhile no other thread may use this Simulation, its controller or their strategies.");
     simulation.def(
-        "set_tool_wrench",
-        [](nm::Simulation& s, py::handle w) { s.set_tool_wrench(to_vector(w, "wrench", 6)); }, "wrench"_a,
-        "External wrench on the tool point in the base frame, [N; Nm] (6 entries), held until changed.");
-    simulation.def_property_readonly("q", [](const nm::Simulation& s) { return vector_out(s.q()); },
-                                     "Joint angles (n,), in [rad].");
-    simulation.def_property_readonly("qd", [](const nm::Simulation& s) { return vector_out(s.qd()); },
-                                     "Joint speeds (n,), in [rad/s].");
+        "set_tool_wrench", [](nm::Simulation& s, py::handle w) { s.set_tool_wrench(to_vector(w, "wrench", 6)); },
+        "wrench"_a, "External wrench on the tool point in the base frame, [N; Nm] (6 entries), held until changed.");
+    simulation.def_property_readonly(
+        "q", [](const nm::Simulation& s) { return vector_out(s.q()); }, "Joint angles (n,), in [rad].");
+    simulation.def_property_readonly(
+        "qd", [](const nm::Simulation& s) { return vector_out(s.qd()); }, "Joint speeds (n,), in [rad/s].");
     simulation.def_property_readonly("time", &nm::Simulation::time, "Simulated time since reset(), in [s].");
     simulation.def_property_readonly("evaluations", &nm::Simulation::evaluations,
                                      "Number of right-hand-side (controller) evaluations so far.");
-    simulation.def_property_readonly("dt", [](const nm::Simulation& s) { return s.options().dt; },
-                                     "Control period, in [s].");
-    simulation.def_property_readonly("substeps", [](const nm::Simulation& s) { return s.options().substeps; },
-                                     "Integrator steps per control period.");
+    simulation.def_property_readonly(
+        "dt", [](const nm::Simulation& s) { return s.options().dt; }, "Control period, in [s].");
+    simulation.def_property_readonly(
+        "substeps", [](const nm::Simulation& s) { return s.options().substeps; },
+        "Integrator steps per control period.");
     simulation.def_property_readonly(
         "controller", [](const nm::Simulation& s) { return std::static_pointer_cast<PyController>(s.controller()); },
         "The NullSpaceController.");

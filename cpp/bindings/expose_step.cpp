@@ -84,11 +84,13 @@ max_search_steps: steps of the search at most (default 400).
     timing.def_readonly("max_search_steps", &nm::DescentTiming::max_search_steps);
     timing.def("__repr__", [](const nm::DescentTiming& t) {
         return "DescentTiming(time_constant=" + number(t.time_constant) + ", probe_step=" + number(t.probe_step) +
-               ", search_step=" + number(t.search_step) + ", max_search_steps=" + std::to_string(t.max_search_steps) + ")";
+               ", search_step=" + number(t.search_step) + ", max_search_steps=" + std::to_string(t.max_search_steps) +
+               ")";
     });
     py::class_<nm::DescentCalibration> calibration(m, "DescentCalibration", "Result of calibrate_descent().");
-    calibration.def_property_readonly("q_optimum", [](const nm::DescentCalibration& c) { return vector_out(c.q_optimum); },
-                                      "Local optimum q* along the self-motion from q0 (n,), in [rad].");
+    calibration.def_property_readonly(
+        "q_optimum", [](const nm::DescentCalibration& c) { return vector_out(c.q_optimum); },
+        "Local optimum q* along the self-motion from q0 (n,), in [rad].");
     calibration.def_readonly("distance", &nm::DescentCalibration::distance, "Arc length from q0 to q*, in [rad].");
     calibration.def_readonly("curvature", &nm::DescentCalibration::curvature,
                              "kappa = d^2 c / ds^2 at q*, in [units of c / rad^2].");
@@ -159,10 +161,11 @@ resync_tolerance: a measured q whose tool pose is within this of the measured po
         }),
         py::kw_only(), "max_position_jump"_a = default_step.max_position_jump,
         "max_rotation_jump"_a = default_step.max_rotation_jump,
-        "quaternion_tolerance"_a = default_step.quaternion_tolerance, "limit_tolerance"_a = default_step.limit_tolerance,
+        "quaternion_tolerance"_a = default_step.quaternion_tolerance,
+        "limit_tolerance"_a = default_step.limit_tolerance,
         "projection_iterations"_a = default_step.projection_iterations,
-        "projection_tolerance"_a = default_step.projection_tolerance, "resync_tolerance"_a = default_step.resync_tolerance,
-        "self_motion"_a = py::none(),
+        "projection_tolerance"_a = default_step.projection_tolerance,
+        "resync_tolerance"_a = default_step.resync_tolerance, "self_motion"_a = py::none(),
         "StepOptions(*, max_position_jump=0.005 [m], max_rotation_jump=0.05 [rad], quaternion_tolerance=1e-3, "
         "limit_tolerance=1e-6 [rad], projection_iterations=4, projection_tolerance=1e-10, resync_tolerance=1e-3, "
         "self_motion=None (SelfMotionLimits())).");
@@ -187,8 +190,8 @@ resync_tolerance: a measured q whose tool pose is within this of the measured po
     validated_field(step_options, "projection_tolerance", &nm::StepOptions::projection_tolerance,
                     "Projection stops when the pose error is below this, in [m] and [rad] (> 0).");
     validated_field(step_options, "resync_tolerance", &nm::StepOptions::resync_tolerance,
-                  "A measured q whose tool pose is within this of the measured pose may resync the simulation, in "
-                  "[m] and [rad] (> 0).");
+                    "A measured q whose tool pose is within this of the measured pose may resync the simulation, in "
+                    "[m] and [rad] (> 0).");
     step_options.def("__repr__", [](const nm::StepOptions& o) {
         return "StepOptions(max_position_jump=" + number(o.max_position_jump) +
                ", max_rotation_jump=" + number(o.max_rotation_jump) +
@@ -217,8 +220,8 @@ its last valid value (never NaN), and good input afterwards resumes. str(status)
         {S::joint_limit_reached, "Following the pose would take a joint past its limit."},
     };
     for (const auto& [value, doc] : statuses) status.value(nm::to_string(value), value, doc);
-    status.attr("__str__") = py::cpp_function([](S s) { return std::string(nm::to_string(s)); }, py::is_method(status),
-                                              py::name("__str__"));
+    status.attr("__str__") =
+        py::cpp_function([](S s) { return std::string(nm::to_string(s)); }, py::is_method(status), py::name("__str__"));
     auto& objects = status_objects();
     objects.assign(std::size(statuses), nullptr);
     for (const auto& [value, doc] : statuses) {
@@ -272,24 +275,28 @@ or types raise (ValueError / TypeError).
         "quaternion_wxyz: its orientation (w, x, y, z) (4 entries); measured_q: optional measured joint angles "
         "in [rad] (dof entries), validated, and used to start or resync the simulation when none is running or "
         "the last input was rejected. Returns a StepStatus; never raises on bad values, only on wrong sizes.");
-    realtime.def_property_readonly("q_desired", [](const nm::RealtimeStep& r) { return vector_out(r.q_desired()); },
-                                   "Joint target for the robot's null-space impedance: the last valid simulated q "
-                                   "(n,), in [rad].");
-    realtime.def_property_readonly("q", [](const nm::RealtimeStep& r) { return vector_out(r.q()); },
-                                   "Simulated joint angles (n,), in [rad].");
-    realtime.def_property_readonly("qd", [](const nm::RealtimeStep& r) { return vector_out(r.qd()); },
-                                   "Simulated joint speeds (n,), in [rad/s].");
-    realtime.def_property_readonly("position_error", &nm::RealtimeStep::position_error,
-                                   "Distance of the simulated tool from the pose after the last accepted step, in [m].");
-    realtime.def_property_readonly("rotation_error", &nm::RealtimeStep::rotation_error,
-                                   "Rotation of the simulated tool from the pose after the last accepted step, in [rad].");
+    realtime.def_property_readonly(
+        "q_desired", [](const nm::RealtimeStep& r) { return vector_out(r.q_desired()); },
+        "Joint target for the robot's null-space impedance: the last valid simulated q "
+        "(n,), in [rad].");
+    realtime.def_property_readonly(
+        "q", [](const nm::RealtimeStep& r) { return vector_out(r.q()); }, "Simulated joint angles (n,), in [rad].");
+    realtime.def_property_readonly(
+        "qd", [](const nm::RealtimeStep& r) { return vector_out(r.qd()); }, "Simulated joint speeds (n,), in [rad/s].");
+    realtime.def_property_readonly(
+        "position_error", &nm::RealtimeStep::position_error,
+        "Distance of the simulated tool from the pose after the last accepted step, in [m].");
+    realtime.def_property_readonly(
+        "rotation_error", &nm::RealtimeStep::rotation_error,
+        "Rotation of the simulated tool from the pose after the last accepted step, in [rad].");
     realtime.def_property_readonly("limited", &nm::RealtimeStep::limited,
                                    "True when the last step's self-motion was dropped at a joint limit.");
     realtime.def_property_readonly(
         "self_motion_velocity", [](const nm::RealtimeStep& r) { return vector_out(r.self_motion_velocity()); },
         "Self-motion velocity qd_s = N qd of the last accepted step, after the bounds (n,), in [rad/s].");
-    realtime.def_property_readonly("self_motion_link_speed", &nm::RealtimeStep::self_motion_link_speed,
-                                   "Largest speed of a link frame origin due to the last step's self-motion, in [m/s].");
+    realtime.def_property_readonly(
+        "self_motion_link_speed", &nm::RealtimeStep::self_motion_link_speed,
+        "Largest speed of a link frame origin due to the last step's self-motion, in [m/s].");
     realtime.def_property_readonly("self_motion_bounded", &nm::RealtimeStep::self_motion_bounded,
                                    "True when the last step's self-motion was scaled down by a bound.");
     realtime.def_property_readonly("initialized", &nm::RealtimeStep::initialized,
@@ -297,8 +304,8 @@ or types raise (ValueError / TypeError).
     realtime.def_property_readonly("simulation", &nm::RealtimeStep::simulation, "The Simulation.");
     realtime.def_property_readonly(
         "options", [](const nm::RealtimeStep& r) { return nm::StepOptions(r.options()); }, "The StepOptions (a copy).");
-    realtime.def_property_readonly("dof", [](const nm::RealtimeStep& r) { return r.simulation()->model()->dof(); },
-                                   "Number of joints (n).");
+    realtime.def_property_readonly(
+        "dof", [](const nm::RealtimeStep& r) { return r.simulation()->model()->dof(); }, "Number of joints (n).");
 
     // --- ActiveStepOptions: the defaults of make_step, defined once in C++ (make_step.hpp) -------
     py::class_<nm::ActiveStepOptions> active_options(m, "ActiveStepOptions", R"doc(

@@ -20,15 +20,43 @@ import tempfile
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
-STUBGEN_OPTIONS = ["--numpy-array-use-type-var", "--enum-class-locations", "GradientTiming:natmotion._core",
-                   "--exit-code"]
+STUBGEN_OPTIONS = [
+    "--numpy-array-use-type-var",
+    "--enum-class-locations",
+    "GradientTiming:natmotion._core",
+    "--exit-code",
+]
 
 ARRAY = "numpy.typing.ArrayLike"
 FLOAT_ARRAY = "numpy.typing.NDArray[numpy.float64]"
 #: Parameters converted from any array-like of real numbers (conversions.hpp).
-ARRAY_PARAMETERS = {"q", "qd", "q0", "q_desired", "measured_q", "u", "target", "fixed_target", "tool_axis", "normal",
-                    "twist", "tool_twist", "tool_position", "hand_position", "hand_velocity", "position",
-                    "quaternion_wxyz", "wrench", "gravity", "tool", "pose", "tau_max", "beta", "coulomb", "viscous"}
+ARRAY_PARAMETERS = {
+    "q",
+    "qd",
+    "q0",
+    "q_desired",
+    "measured_q",
+    "u",
+    "target",
+    "fixed_target",
+    "tool_axis",
+    "normal",
+    "twist",
+    "tool_twist",
+    "tool_position",
+    "hand_position",
+    "hand_velocity",
+    "position",
+    "quaternion_wxyz",
+    "wrench",
+    "gravity",
+    "tool",
+    "pose",
+    "tau_max",
+    "beta",
+    "coulomb",
+    "viscous",
+}
 #: Other parameters the bindings check themselves: (class or "" for any, name) -> type.
 PARAMETER_TYPES = {
     ("", "robot"): "Robot",
@@ -88,12 +116,17 @@ def typed(stub: str) -> str:
             setter = SETTER_TYPES.get((cls, name))
             if setter:
                 line = line.replace("arg1: typing.Any", f"arg1: {setter}")
-            line = re.sub(r"\b(\w+): typing\.Any",
-                          lambda m: f"{m.group(1)}: {parameter_type(cls, m.group(1)) or 'typing.Any'}", line)
+            line = re.sub(
+                r"\b(\w+): typing\.Any",
+                lambda m, cls=cls: f"{m.group(1)}: {parameter_type(cls, m.group(1)) or 'typing.Any'}",
+                line,
+            )
             # A default of None makes the parameter optional (pybind11 does not say so).
-            line = re.sub(r"(\w+): ([^=,()]+?) = None\b",
-                          lambda m: m.group(0) if "None" in m.group(2) else f"{m.group(1)}: {m.group(2)} | None = None",
-                          line)
+            line = re.sub(
+                r"(\w+): ([^=,()]+?) = None\b",
+                lambda m: m.group(0) if "None" in m.group(2) else f"{m.group(1)}: {m.group(2)} | None = None",
+                line,
+            )
             if name in RETURN_TYPES:
                 line = re.sub(r"\) -> (typing\.Any|tuple\[.*, typing\.Any\]):$", f") -> {RETURN_TYPES[name]}:", line)
         out.append(line)
@@ -106,8 +139,13 @@ def typed(stub: str) -> str:
 def generate(out_dir: Path) -> Path:
     """Write out_dir/_core.pyi for the natmotion._core this Python imports; returns its path."""
     with tempfile.TemporaryDirectory() as tmp:
-        subprocess.run([sys.executable, "-m", "pybind11_stubgen", "natmotion._core", "-o", tmp, *STUBGEN_OPTIONS],
-                       check=True, cwd=tmp, capture_output=True, text=True)
+        subprocess.run(
+            [sys.executable, "-m", "pybind11_stubgen", "natmotion._core", "-o", tmp, *STUBGEN_OPTIONS],
+            check=True,
+            cwd=tmp,
+            capture_output=True,
+            text=True,
+        )
         stub = (Path(tmp) / "natmotion" / "_core.pyi").read_text()
     out_dir.mkdir(parents=True, exist_ok=True)
     target = out_dir / "_core.pyi"

@@ -32,7 +32,9 @@ struct Robot {
     Vector q(py::handle obj, const char* name = "q") const {
         return within_bound(to_vector(obj, name, dof()), name, nm::kMaxJointPosition, "rad or m");
     }
-    Vector qd(py::handle obj) const { return within_bound(to_vector(obj, "qd", dof()), "qd", nm::kMaxSpeed, "rad/s or m/s"); }
+    Vector qd(py::handle obj) const {
+        return within_bound(to_vector(obj, "qd", dof()), "qd", nm::kMaxSpeed, "rad/s or m/s");
+    }
 
     //! A workspace of this Robot for one evaluation, with the Robot's singular thresholds. Neither the
     //! lease nor its end touches a Python object (either may run without the GIL).
@@ -75,8 +77,11 @@ struct PyMeasure {
 //! The controller as Python sees it: the core controller plus the Robot it was made for and the
 //! workspace compute() evaluates into (the Simulation has its own).
 struct PyController : nm::NullSpaceController {
-    PyController(py::object robot_object, const Robot& r, std::vector<std::shared_ptr<nm::Task>> tasks, double threshold)
-        : nm::NullSpaceController(r.model, std::move(tasks), threshold), robot(std::move(robot_object)), data(r.model) {}
+    PyController(py::object robot_object, const Robot& r, std::vector<std::shared_ptr<nm::Task>> tasks,
+                 double threshold)
+        : nm::NullSpaceController(r.model, std::move(tasks), threshold),
+          robot(std::move(robot_object)),
+          data(r.model) {}
     py::object robot;
     nm::Data data;
 };

@@ -51,7 +51,8 @@ void enter_real_time() {
     sched_param param{};
     param.sched_priority = 80;
     if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
-        std::fprintf(stderr, "warning: SCHED_FIFO not permitted (%s): running with normal priority\n", std::strerror(errno));
+        std::fprintf(stderr, "warning: SCHED_FIFO not permitted (%s): running with normal priority\n",
+                     std::strerror(errno));
     }
 }
 

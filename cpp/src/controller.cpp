@@ -47,7 +47,8 @@ PostureTask::PostureTask(int dof, std::shared_ptr<RedundancyStrategy> strategy)
     }
 }
 
-void PostureTask::begin_step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+void PostureTask::begin_step(const Eigen::Ref<const Eigen::VectorXd>& q,
+                             const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
     strategy_->begin_step(q, qd);
 }
 
@@ -97,7 +98,7 @@ NullSpaceController::NullSpaceController(std::shared_ptr<const RobotModel> model
 }
 
 std::shared_ptr<NullSpaceController> NullSpaceController::two_task(std::shared_ptr<const RobotModel> model,
-                                                                  std::shared_ptr<RedundancyStrategy> strategy) {
+                                                                   std::shared_ptr<RedundancyStrategy> strategy) {
     const int n = model->dof();
     std::vector<std::shared_ptr<Task>> tasks{std::make_shared<ToolTask>(),
                                              std::make_shared<PostureTask>(n, std::move(strategy))};

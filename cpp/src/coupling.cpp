@@ -29,7 +29,8 @@ void contract_force(const RobotModel& model, const Eigen::Ref<const Eigen::Vecto
         return;
     }
     reduced.setZero();
-    for (int s = 0; s < model.chain_dof(); ++s) reduced[model.chain_coordinate[s]] += model.chain_multiplier[s] * chain[s];
+    for (int s = 0; s < model.chain_dof(); ++s)
+        reduced[model.chain_coordinate[s]] += model.chain_multiplier[s] * chain[s];
 }
 
 void add_contracted_columns(const RobotModel& model, double scale, const Eigen::Ref<const Eigen::MatrixXd>& chain,

@@ -142,8 +142,8 @@ DescentCalibration calibrate_descent(std::shared_ptr<const RobotModel> model, co
     if (!model) throw std::invalid_argument("calibrate_descent needs a model");
     auto data = std::make_shared<Data>(model);
     const RobotModel& m = *model;
-    return calibrate_descent(model, [&, data](const Eigen::VectorXd& q) { return measure.value(m, *data, q); }, q0, kd,
-                             timing);
+    return calibrate_descent(
+        model, [&, data](const Eigen::VectorXd& q) { return measure.value(m, *data, q); }, q0, kd, timing);
 }
 
 DescentCalibration calibrate_elbow_descent(std::shared_ptr<const RobotModel> model, const Eigen::VectorXd& q0,

@@ -185,7 +185,8 @@ void compute_forward_dynamics(const RobotModel& model, Data& data, const Eigen::
         // The parent sees this body through its joint: I^a = I^A - U U^T / D, p^a = p^A + I^a c + U u / D.
         Matrix6d reduced = inertia;
         reduced.noalias() -= (u_axis / d) * u_axis.transpose();
-        data.articulated_bias[i - 1] += data.articulated_bias[i] + reduced * data.velocity_product[i] + u_axis * (u / d);
+        data.articulated_bias[i - 1] +=
+            data.articulated_bias[i] + reduced * data.velocity_product[i] + u_axis * (u / d);
         data.articulated_inertia[i - 1] += reduced;
     }
     // The base accelerates against gravity (spatial acceleration, the same at every point).
@@ -201,7 +202,8 @@ void compute_forward_dynamics(const RobotModel& model, Data& data, const Eigen::
     if (!data.forward_dynamics_valid) data.qdd.setZero();  // no acceleration rather than NaN
 }
 
-void compute_jacobian_dot_qdot(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+void compute_jacobian_dot_qdot(const RobotModel& model, Data& data,
+                               const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
     // Spatial velocity v and bias acceleration a (qdd = 0) of the last body, base frame, base origin;
     // the chain's joints move at qd_chain = G qd (d/dt (J_chain G) qd = dJ_chain/dt qd_chain).
     expand_velocity(model, qd, data.qd_chain);

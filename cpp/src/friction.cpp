@@ -36,7 +36,8 @@ int checked_dof(int dof) {
 }  // namespace
 
 AtanFriction::AtanFriction(int dof, double tau_max, double beta)
-    : AtanFriction(Eigen::VectorXd::Constant(checked_dof(dof), tau_max), Eigen::VectorXd::Constant(checked_dof(dof), beta)) {}
+    : AtanFriction(Eigen::VectorXd::Constant(checked_dof(dof), tau_max),
+                   Eigen::VectorXd::Constant(checked_dof(dof), beta)) {}
 
 AtanFriction::AtanFriction(const Eigen::VectorXd& tau_max, const Eigen::VectorXd& beta)
     : tau_max_(tau_max), beta_(beta) {

@@ -24,7 +24,8 @@ void HandsOnOptions::validate() const {
     v::at_least("HandsOnOptions.substeps", substeps, 1);
     v::at_least("HandsOnOptions.record_every", record_every, 1);
     if (!(tool_axis.allFinite() && std::abs(tool_axis.norm() - 1.0) < 1e-9)) {
-        v::fail("HandsOnOptions.tool_axis", "a unit vector (|axis| = 1 within 1e-9)", "norm " + v::number(tool_axis.norm()));
+        v::fail("HandsOnOptions.tool_axis", "a unit vector (|axis| = 1 within 1e-9)",
+                "norm " + v::number(tool_axis.norm()));
     }
 }
 
@@ -33,16 +34,19 @@ void hand_wrench(const HandImpedance& hand, const Eigen::Vector3d& tool_position
                  const Eigen::Vector3d& hand_velocity, const Eigen::Vector3d& normal,
                  Eigen::Matrix<double, 6, 1>& wrench, Eigen::Matrix<double, 6, 6>& twist_damping) noexcept {
     const Eigen::Matrix3d orthogonal = Eigen::Matrix3d::Identity() - tool_axis * tool_axis.transpose();
-    wrench.head<3>() = hand.stiffness * (hand_position - tool_position) + hand.damping * (hand_velocity - tool_twist.head<3>());
-    wrench.tail<3>() = hand.tilt_stiffness * tool_axis.cross(normal) - hand.tilt_damping * (orthogonal * tool_twist.tail<3>());
+    wrench.head<3>() =
+        hand.stiffness * (hand_position - tool_position) + hand.damping * (hand_velocity - tool_twist.head<3>());
+    wrench.tail<3>() =
+        hand.tilt_stiffness * tool_axis.cross(normal) - hand.tilt_damping * (orthogonal * tool_twist.tail<3>());
     twist_damping.setZero();
     twist_damping.topLeftCorner<3, 3>() = hand.damping * Eigen::Matrix3d::Identity();
     twist_damping.bottomRightCorner<3, 3>() = hand.tilt_damping * orthogonal;
 }
 
-HandsOnSimulation::HandsOnSimulation(std::shared_ptr<const RobotModel> model, std::shared_ptr<const FrictionModel> friction,
-                                     std::shared_ptr<RealtimeStep> step, Eigen::VectorXd fixed_target,
-                                     NullSpaceImpedance robot, HandImpedance hand, HandsOnOptions options)
+HandsOnSimulation::HandsOnSimulation(std::shared_ptr<const RobotModel> model,
+                                     std::shared_ptr<const FrictionModel> friction, std::shared_ptr<RealtimeStep> step,
+                                     Eigen::VectorXd fixed_target, NullSpaceImpedance robot, HandImpedance hand,
+                                     HandsOnOptions options)
     : model_(model ? std::move(model) : throw std::invalid_argument("HandsOnSimulation needs a model")),
       friction_(std::move(friction)),
       step_(std::move(step)),
@@ -90,7 +94,8 @@ void HandsOnSimulation::hand_wrench(const Eigen::Vector3d& hand_position, const 
         axis[i] = pose.M(i, 0) * options_.tool_axis[0] + pose.M(i, 1) * options_.tool_axis[1] +
                   pose.M(i, 2) * options_.tool_axis[2];
     }
-    natmotion::hand_wrench(hand_, position, axis, twist, hand_position, hand_velocity, normal, wrench_, wrench_damping_);
+    natmotion::hand_wrench(hand_, position, axis, twist, hand_position, hand_velocity, normal, wrench_,
+                           wrench_damping_);
 }
 
 void HandsOnSimulation::integrate(const Eigen::Vector3d& hand_position, const Eigen::Vector3d& hand_velocity,

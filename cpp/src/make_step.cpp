@@ -17,7 +17,8 @@ void ActiveStepOptions::validate() const {
     const std::string where = "ActiveStepOptions.";
     if (!std::isfinite(mass_weight)) v::fail(where + "mass_weight", "finite", v::number(mass_weight));
     if (!std::isfinite(friction_weight)) v::fail(where + "friction_weight", "finite", v::number(friction_weight));
-    if (!std::isfinite(joint_limit_weight)) v::fail(where + "joint_limit_weight", "finite", v::number(joint_limit_weight));
+    if (!std::isfinite(joint_limit_weight))
+        v::fail(where + "joint_limit_weight", "finite", v::number(joint_limit_weight));
     const MeasureParameter& s = traits(MeasureTerm::Kind::friction_force).speed;
     v::positive_at_most(where + "speed", speed, s.upper, s.unit);
     const MeasureParameter& m = traits(MeasureTerm::Kind::joint_limits).margin;
@@ -50,7 +51,8 @@ std::unique_ptr<RealtimeStep> make_active_step(const std::shared_ptr<const Robot
     options.validate();
     Measure measure = default_active_measure(model, q0, options);
     SentisGains gains = options.gains;
-    if (options.time_constant > 0.0 && gains.kd > 0.0 && std::isfinite(gains.kd)) {  // a bad kd: ActiveStrategy names it
+    if (options.time_constant > 0.0 && gains.kd > 0.0 &&
+        std::isfinite(gains.kd)) {  // a bad kd: ActiveStrategy names it
         DescentTiming timing;
         timing.time_constant = options.time_constant;
         gains.kp = calibrate_descent(model, measure, q0, gains.kd, timing).kp;

@@ -122,8 +122,9 @@ void MeasureTerm::validate() const {
     if (!std::isfinite(weight)) v::fail("weight", "finite", v::number(weight));
     v::positive("scale", scale);
     if (k.direction && !(std::abs(direction.norm() - 1.0) < kUnitDirectionTolerance)) {
-        v::fail("direction u", "a unit vector", "norm " + v::number(direction.norm()) + " (|u| must be 1 within " +
-                                                    v::number(kUnitDirectionTolerance) + ")");
+        v::fail("direction u", "a unit vector",
+                "norm " + v::number(direction.norm()) + " (|u| must be 1 within " + v::number(kUnitDirectionTolerance) +
+                    ")");
     }
     if (k.exponent && exponent != 1 && exponent != -1) v::fail("exponent", "+1 or -1", std::to_string(exponent));
     if (k.speed.used) v::positive_at_most("speed", speed, k.speed.upper, k.speed.unit);
@@ -198,7 +199,8 @@ Measure::Measure(const RobotModel& model, std::vector<MeasureTerm> terms, std::s
         try {
             terms_[i].validate();
         } catch (const std::invalid_argument& e) {
-            throw std::invalid_argument("measure term " + std::to_string(i) + " (" + terms_[i].name() + "): " + e.what());
+            throw std::invalid_argument("measure term " + std::to_string(i) + " (" + terms_[i].name() +
+                                        "): " + e.what());
         }
         needs_linear_ = needs_linear_ || terms_[i].uses_linear_block();
         needs_angular_ = needs_angular_ || terms_[i].uses_angular_block();

@@ -3,17 +3,17 @@
 #include <dlfcn.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <cstring>
 #include <limits>
 #include <mutex>
 #include <sstream>
 
-#include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
-#include <kdl/rigidbodyinertia.hpp>
 #include <urdf_parser/urdf_parser.h>
+#include <Eigen/Eigenvalues>
+#include <kdl/rigidbodyinertia.hpp>
 
 namespace natmotion {
 namespace {
@@ -161,8 +161,8 @@ public:
                              " kg m^2); load with strict=False to accept it");
         }
         if (in.mass == 0.0 && moments[2] > tolerance) {
-            throw ModelError(where + "mass is 0 but the inertia is not (largest principal moment " + number(moments[2]) +
-                             " kg m^2); load with strict=False to accept it");
+            throw ModelError(where + "mass is 0 but the inertia is not (largest principal moment " +
+                             number(moments[2]) + " kg m^2); load with strict=False to accept it");
         }
     }
 
@@ -222,8 +222,7 @@ KDL::Frame to_kdl(const urdf::Pose& p) {
 KDL::Vector to_kdl(const urdf::Vector3& v) { return KDL::Vector(v.x, v.y, v.z); }
 
 bool is_movable(const urdf::Joint& j) {
-    return j.type == urdf::Joint::REVOLUTE || j.type == urdf::Joint::CONTINUOUS ||
-           j.type == urdf::Joint::PRISMATIC;
+    return j.type == urdf::Joint::REVOLUTE || j.type == urdf::Joint::CONTINUOUS || j.type == urdf::Joint::PRISMATIC;
 }
 
 //! Pose of a joint's child link in its parent link's frame, for joint position q.
@@ -232,10 +231,8 @@ KDL::Frame joint_transform(const urdf::Joint& j, double q) {
     const KDL::Vector axis = to_kdl(j.axis);
     switch (j.type) {
         case urdf::Joint::REVOLUTE:
-        case urdf::Joint::CONTINUOUS:
-            return origin * KDL::Frame(KDL::Rotation::Rot(axis, q));
-        case urdf::Joint::PRISMATIC:
-            return origin * KDL::Frame(axis * q);
+        case urdf::Joint::CONTINUOUS: return origin * KDL::Frame(KDL::Rotation::Rot(axis, q));
+        case urdf::Joint::PRISMATIC: return origin * KDL::Frame(axis * q);
         default:
             // Fixed; floating and planar joints (off the chain only) are locked at their neutral pose,
             // the child at the joint origin, as Pinocchio's reduced models do.
@@ -253,7 +250,8 @@ KDL::RigidBodyInertia link_inertia(const urdf::Link& link) {
 }
 
 std::string read_file(const std::string& path) {
-    if (std::filesystem::is_directory(path)) throw FileNotFoundError("URDF path is a directory, not a file: '" + path + "'");
+    if (std::filesystem::is_directory(path))
+        throw FileNotFoundError("URDF path is a directory, not a file: '" + path + "'");
     std::ifstream file(path, std::ios::binary);
     if (!file) throw FileNotFoundError("URDF file not found or not readable: '" + path + "'");
     std::ostringstream text;
@@ -337,7 +335,8 @@ std::shared_ptr<const RobotModel> load_urdf_string(const std::string& xml, const
         }
         const int type = urdf->getJoint(name)->type;
         if (type == urdf::Joint::FLOATING || type == urdf::Joint::PLANAR) {
-            throw ModelError("locked joint '" + name + "' is floating or planar: it is locked at its neutral pose, "
+            throw ModelError("locked joint '" + name +
+                             "' is floating or planar: it is locked at its neutral pose, "
                              "a single position cannot be given");
         }
     }
@@ -380,8 +379,8 @@ std::shared_ptr<const RobotModel> load_urdf_string(const std::string& xml, const
             root.multiplier *= at->mimic->multiplier;
             root.joint = at->mimic->joint_name;
             if (seen[root.joint]) {
-                throw ModelError("joint '" + follower.name + "': its mimic leaders form a cycle (through '" + root.joint +
-                                 "'): no joint drives them");
+                throw ModelError("joint '" + follower.name + "': its mimic leaders form a cycle (through '" +
+                                 root.joint + "'): no joint drives them");
             }
             seen[root.joint] = true;
         }
@@ -603,7 +602,8 @@ void check_configuration(const RobotModel& model, const Eigen::VectorXd& q, cons
         const std::string entry = name + "[" + std::to_string(i) + "]";
         if (!std::isfinite(q[i])) throw std::invalid_argument(entry + " is not finite");
         if (std::abs(q[i]) > kMaxJointPosition) {
-            throw std::invalid_argument(entry + " = " + number(q[i]) + " is beyond the bound " + number(kMaxJointPosition));
+            throw std::invalid_argument(entry + " = " + number(q[i]) + " is beyond the bound " +
+                                        number(kMaxJointPosition));
         }
         if (q[i] < model.lower_limits[i] || q[i] > model.upper_limits[i]) {
             throw std::invalid_argument(entry + " = " + number(q[i]) + " is outside the joint limits [" +

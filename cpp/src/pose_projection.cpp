@@ -24,8 +24,8 @@ namespace {
 //! full_pose: pose_error() and J. tool_axis: the position error and the rotation carrying the tool
 //! z axis a onto the target's n, both expressed in two unit vectors perpendicular to a, and the
 //! matching rows of J_w: the rotation about a, which moves neither, is left free.
-Eigen::VectorXd task_error(const Data& data, const KDL::Frame& target, PoseConstraint constraint,
-                           Eigen::MatrixXd& rows, Eigen::Matrix<double, 6, 1>& full) {
+Eigen::VectorXd task_error(const Data& data, const KDL::Frame& target, PoseConstraint constraint, Eigen::MatrixXd& rows,
+                           Eigen::Matrix<double, 6, 1>& full) {
     full = pose_error(data.tool_pose, target);
     if (constraint == PoseConstraint::full_pose) {
         rows = data.jacobian;
@@ -39,8 +39,8 @@ Eigen::VectorXd task_error(const Data& data, const KDL::Frame& target, PoseConst
     perpendicular.col(0) = a.unitOrthogonal();
     perpendicular.col(1) = a.cross(perpendicular.col(0));
     // Rotation vector a -> n (perpendicular to a); for antiparallel axes any perpendicular axis does.
-    const Eigen::Vector3d rotation = sine > 0.0 ? Eigen::Vector3d(cross * (angle / sine))
-                                                : Eigen::Vector3d(perpendicular.col(0) * angle);
+    const Eigen::Vector3d rotation =
+        sine > 0.0 ? Eigen::Vector3d(cross * (angle / sine)) : Eigen::Vector3d(perpendicular.col(0) * angle);
     full.tail<3>() = rotation;
     rows.resize(5, data.jacobian.cols());
     rows.topRows<3>() = data.jacobian.topRows<3>();
@@ -54,7 +54,8 @@ Eigen::VectorXd task_error(const Data& data, const KDL::Frame& target, PoseConst
 
 void PoseProjectionOptions::validate() const {
     if (!(tolerance > 0.0 && std::isfinite(tolerance))) invalid("tolerance", tolerance, "finite and > 0");
-    if (!(acceptance >= tolerance && std::isfinite(acceptance))) invalid("acceptance", acceptance, "finite and >= tolerance");
+    if (!(acceptance >= tolerance && std::isfinite(acceptance)))
+        invalid("acceptance", acceptance, "finite and >= tolerance");
     if (!(damping >= 0.0 && std::isfinite(damping))) invalid("damping", damping, "finite and >= 0");
     if (!(limit_tolerance >= 0.0 && std::isfinite(limit_tolerance))) {
         invalid("limit_tolerance", limit_tolerance, "finite and >= 0");
@@ -115,7 +116,8 @@ PoseProjectionResult project_to_pose(const RobotModel& model, Data& data, const 
             result.status = PoseProjectionStatus::singular;
             return result;
         }
-        if (options.joint_limits == JointLimitHandling::clamp) q = q.cwiseMax(model.lower_limits).cwiseMin(model.upper_limits);
+        if (options.joint_limits == JointLimitHandling::clamp)
+            q = q.cwiseMax(model.lower_limits).cwiseMin(model.upper_limits);
     }
     if (!on_target) {
         result.status = PoseProjectionStatus::not_converged;
@@ -123,7 +125,8 @@ PoseProjectionResult project_to_pose(const RobotModel& model, Data& data, const 
     }
     if (options.joint_limits == JointLimitHandling::reject) {
         for (int i = 0; i < n; ++i) {
-            if (q[i] > model.upper_limits[i] + options.limit_tolerance || q[i] < model.lower_limits[i] - options.limit_tolerance) {
+            if (q[i] > model.upper_limits[i] + options.limit_tolerance ||
+                q[i] < model.lower_limits[i] - options.limit_tolerance) {
                 result.status = PoseProjectionStatus::outside_joint_limits;
                 return result;
             }

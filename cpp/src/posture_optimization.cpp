@@ -41,8 +41,8 @@ void simulate(const std::shared_ptr<const RobotModel>& model, const Measure& mea
     auto strategy = std::make_shared<ActiveStrategy>(model, measure, options.gains, options.timing);
     SimulationOptions simulation_options;
     simulation_options.dt = options.dt;
-    auto simulation =
-        std::make_shared<Simulation>(model, NullSpaceController::two_task(model, strategy), nullptr, simulation_options);
+    auto simulation = std::make_shared<Simulation>(model, NullSpaceController::two_task(model, strategy), nullptr,
+                                                   simulation_options);
     StepOptions step_options;
     step_options.enforce_joint_limits = options.respect_joint_limits;
     step_options.self_motion = SelfMotionLimits::unbounded();  // the paper's descent, offline
@@ -82,7 +82,8 @@ void simulate(const std::shared_ptr<const RobotModel>& model, const Measure& mea
             const double gradient = projected.norm();
             // Below the tolerance and not growing: near a maximum or a saddle of c (a start there, say)
             // |N grad c| grows as the arm drifts away, and the descent goes on.
-            small_gradient = gradient < options.rest_gradient_tolerance && (resting == 0 || gradient <= window_gradient);
+            small_gradient =
+                gradient < options.rest_gradient_tolerance && (resting == 0 || gradient <= window_gradient);
             if (resting == 0) window_gradient = gradient;
         }
         resting = still && small_gradient ? resting + 1 : 0;
@@ -111,8 +112,8 @@ bool correct_pose(const RobotModel& model, Data& data, const KDL::Frame& pose, E
     return projected.converged();
 }
 
-void descend(const std::shared_ptr<const RobotModel>& model_ptr, const Measure& measure, const Eigen::VectorXd& q0, const KDL::Frame& pose,
-             const PostureOptimizationOptions& options, PostureOptimizationResult& result) {
+void descend(const std::shared_ptr<const RobotModel>& model_ptr, const Measure& measure, const Eigen::VectorXd& q0,
+             const KDL::Frame& pose, const PostureOptimizationOptions& options, PostureOptimizationResult& result) {
     const RobotModel& model = *model_ptr;
     const int n = model.dof();
     const double inf = std::numeric_limits<double>::infinity();
@@ -166,8 +167,10 @@ void descend(const std::shared_ptr<const RobotModel>& model_ptr, const Measure& 
             bool inside = true;
             if (options.respect_joint_limits) {
                 for (int i = 0; i < n; ++i) {
-                    // The pose correction may overshoot a limit the step just reached; tiny excesses are clamped at the end.
-                    if (trial[i] > model.upper_limits[i] + 1e-9 || trial[i] < model.lower_limits[i] - 1e-9) inside = false;
+                    // The pose correction may overshoot a limit the step just reached; tiny excesses are clamped at the
+                    // end.
+                    if (trial[i] > model.upper_limits[i] + 1e-9 || trial[i] < model.lower_limits[i] - 1e-9)
+                        inside = false;
                 }
             }
             if (inside) {
@@ -233,8 +236,12 @@ void PostureOptimizationOptions::validate() const {
     v::positive(where + "min_step", min_step, "rad");
     v::positive(where + "gradient_tolerance", gradient_tolerance, "(units of c)/rad");
     v::at_least(where + "max_iterations", max_iterations, 1);
-    if (min_step > initial_step) v::fail(where + "min_step", "<= initial_step (" + v::number(initial_step) + " rad)", v::number(min_step), "rad");
-    if (initial_step > max_step) v::fail(where + "initial_step", "<= max_step (" + v::number(max_step) + " rad)", v::number(initial_step), "rad");
+    if (min_step > initial_step)
+        v::fail(where + "min_step", "<= initial_step (" + v::number(initial_step) + " rad)", v::number(min_step),
+                "rad");
+    if (initial_step > max_step)
+        v::fail(where + "initial_step", "<= max_step (" + v::number(max_step) + " rad)", v::number(initial_step),
+                "rad");
 }
 
 PostureOptimizationResult optimize_posture(std::shared_ptr<const RobotModel> model, const Measure& measure,
@@ -256,7 +263,8 @@ PostureOptimizationResult optimize_posture(std::shared_ptr<const RobotModel> mod
     }
     Eigen::VectorXd gradient(model->dof()), projected(model->dof());
     result.value = measure.value_and_gradient(*model, data, result.q, gradient);
-    null_space_part(data.jacobian, Eigen::LDLT<Matrix6>(data.jacobian * data.jacobian.transpose()), gradient, projected);
+    null_space_part(data.jacobian, Eigen::LDLT<Matrix6>(data.jacobian * data.jacobian.transpose()), gradient,
+                    projected);
     result.gradient_norm = projected.norm();
     result.converged = ended_at_rest(result.status);
     const Eigen::Matrix<double, 6, 1> e = pose_error(data.tool_pose, pose);

@@ -16,13 +16,15 @@ bool finite_nonnegative(double v) { return std::isfinite(v) && v >= 0.0; }
 }  // namespace
 
 RobotTorqueController::RobotTorqueController(std::shared_ptr<const RobotModel> model, NullSpaceImpedance impedance,
-                                             std::shared_ptr<const FrictionModel> friction, TorqueCompensation compensation)
+                                             std::shared_ptr<const FrictionModel> friction,
+                                             TorqueCompensation compensation)
     : model_(model ? std::move(model) : throw std::invalid_argument("RobotTorqueController needs a model")),
       impedance_(impedance),
       friction_(std::move(friction)),
       compensation_(compensation) {
     if (friction_ && friction_->dof() != model_->dof()) {
-        throw std::invalid_argument("RobotTorqueController: friction must have " + std::to_string(model_->dof()) + " joints");
+        throw std::invalid_argument("RobotTorqueController: friction must have " + std::to_string(model_->dof()) +
+                                    " joints");
     }
     const std::pair<const char*, double> fields[] = {{"stiffness", impedance_.stiffness},
                                                      {"damping_ratio", impedance_.damping_ratio},
@@ -51,7 +53,7 @@ void RobotTorqueController::compute(Data& data, const Eigen::Ref<const Eigen::Ve
                                     const Eigen::Ref<const Eigen::VectorXd>& qd,
                                     const Eigen::Ref<const Eigen::VectorXd>& q_desired,
                                     const Eigen::Ref<const Eigen::VectorXd>& self_motion) noexcept {
-    compute_mass_matrix(*model_, data, q);  // kinematics first unless data holds them at q
+    compute_mass_matrix(*model_, data, q);                 // kinematics first unless data holds them at q
     compute_operational_blocks(data, false, false, true);  // N (and Lambda)
     compute_bias_torque(*model_, data, q, qd);
     for (int i = 0; i < dof(); ++i) {

@@ -34,7 +34,8 @@ void StepOptions::validate() const {
     v::positive("StepOptions.max_position_jump", max_position_jump, "m");
     v::positive("StepOptions.max_rotation_jump", max_rotation_jump, "rad");
     v::positive("StepOptions.quaternion_tolerance", quaternion_tolerance);
-    if (!(quaternion_tolerance < 1.0)) v::fail("StepOptions.quaternion_tolerance", "< 1", v::number(quaternion_tolerance));
+    if (!(quaternion_tolerance < 1.0))
+        v::fail("StepOptions.quaternion_tolerance", "< 1", v::number(quaternion_tolerance));
     v::non_negative("StepOptions.limit_tolerance", limit_tolerance, "rad");
     v::at_least("StepOptions.projection_iterations", projection_iterations, 1);
     v::positive("StepOptions.projection_tolerance", projection_tolerance, "m and rad");
@@ -189,7 +190,8 @@ bool RealtimeStep::pose_from_input(const Eigen::Vector3d& position, const Eigen:
         return false;
     }
     const Eigen::Vector4d u = quaternion / norm;
-    pose_ = KDL::Frame(KDL::Rotation::Quaternion(u[1], u[2], u[3], u[0]), KDL::Vector(position[0], position[1], position[2]));
+    pose_ = KDL::Frame(KDL::Rotation::Quaternion(u[1], u[2], u[3], u[0]),
+                       KDL::Vector(position[0], position[1], position[2]));
     return true;
 }
 
@@ -220,7 +222,8 @@ bool RealtimeStep::project(const KDL::Frame& pose) noexcept {
         error_ = pose_error(data_.tool_pose, pose);
         position_error_ = error_.head<3>().norm();
         rotation_error_ = error_.tail<3>().norm();
-        if (position_error_ < options_.projection_tolerance && rotation_error_ < options_.projection_tolerance) return true;
+        if (position_error_ < options_.projection_tolerance && rotation_error_ < options_.projection_tolerance)
+            return true;
         if (iteration == options_.projection_iterations) break;
         tool_task_space(data_, state.head(n_));
         correction_.noalias() = j_bar_ * error_;
@@ -252,7 +255,8 @@ StepStatus RealtimeStep::step(const Eigen::Vector3d& position, const Eigen::Vect
             // Start or resync from the robot when its measured q agrees with the measured pose.
             expand_configuration(model, measured_, measured_chain_);
             const Eigen::Matrix<double, 6, 1> offset = pose_error(tool_pose(data_.chain, measured_chain_), pose_);
-            if (offset.head<3>().norm() < options_.resync_tolerance && offset.tail<3>().norm() < options_.resync_tolerance) {
+            if (offset.head<3>().norm() < options_.resync_tolerance &&
+                offset.tail<3>().norm() < options_.resync_tolerance) {
                 start_from(measured_);
             }
         }

@@ -42,12 +42,14 @@ ActiveStrategy::ActiveStrategy(std::shared_ptr<const RobotModel> model, Measure 
     gains_.validate();
 }
 
-void ActiveStrategy::begin_step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>&) noexcept {
+void ActiveStrategy::begin_step(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                const Eigen::Ref<const Eigen::VectorXd>&) noexcept {
     if (timing_ == GradientTiming::zero_order_hold) value_ = measure_.value_and_gradient(*model_, data_, q, gradient_);
 }
 
 void ActiveStrategy::posture_force(const Data&, const Eigen::Ref<const Eigen::VectorXd>& q,
-                                   const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> force) noexcept {
+                                   const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                   Eigen::Ref<Eigen::VectorXd> force) noexcept {
     if (timing_ == GradientTiming::every_stage) value_ = measure_.value_and_gradient(*model_, data_, q, gradient_);
     sentis_force(gains_, gradient_, qd, force);
 }
@@ -89,7 +91,8 @@ ElbowUpStrategy::ElbowUpStrategy(std::shared_ptr<const RobotModel> model, Sentis
 }
 
 void ElbowUpStrategy::posture_force(const Data&, const Eigen::Ref<const Eigen::VectorXd>& q,
-                                    const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> force) noexcept {
+                                    const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                    Eigen::Ref<Eigen::VectorXd> force) noexcept {
     expand_configuration(*model_, q, kdl_q_.data);
     // Jacobian of the elbow frame's origin (columns after the elbow are zero); c = -z, grad c = -Jv_z,
     // contracted to the coordinates (coupling.hpp).
@@ -107,11 +110,13 @@ DampedStrategy::DampedStrategy(double reference_stiffness, double damping_ratio)
     if (!(reference_stiffness > 0.0 && std::isfinite(reference_stiffness))) {
         throw std::invalid_argument("reference_stiffness must be finite and > 0");
     }
-    if (!(damping_ratio > 0.0 && std::isfinite(damping_ratio))) throw std::invalid_argument("damping_ratio must be > 0");
+    if (!(damping_ratio > 0.0 && std::isfinite(damping_ratio)))
+        throw std::invalid_argument("damping_ratio must be > 0");
 }
 
 void DampedStrategy::posture_force(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
-                                   const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> force) noexcept {
+                                   const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                   Eigen::Ref<Eigen::VectorXd> force) noexcept {
     for (Eigen::Index i = 0; i < q.size(); ++i) {
         force[i] = -joint_damping(stiffness_, damping_ratio_, dynamics.mass_matrix(i, i)) * qd[i];
     }

@@ -22,7 +22,8 @@ inline std::string number(double v) {
 //! "<field> must be <bound>, got <value> <unit>".
 [[noreturn]] inline void fail(const std::string& field, const std::string& bound, const std::string& value,
                               const char* unit = "") {
-    throw std::invalid_argument(field + " must be " + bound + ", got " + value + (*unit ? std::string(" ") + unit : ""));
+    throw std::invalid_argument(field + " must be " + bound + ", got " + value +
+                                (*unit ? std::string(" ") + unit : ""));
 }
 
 inline void positive(const std::string& field, double v, const char* unit = "") {

@@ -71,15 +71,21 @@ class HelpFormatter(argparse.HelpFormatter):
             if any(line.startswith(" ") for line in paragraph.splitlines()):
                 paragraphs.append("\n".join(indent + line for line in paragraph.splitlines()))
             else:
-                paragraphs.append(textwrap.fill(" ".join(paragraph.split()), width, initial_indent=indent,
-                                                subsequent_indent=indent))
+                paragraphs.append(
+                    textwrap.fill(" ".join(paragraph.split()), width, initial_indent=indent, subsequent_indent=indent)
+                )
         return "\n\n".join(paragraphs)
 
     def _get_help_string(self, action: argparse.Action) -> str:
         text = action.help or ""
         default = action.default
-        if "%(default)" in text or default is None or default is False or default is argparse.SUPPRESS \
-                or not action.option_strings:
+        if (
+            "%(default)" in text
+            or default is None
+            or default is False
+            or default is argparse.SUPPRESS
+            or not action.option_strings
+        ):
             return text
         return text + " (default: %(default)s)"
 
@@ -94,15 +100,18 @@ class Parser(argparse.ArgumentParser):
         super().__init__(*args, **kwargs)
         self._missing: List[str] = []
 
-    _REQUIRED = (re.compile(r"^the following arguments are required: (.*)$"),
-                 re.compile(r"^one of the arguments (.*) is required$"))
+    _REQUIRED = (
+        re.compile(r"^the following arguments are required: (.*)$"),
+        re.compile(r"^one of the arguments (.*) is required$"),
+    )
 
     def error(self, message: str) -> None:  # type: ignore[override]
         for pattern in self._REQUIRED:
             match = pattern.match(message)
             if match:
-                self._missing.append(match.group(1).replace(" ", " or ") if pattern is self._REQUIRED[1]
-                                     else match.group(1))
+                self._missing.append(
+                    match.group(1).replace(" ", " or ") if pattern is self._REQUIRED[1] else match.group(1)
+                )
                 return  # argparse goes on to its next check; parse_known_args raises them all
         raise CliError(self._where() + message)
 
@@ -115,7 +124,7 @@ class Parser(argparse.ArgumentParser):
 
     def _where(self) -> str:
         """'study workspace: ' for a sub-command's parser, '' for the top level."""
-        return self.prog[len(PROG) + 1:] + ": " if self.prog.startswith(PROG + " ") else ""
+        return self.prog[len(PROG) + 1 :] + ": " if self.prog.startswith(PROG + " ") else ""
 
 
 #: Options whose value may legitimately start with '-' (a negative number or a list of numbers).
@@ -159,15 +168,20 @@ def parse_vector(text: str, option: str) -> List[float]:
 
 
 def add_robot_arguments(parser: argparse.ArgumentParser, required: bool = True) -> None:
-    group = parser.add_argument_group("robot (one of --robot or --urdf)" + ("" if required else "; default --robot lwr4plus"))
+    group = parser.add_argument_group(
+        "robot (one of --robot or --urdf)" + ("" if required else "; default --robot lwr4plus")
+    )
     source = group.add_mutually_exclusive_group(required=required)
     source.add_argument("--robot", metavar="NAME", help="a robot shipped with natmotion (lwr4plus)")
     source.add_argument("--urdf", metavar="PATH", help="a URDF file")
     group.add_argument("--base", metavar="LINK", help="base link of the chain (default: the URDF root)")
     group.add_argument("--tip", metavar="LINK", help="tip link of the chain (default: the single leaf)")
-    group.add_argument("--lenient", action="store_true",
-                       help="with --urdf: skip the inertia checks (triangle inequality, positive "
-                            "semi-definite, no inertia without mass) that some real files fail (strict=False)")
+    group.add_argument(
+        "--lenient",
+        action="store_true",
+        help="with --urdf: skip the inertia checks (triangle inequality, positive "
+        "semi-definite, no inertia without mass) that some real files fail (strict=False)",
+    )
 
 
 def load_robot(args: argparse.Namespace):
@@ -185,22 +199,46 @@ def load_robot(args: argparse.Namespace):
 
 
 def add_configuration_argument(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--q", required=True, metavar='"q1,...,qn"',
-                        help="joint configuration in rad, comma-separated (a leading minus is fine)")
+    parser.add_argument(
+        "--q",
+        required=True,
+        metavar='"q1,...,qn"',
+        help="joint configuration in rad, comma-separated (a leading minus is fine)",
+    )
 
 
 def add_friction_arguments(parser: argparse.ArgumentParser) -> None:
     from ._core import AtanFriction, MeasureTerm
 
     group = parser.add_argument_group("friction (23) and potential velocities of (15), (16)")
-    group.add_argument("--beta", type=float, default=AtanFriction.DEFAULT_BETA, metavar="B",
-                       help="atan friction slope parameter in s/rad")
-    group.add_argument("--tau-max", type=float, default=AtanFriction.DEFAULT_TAU_MAX, metavar="T",
-                       help="atan friction sliding torque in Nm")
-    group.add_argument("--speed", type=float, default=MeasureTerm.DEFAULT_LINEAR_SPEED, metavar="S",
-                       help="potential tool speed in m/s for c_friction_force")
-    group.add_argument("--angular-speed", type=float, default=MeasureTerm.DEFAULT_ANGULAR_SPEED, metavar="W",
-                       help="potential angular speed in rad/s for c_friction_torque")
+    group.add_argument(
+        "--beta",
+        type=float,
+        default=AtanFriction.DEFAULT_BETA,
+        metavar="B",
+        help="atan friction slope parameter in s/rad",
+    )
+    group.add_argument(
+        "--tau-max",
+        type=float,
+        default=AtanFriction.DEFAULT_TAU_MAX,
+        metavar="T",
+        help="atan friction sliding torque in Nm",
+    )
+    group.add_argument(
+        "--speed",
+        type=float,
+        default=MeasureTerm.DEFAULT_LINEAR_SPEED,
+        metavar="S",
+        help="potential tool speed in m/s for c_friction_force",
+    )
+    group.add_argument(
+        "--angular-speed",
+        type=float,
+        default=MeasureTerm.DEFAULT_ANGULAR_SPEED,
+        metavar="W",
+        help="potential angular speed in rad/s for c_friction_torque",
+    )
 
 
 def check_friction_arguments(args: argparse.Namespace) -> None:
@@ -227,5 +265,7 @@ def check_within_reach_of_limits(robot, q: Sequence[float], option: str) -> None
     a joint's limits (NaN and inf are left to the core, which names them)."""
     for name, value, lower, upper in zip(robot.joint_names, q, robot.lower_limits, robot.upper_limits):
         if math.isfinite(value) and not (lower - LIMIT_EXCURSION <= value <= upper + LIMIT_EXCURSION):
-            raise CliError(f"{option}: joint {name} = {value:g} is outside its limits [{lower:g}, {upper:g}] by "
-                           f"more than {LIMIT_EXCURSION:.4g} rad (not a posture of this robot)")
+            raise CliError(
+                f"{option}: joint {name} = {value:g} is outside its limits [{lower:g}, {upper:g}] by "
+                f"more than {LIMIT_EXCURSION:.4g} rad (not a posture of this robot)"
+            )

@@ -19,8 +19,17 @@ import sys
 from dataclasses import dataclass
 from typing import Callable, Dict, Optional, Sequence, Tuple
 
-from ._cli_common import (EXIT_USAGE, PROG, CliError, MissingExtra, Parser, attach_negative_values,
-                          extra_providing, missing_extra, require_extras)
+from ._cli_common import (
+    EXIT_USAGE,
+    PROG,
+    CliError,
+    MissingExtra,
+    Parser,
+    attach_negative_values,
+    extra_providing,
+    missing_extra,
+    require_extras,
+)
 
 
 @dataclass(frozen=True)
@@ -31,15 +40,24 @@ class Command:
 
 
 COMMANDS: Dict[str, Command] = {
-    "inspect": Command("natmotion.inspection:setup",
-                       "dynamics, operational space and the four measures at one configuration"),
-    "study": Command("natmotion.studies.command:setup",
-                     "run one of the paper's simulation studies (workspace, tradeoff, uncertainty)"),
-    "trials": Command("natmotion.trials.command:setup",
-                      "simulated hands-on trials: run the protocol, analyze recorded trials", extras=("stats",)),
+    "inspect": Command(
+        "natmotion.inspection:setup", "dynamics, operational space and the four measures at one configuration"
+    ),
+    "study": Command(
+        "natmotion.studies.command:setup",
+        "run one of the paper's simulation studies (workspace, tradeoff, uncertainty)",
+    ),
+    "trials": Command(
+        "natmotion.trials.command:setup",
+        "simulated hands-on trials: run the protocol, analyze recorded trials",
+        extras=("stats",),
+    ),
     "report": Command("natmotion.report:setup", "write docs/results.md from the study and trial results"),
-    "view": Command("natmotion.view.command:setup",
-                    "hands-on in the browser: drag the tool, watch the redundancy optimise", extras=("view",)),
+    "view": Command(
+        "natmotion.view.command:setup",
+        "hands-on in the browser: drag the tool, watch the redundancy optimise",
+        extras=("view",),
+    ),
 }
 
 
@@ -65,9 +83,12 @@ def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
     """The parser; only the sub-command named in argv is set up (its module imported)."""
     from . import __version__
 
-    parser = Parser(prog=PROG, description="Null-space mass and friction optimization for hands-on robotics "
-                                           "(Petersen et al., IEEE T-RO 2015). Units are SI throughout.",
-                    epilog=f"'{PROG} COMMAND --help' shows a command's options, with units and defaults.")
+    parser = Parser(
+        prog=PROG,
+        description="Null-space mass and friction optimization for hands-on robotics "
+        "(Petersen et al., IEEE T-RO 2015). Units are SI throughout.",
+        epilog=f"'{PROG} COMMAND --help' shows a command's options, with units and defaults.",
+    )
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     chosen = _chosen_command(argv)

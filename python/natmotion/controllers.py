@@ -40,8 +40,15 @@ from ._core import (
 STRATEGIES = ("active", "fixed_posture", "elbow_up", "damped")
 #: The descent strategies, whose spring gain kp make_step() sets from a time constant.
 DESCENT_STRATEGIES = ("active", "elbow_up")
-_STEP_FIELDS = ("max_position_jump", "max_rotation_jump", "quaternion_tolerance", "limit_tolerance",
-                "projection_iterations", "projection_tolerance", "resync_tolerance")
+_STEP_FIELDS = (
+    "max_position_jump",
+    "max_rotation_jump",
+    "quaternion_tolerance",
+    "limit_tolerance",
+    "projection_iterations",
+    "projection_tolerance",
+    "resync_tolerance",
+)
 #: Default time constant of the descent, in [s] (C++ DescentTiming; reasons in descent_timing.hpp).
 DEFAULT_TIME_CONSTANT = ActiveStepOptions().time_constant  # the C++ factory's default (make_step.hpp)
 
@@ -141,8 +148,11 @@ def descent_gains(
     with time constant tau = ``time_constant`` [s] (calibrate_descent), and w_max = inf: no saturation
     of the unprojected w_des (20), whose range-space part would slow the descent; the step's
     SelfMotionLimits bound the self-motion instead."""
-    if isinstance(time_constant, bool) or not isinstance(time_constant, (int, float)) or not (
-            math.isfinite(time_constant) and time_constant > 0):
+    if (
+        isinstance(time_constant, bool)
+        or not isinstance(time_constant, (int, float))
+        or not (math.isfinite(time_constant) and time_constant > 0)
+    ):
         raise ValueError(f"time_constant must be a finite number > 0 (in s), got {time_constant!r}")
     base = SentisGains() if gains is None else gains
     timing = DescentTiming(time_constant=float(time_constant))
@@ -205,8 +215,7 @@ def make_step(
             raise ValueError("target is only used by the fixed_posture strategy name, not with a RedundancyStrategy")
         chosen = strategy
     else:
-        chosen = make_strategy(robot, strategy, q0, weights, beta, tau_max, speed, target, timing, gains,
-                               time_constant)
+        chosen = make_strategy(robot, strategy, q0, weights, beta, tau_max, speed, target, timing, gains, time_constant)
     controller = NullSpaceController.two_task(robot, chosen)
     options = StepOptions() if options is None else options
     if self_motion is not None:

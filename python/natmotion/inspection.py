@@ -15,8 +15,16 @@ from typing import Any, Callable, Dict, List
 
 import numpy as np
 
-from ._cli_common import (CliError, add_configuration_argument, add_friction_arguments, add_robot_arguments,
-                          check_friction_arguments, check_within_reach_of_limits, load_robot, parse_vector)
+from ._cli_common import (
+    CliError,
+    add_configuration_argument,
+    add_friction_arguments,
+    add_robot_arguments,
+    check_friction_arguments,
+    check_within_reach_of_limits,
+    load_robot,
+    parse_vector,
+)
 
 DESCRIPTION = """\
 Mass matrix A, Jacobian J, the end-effector mass and inertia matrices Lambda_v, Lambda_w and their
@@ -45,8 +53,11 @@ def setup(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], int
     add_robot_arguments(parser)
     add_configuration_argument(parser)
     add_friction_arguments(parser)
-    parser.add_argument("--json", action="store_true",
-                        help="print one JSON object (SI units) instead of the table; warnings go to stderr")
+    parser.add_argument(
+        "--json",
+        action="store_true",
+        help="print one JSON object (SI units) instead of the table; warnings go to stderr",
+    )
     return run
 
 
@@ -60,8 +71,9 @@ def inspect_data(args: argparse.Namespace) -> Dict[str, Any]:
     if len(q) == robot.dof:
         check_within_reach_of_limits(robot, q, "--q")
     ops = robot.operational_space(q)
-    measures = standard_measures(robot, beta=args.beta, tau_max=args.tau_max, speed=args.speed,
-                                 angular_speed=args.angular_speed)
+    measures = standard_measures(
+        robot, beta=args.beta, tau_max=args.tau_max, speed=args.speed, angular_speed=args.angular_speed
+    )
     result: Dict[str, Any] = {
         "mass_matrix": ops.mass_matrix.tolist(),
         "jacobian": ops.jacobian.tolist(),
@@ -95,8 +107,10 @@ def limit_warnings(robot, q: List[float]) -> List[str]:
     lines = []
     for name, value, low, high in zip(robot.joint_names, q, robot.lower_limits, robot.upper_limits):
         if not (low <= value <= high):
-            lines.append(f"warning: {name} = {value:.4f} rad ({math.degrees(value):.1f} deg) is outside its joint "
-                         f"limits [{low:.4f}, {high:.4f}] rad; the robot cannot reach this configuration")
+            lines.append(
+                f"warning: {name} = {value:.4f} rad ({math.degrees(value):.1f} deg) is outside its joint "
+                f"limits [{low:.4f}, {high:.4f}] rad; the robot cannot reach this configuration"
+            )
     return lines
 
 
@@ -111,7 +125,8 @@ def singular_notes(result: Dict[str, Any], block_threshold: float) -> List[str]:
                 f"singularity and the tool cannot {'translate' if label == 'mass' else 'rotate'} along that axis (J loses "
                 f"rank there), so no finite hand force moves it; Lambda is damped where an eigenvalue of its inverse is "
                 f"below {block_threshold:g} (more than {1.0 / block_threshold:g} {unit}), and c_{label} = "
-                f"-det(Lambda^-1) is close to 0.")
+                f"-det(Lambda^-1) is close to 0."
+            )
     return notes
 
 
@@ -133,8 +148,7 @@ def format_inspect_table(result: Dict[str, Any], context: Dict[str, Any]) -> str
         norm = float(np.linalg.norm(result["grad_" + key]))
         lines.append(f"{key + ' (' + what + ')':<40}{result[key]:>14.6g}  {unit:<13}{norm:>22.6g}")
     lines.append("")
-    for label, key, unit in (("effective mass", "lambda_v_inv", "kg"),
-                             ("effective inertia", "lambda_w_inv", "kg m^2")):
+    for label, key, unit in (("effective mass", "lambda_v_inv", "kg"), ("effective inertia", "lambda_w_inv", "kg m^2")):
         values, axes = principal(np.asarray(result[key]))
         lines.append(f"{label} along the principal axes (base frame), largest first:")
         for value, axis in zip(values, axes.T):
@@ -151,8 +165,9 @@ def run(args: argparse.Namespace) -> int:
         except ValueError:
             raise CliError("a result is not finite at this configuration") from None
         context = data["context"]
-        for line in limit_warnings(context["robot"], context["q"]) + \
-                singular_notes(data["result"], context["robot"].block_singular_threshold):
+        for line in limit_warnings(context["robot"], context["q"]) + singular_notes(
+            data["result"], context["robot"].block_singular_threshold
+        ):
             print(line, file=sys.stderr)
         print(text)
     else:

@@ -29,9 +29,11 @@ def _require_matplotlib() -> None:
         if error.name != "matplotlib":
             raise
         extra = extra_providing("matplotlib")
-        raise ModuleNotFoundError(f"natmotion's figures need matplotlib, from the '{extra}' extra: "
-                                  f"pip install 'natmotion[{extra}]' (or write no figures)",
-                                  name="matplotlib") from None
+        raise ModuleNotFoundError(
+            f"natmotion's figures need matplotlib, from the '{extra}' extra: "
+            f"pip install 'natmotion[{extra}]' (or write no figures)",
+            name="matplotlib",
+        ) from None
 
 
 def new_figure(width: float, height: float) -> Any:

@@ -56,14 +56,17 @@ inline Body transformed(const Body& b, const Pose& g_from_f) {
 }
 
 //! Parallel-axis theorem: inertia of a point set about a point displaced by d from its centre of mass.
-inline Mat3 parallel_axis(double mass, const Vec3& d) { return mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose()); }
+inline Mat3 parallel_axis(double mass, const Vec3& d) {
+    return mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
+}
 
 //! Two bodies in the same frame merged into one.
 inline Body merged(const Body& a, const Body& b) {
     Body out;
     out.mass = a.mass + b.mass;
     out.com = (a.mass * a.com + b.mass * b.com) / out.mass;
-    out.inertia = a.inertia + parallel_axis(a.mass, a.com - out.com) + b.inertia + parallel_axis(b.mass, b.com - out.com);
+    out.inertia =
+        a.inertia + parallel_axis(a.mass, a.com - out.com) + b.inertia + parallel_axis(b.mass, b.com - out.com);
     return out;
 }
 
@@ -86,9 +89,9 @@ struct Chain {
 };
 
 struct Kinematics {
-    std::vector<Pose> body;       //!< body frames in the base frame
-    std::vector<Vec3> axis;       //!< joint axes in the base frame
-    std::vector<Vec3> origin;     //!< joint origins in the base frame
+    std::vector<Pose> body;    //!< body frames in the base frame
+    std::vector<Vec3> axis;    //!< joint axes in the base frame
+    std::vector<Vec3> origin;  //!< joint origins in the base frame
     std::vector<bool> prismatic;
     Pose tool;
 };

@@ -143,8 +143,12 @@ void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return new_n
 void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return new_nothrow(n); }
 void* operator new(std::size_t n, std::align_val_t a) { return new_aligned(n, a); }
 void* operator new[](std::size_t n, std::align_val_t a) { return new_aligned(n, a); }
-void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return new_aligned_nothrow(n, a); }
-void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return new_aligned_nothrow(n, a); }
+void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+    return new_aligned_nothrow(n, a);
+}
+void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+    return new_aligned_nothrow(n, a);
+}
 void operator delete(void* p) noexcept { delete_impl(p); }
 void operator delete[](void* p) noexcept { delete_impl(p); }
 void operator delete(void* p, std::size_t) noexcept { delete_impl(p); }
@@ -233,7 +237,8 @@ TEST_CASE("the counter sees allocations: C allocator, operator new, and from ins
         Eigen::MatrixXd x = Eigen::MatrixXd::Random(20, 20);
         escape(x.data());
     });
-    std::printf("  Eigen::MatrixXd(20, 20):          %ld allocations, %ld releases\n", eigen.allocations, eigen.releases);
+    std::printf("  Eigen::MatrixXd(20, 20):          %ld allocations, %ld releases\n", eigen.allocations,
+                eigen.releases);
     CHECK(eigen.allocations >= 1);
     // Allocations inside the shared libraries (natmotion's Data, KDL's solvers) reach the counter too.
     auto model = fixtures::lwr();
@@ -252,114 +257,118 @@ TEST_CASE("the counter sees allocations: C allocator, operator new, and from ins
 }
 
 //! The LWR 4+, and the LWR 4+ with a coupled mimic follower on the chain (the contraction to the coordinates).
-std::vector<std::pair<const char*, std::shared_ptr<const RobotModel>>> models() {
+std::vector<std::pair<const char*, std::shared_ptr<const RobotModel> > > models() {
     return {{"LWR 4+", fixtures::lwr()}, {"LWR 4+ with a mimic follower", fixtures::lwr_with_mimic()}};
 }
 
 TEST_CASE("kinematics, dynamics, operational space and derivatives allocate nothing (1000 random q each)") {
-  for (const auto& [model_name, model] : models()) {
-    std::printf("  %s\n", model_name);
-    Workload w(model);
-    const RobotModel& m = *w.model;
-    Data d(w.model);
-    RobotTorqueController torque_controller(w.model, NullSpaceImpedance{});
-    RobotTorqueController compensating(w.model, NullSpaceImpedance{}, std::make_shared<AtanFriction>(w.model->dof()),
-                                       TorqueCompensation{SelfMotionFriction::measured, true});
-    struct Case {
-        const char* name;
-        std::function<void(int)> run;
-    };
-    const std::vector<Case> cases = {
-        {"compute_kinematics", [&](int i) { compute_kinematics(m, d, w.q[i]); }},
-        {"compute_mass_matrix", [&](int i) { compute_mass_matrix(m, d, w.q[i]); }},
-        {"compute_coriolis", [&](int i) { compute_coriolis(m, d, w.q[i], w.qd[i]); }},
-        {"compute_gravity", [&](int i) { compute_gravity(m, d, w.q[i]); }},
-        {"compute_forward_dynamics", [&](int i) { compute_forward_dynamics(m, d, w.q[i], w.qd[i], w.qd[(i + 1) % w.qd.size()]); }},
-        {"compute_operational_space", [&](int i) { compute_operational_space(m, d, w.q[i]); }},
-        {"compute_operational_blocks (v, w, full)",
-         [&](int i) {
-             compute_kinematics(m, d, w.q[i]);
-             compute_mass_matrix(m, d, w.q[i]);
-             compute_operational_blocks(d, true, true, true);
-         }},
-        {"compute_derivatives", [&](int i) { compute_derivatives(m, d, w.q[i]); }},
-        {"RobotTorqueController::compute", [&](int i) { torque_controller.compute(d, w.q[i], w.qd[i], w.q[0]); }},
-        {"RobotTorqueController::compute, both compensations",
-         [&](int i) { compensating.compute(d, w.q[i], w.qd[i], w.q[0], w.qd[(i + 1) % w.qd.size()]); }},
-        {"+ compute_operational_space_derivatives",
-         [&](int i) {
-             compute_operational_space(m, d, w.q[i]);
-             compute_derivatives(m, d, w.q[i]);
-             compute_operational_space_derivatives(d, true, true);
-         }},
-    };
-    for (const Case& c : cases) {
-        const counter::Counts n = counter::count([&] {
-            for (int i = 0; i < kRepetitions; ++i) c.run(i);
-        });
-        std::printf("  %-42s x%d: %ld allocations, %ld releases\n", c.name, kRepetitions, n.allocations, n.releases);
-        CHECK_MSG(n.total() == 0, std::string(model_name) + ": " + c.name);
+    for (const auto& [model_name, model] : models()) {
+        std::printf("  %s\n", model_name);
+        Workload w(model);
+        const RobotModel& m = *w.model;
+        Data d(w.model);
+        RobotTorqueController torque_controller(w.model, NullSpaceImpedance{});
+        RobotTorqueController compensating(w.model, NullSpaceImpedance{},
+                                           std::make_shared<AtanFriction>(w.model->dof()),
+                                           TorqueCompensation{SelfMotionFriction::measured, true});
+        struct Case {
+            const char* name;
+            std::function<void(int)> run;
+        };
+        const std::vector<Case> cases = {
+            {"compute_kinematics", [&](int i) { compute_kinematics(m, d, w.q[i]); }},
+            {"compute_mass_matrix", [&](int i) { compute_mass_matrix(m, d, w.q[i]); }},
+            {"compute_coriolis", [&](int i) { compute_coriolis(m, d, w.q[i], w.qd[i]); }},
+            {"compute_gravity", [&](int i) { compute_gravity(m, d, w.q[i]); }},
+            {"compute_forward_dynamics",
+             [&](int i) { compute_forward_dynamics(m, d, w.q[i], w.qd[i], w.qd[(i + 1) % w.qd.size()]); }},
+            {"compute_operational_space", [&](int i) { compute_operational_space(m, d, w.q[i]); }},
+            {"compute_operational_blocks (v, w, full)",
+             [&](int i) {
+                 compute_kinematics(m, d, w.q[i]);
+                 compute_mass_matrix(m, d, w.q[i]);
+                 compute_operational_blocks(d, true, true, true);
+             }},
+            {"compute_derivatives", [&](int i) { compute_derivatives(m, d, w.q[i]); }},
+            {"RobotTorqueController::compute", [&](int i) { torque_controller.compute(d, w.q[i], w.qd[i], w.q[0]); }},
+            {"RobotTorqueController::compute, both compensations",
+             [&](int i) { compensating.compute(d, w.q[i], w.qd[i], w.q[0], w.qd[(i + 1) % w.qd.size()]); }},
+            {"+ compute_operational_space_derivatives",
+             [&](int i) {
+                 compute_operational_space(m, d, w.q[i]);
+                 compute_derivatives(m, d, w.q[i]);
+                 compute_operational_space_derivatives(d, true, true);
+             }},
+        };
+        for (const Case& c : cases) {
+            const counter::Counts n = counter::count([&] {
+                for (int i = 0; i < kRepetitions; ++i) c.run(i);
+            });
+            std::printf("  %-42s x%d: %ld allocations, %ld releases\n", c.name, kRepetitions, n.allocations,
+                        n.releases);
+            CHECK_MSG(n.total() == 0, std::string(model_name) + ": " + c.name);
+        }
     }
-  }
 }
 
 TEST_CASE("Measure::value and value_and_gradient allocate nothing, every term kind and combined measures") {
-  for (const auto& [model_name, model] : models()) {
-    std::printf("  %s\n", model_name);
-    Workload w(model);
-    const RobotModel& m = *w.model;
-    Data d(w.model);
-    auto atan_friction = std::make_shared<AtanFriction>(m.dof(), 1.5, 10.0);
-    auto coulomb = std::make_shared<CoulombViscousFriction>(Eigen::VectorXd::Constant(m.dof(), 1.2),
-                                                            Eigen::VectorXd::Constant(m.dof(), 0.3), 0.01);
-    const Eigen::Vector3d u = Eigen::Vector3d(1.0, -2.0, 0.5).normalized();
-    const std::vector<MeasureTerm> kinds = {
-        MeasureTerm::mass(),
-        MeasureTerm::inertia(),
-        MeasureTerm::directional_mass(u, 1),
-        MeasureTerm::directional_mass(u, -1),
-        MeasureTerm::directional_inertia(u, 1),
-        MeasureTerm::directional_inertia(u, -1),
-        MeasureTerm::friction_force(),
-        MeasureTerm::friction_torque(),
-        MeasureTerm::directional_friction_force(u),
-        MeasureTerm::directional_friction_torque(u),
-        MeasureTerm::joint_limits(0.3),
-    };
-    CHECK(fixtures::covers_every_kind(kinds));
-    std::vector<std::pair<std::string, Measure>> measures;
-    for (const MeasureTerm& t : kinds) {
-        const bool directional_mass = t.kind == MeasureTerm::Kind::directional_mass ||
-                                      t.kind == MeasureTerm::Kind::directional_inertia;
-        measures.emplace_back(t.name() + (directional_mass ? (t.exponent > 0 ? " (e = +1)" : " (e = -1)") : ""),
-                              Measure(m, {t}, atan_friction));
+    for (const auto& [model_name, model] : models()) {
+        std::printf("  %s\n", model_name);
+        Workload w(model);
+        const RobotModel& m = *w.model;
+        Data d(w.model);
+        auto atan_friction = std::make_shared<AtanFriction>(m.dof(), 1.5, 10.0);
+        auto coulomb = std::make_shared<CoulombViscousFriction>(Eigen::VectorXd::Constant(m.dof(), 1.2),
+                                                                Eigen::VectorXd::Constant(m.dof(), 0.3), 0.01);
+        const Eigen::Vector3d u = Eigen::Vector3d(1.0, -2.0, 0.5).normalized();
+        const std::vector<MeasureTerm> kinds = {
+            MeasureTerm::mass(),
+            MeasureTerm::inertia(),
+            MeasureTerm::directional_mass(u, 1),
+            MeasureTerm::directional_mass(u, -1),
+            MeasureTerm::directional_inertia(u, 1),
+            MeasureTerm::directional_inertia(u, -1),
+            MeasureTerm::friction_force(),
+            MeasureTerm::friction_torque(),
+            MeasureTerm::directional_friction_force(u),
+            MeasureTerm::directional_friction_torque(u),
+            MeasureTerm::joint_limits(0.3),
+        };
+        CHECK(fixtures::covers_every_kind(kinds));
+        std::vector<std::pair<std::string, Measure> > measures;
+        for (const MeasureTerm& t : kinds) {
+            const bool directional_mass =
+                t.kind == MeasureTerm::Kind::directional_mass || t.kind == MeasureTerm::Kind::directional_inertia;
+            measures.emplace_back(t.name() + (directional_mass ? (t.exponent > 0 ? " (e = +1)" : " (e = -1)") : ""),
+                                  Measure(m, {t}, atan_friction));
+        }
+        measures.emplace_back("combined (every kind, atan friction)", Measure(m, kinds, atan_friction));
+        measures.emplace_back("combined (every kind, Coulomb+viscous)", Measure(m, kinds, coulomb));
+        Measure normalised(m, {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5)}, atan_friction);
+        normalised.normalize_at(m, d, w.q[0]);  // setup time: allowed to allocate
+        measures.emplace_back("combined normalised mass/friction 50/50", normalised);
+        Eigen::VectorXd gradient(m.dof());
+        double term_values[16];
+        double sink = 0.0;
+        for (const auto& [name, measure] : measures) {
+            const counter::Counts value = counter::count([&] {
+                for (int i = 0; i < kRepetitions; ++i) sink += measure.value(m, d, w.q[i], term_values);
+            });
+            const counter::Counts both = counter::count([&] {
+                for (int i = 0; i < kRepetitions; ++i)
+                    sink += measure.value_and_gradient(m, d, w.q[i], gradient, term_values);
+            });
+            const counter::Counts plain = counter::count([&] {
+                for (int i = 0; i < kRepetitions; ++i) sink += measure.value_and_gradient(m, d, w.q[i], gradient);
+            });
+            std::printf("  %-40s value %ld/%ld, value_and_gradient %ld/%ld (allocations/releases, x%d)\n", name.c_str(),
+                        value.allocations, value.releases, both.allocations + plain.allocations,
+                        both.releases + plain.releases, kRepetitions);
+            CHECK_MSG(value.total() == 0, name + ": value");
+            CHECK_MSG(both.total() + plain.total() == 0, name + ": value_and_gradient");
+        }
+        CHECK(std::isfinite(sink));
     }
-    measures.emplace_back("combined (every kind, atan friction)", Measure(m, kinds, atan_friction));
-    measures.emplace_back("combined (every kind, Coulomb+viscous)", Measure(m, kinds, coulomb));
-    Measure normalised(m, {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5)}, atan_friction);
-    normalised.normalize_at(m, d, w.q[0]);  // setup time: allowed to allocate
-    measures.emplace_back("combined normalised mass/friction 50/50", normalised);
-    Eigen::VectorXd gradient(m.dof());
-    double term_values[16];
-    double sink = 0.0;
-    for (const auto& [name, measure] : measures) {
-        const counter::Counts value = counter::count([&] {
-            for (int i = 0; i < kRepetitions; ++i) sink += measure.value(m, d, w.q[i], term_values);
-        });
-        const counter::Counts both = counter::count([&] {
-            for (int i = 0; i < kRepetitions; ++i) sink += measure.value_and_gradient(m, d, w.q[i], gradient, term_values);
-        });
-        const counter::Counts plain = counter::count([&] {
-            for (int i = 0; i < kRepetitions; ++i) sink += measure.value_and_gradient(m, d, w.q[i], gradient);
-        });
-        std::printf("  %-40s value %ld/%ld, value_and_gradient %ld/%ld (allocations/releases, x%d)\n", name.c_str(),
-                    value.allocations, value.releases, both.allocations + plain.allocations,
-                    both.releases + plain.releases, kRepetitions);
-        CHECK_MSG(value.total() == 0, name + ": value");
-        CHECK_MSG(both.total() + plain.total() == 0, name + ": value_and_gradient");
-    }
-    CHECK(std::isfinite(sink));
-  }
 }
 
 TEST_CASE("DampedInverse allocates nothing on either path (Cholesky, and spectral at a singular matrix)") {
@@ -382,89 +391,92 @@ TEST_CASE("DampedInverse allocates nothing on either path (Cholesky, and spectra
 }
 
 TEST_CASE("the controller, every strategy, the simulation and 10,000 real-time steps allocate nothing") {
-  for (const auto& [model_name, model_in] : models()) {
-    std::printf("  %s\n", model_name);
-    Workload w(model_in);
-    const std::shared_ptr<const RobotModel>& model = w.model;
-    const int n = model->dof();
-    Eigen::VectorXd q0(n);
-    q0 << 0.3, -0.6, 0.2, 1.2, -0.4, 0.8, 0.1;  // the tool can circle 5 cm around its pose from here
-    Data d(model);
-    // Setup (allowed to allocate): the default active strategy as the step uses it, and the others.
-    Measure measure(*model,
-                    {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5), MeasureTerm::joint_limits(0.1, 1.0)},
-                    std::make_shared<AtanFriction>(n));
-    measure.normalize_at(*model, d, q0);
-    const std::vector<std::shared_ptr<RedundancyStrategy>> strategies = {
-        std::make_shared<ActiveStrategy>(model, measure, SentisGains{}, GradientTiming::zero_order_hold),
-        std::make_shared<ActiveStrategy>(model, measure, SentisGains{}, GradientTiming::every_stage),
-        std::make_shared<FixedPostureStrategy>(q0),
-        std::make_shared<ElbowUpStrategy>(model),
-        std::make_shared<DampedStrategy>(),
-    };
-    compute_kinematics(*model, d, q0);
-    const KDL::Frame start = d.tool_pose;
-    double sink = 0.0;
-    for (const auto& strategy : strategies) {
-        auto controller = NullSpaceController::two_task(model, strategy);
-        auto simulation = std::make_shared<Simulation>(model, controller, std::make_shared<AtanFriction>(n, 1.5, 1.0));
-        RealtimeStep step(simulation);
-        step.reset(q0);
-        // Inputs drawn before counting: the tool circles 5 cm at 0.2 Hz, with bad input mixed in.
-        const int steps = 10000;
-        std::vector<Eigen::Vector3d> positions(steps);
-        std::vector<Eigen::Vector4d> quaternions(steps);
-        double x, y, z, qw;
-        start.M.GetQuaternion(x, y, z, qw);
-        for (int k = 0; k < steps; ++k) {
-            const double phase = 2.0 * M_PI * 0.2 * 1e-3 * k;
-            positions[k] = Eigen::Vector3d(start.p.x() + 0.05 * (std::cos(phase) - 1.0), start.p.y() + 0.05 * std::sin(phase),
-                                           start.p.z());
-            quaternions[k] = Eigen::Vector4d(qw, x, y, z);
-        }
-        positions[5000].x() = std::numeric_limits<double>::quiet_NaN();  // rejected: invalid_pose
-        quaternions[6000] *= 1.5;                                        // rejected: non_unit_quaternion
-        const Eigen::VectorXd qd = Eigen::VectorXd::Constant(n, 0.1);
-        int ok = 0, first_failure = -1;
-        StepStatus first_status = StepStatus::ok;
-        const counter::Counts counts = counter::count([&] {
-            for (int i = 0; i < 100; ++i) {
-                controller->begin_step(w.q[i], qd);
-                controller->compute(d, w.q[i], qd);
-                sink += controller->torque()[0];
-            }
-            for (int k = 0; k < 100; ++k) simulation->step();
-        });
-        step.reset(q0);  // setup-time API, outside the counted region
-        const counter::Counts step_counts = counter::count([&] {
+    for (const auto& [model_name, model_in] : models()) {
+        std::printf("  %s\n", model_name);
+        Workload w(model_in);
+        const std::shared_ptr<const RobotModel>& model = w.model;
+        const int n = model->dof();
+        Eigen::VectorXd q0(n);
+        q0 << 0.3, -0.6, 0.2, 1.2, -0.4, 0.8, 0.1;  // the tool can circle 5 cm around its pose from here
+        Data d(model);
+        // Setup (allowed to allocate): the default active strategy as the step uses it, and the others.
+        Measure measure(
+            *model,
+            {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5), MeasureTerm::joint_limits(0.1, 1.0)},
+            std::make_shared<AtanFriction>(n));
+        measure.normalize_at(*model, d, q0);
+        const std::vector<std::shared_ptr<RedundancyStrategy> > strategies = {
+            std::make_shared<ActiveStrategy>(model, measure, SentisGains{}, GradientTiming::zero_order_hold),
+            std::make_shared<ActiveStrategy>(model, measure, SentisGains{}, GradientTiming::every_stage),
+            std::make_shared<FixedPostureStrategy>(q0),
+            std::make_shared<ElbowUpStrategy>(model),
+            std::make_shared<DampedStrategy>(),
+        };
+        compute_kinematics(*model, d, q0);
+        const KDL::Frame start = d.tool_pose;
+        double sink = 0.0;
+        for (const auto& strategy : strategies) {
+            auto controller = NullSpaceController::two_task(model, strategy);
+            auto simulation =
+                std::make_shared<Simulation>(model, controller, std::make_shared<AtanFriction>(n, 1.5, 1.0));
+            RealtimeStep step(simulation);
+            step.reset(q0);
+            // Inputs drawn before counting: the tool circles 5 cm at 0.2 Hz, with bad input mixed in.
+            const int steps = 10000;
+            std::vector<Eigen::Vector3d> positions(steps);
+            std::vector<Eigen::Vector4d> quaternions(steps);
+            double x, y, z, qw;
+            start.M.GetQuaternion(x, y, z, qw);
             for (int k = 0; k < steps; ++k) {
-                const StepStatus status = step.step(positions[k], quaternions[k]);
-                ok += status == StepStatus::ok ? 1 : 0;
-                if (status != StepStatus::ok && k != 5000 && k != 6000 && first_failure < 0) {
-                    first_failure = k;
-                    first_status = status;
-                }
+                const double phase = 2.0 * M_PI * 0.2 * 1e-3 * k;
+                positions[k] = Eigen::Vector3d(start.p.x() + 0.05 * (std::cos(phase) - 1.0),
+                                               start.p.y() + 0.05 * std::sin(phase), start.p.z());
+                quaternions[k] = Eigen::Vector4d(qw, x, y, z);
             }
-        });
-        if (first_failure >= 0) std::printf("  first unexpected status at step %d: %s\n", first_failure, to_string(first_status));
-        std::printf("  %-14s %s: %d of %d steps ok, %ld allocations / %ld releases\n", strategy->name().c_str(),
-                    strategy->name() == "active" ? (std::dynamic_pointer_cast<ActiveStrategy>(strategy)->timing() ==
-                                                            GradientTiming::zero_order_hold
-                                                        ? "(zoh)        "
-                                                        : "(every stage)")
-                                                 : "             ",
-                    ok, steps, step_counts.allocations, step_counts.releases);
-        std::printf("    controller + simulation: %ld allocations\n", counts.allocations);
-        // elbow_up has no joint-limit barrier: its (bounded) descent parks a joint at a limit, and the
-        // circle then needs that joint past it; from there every step is rejected (the rejection path
-        // is counted too). Every other strategy follows the whole circle.
-        const bool parked = strategy->name() == "elbow_up" && first_status == StepStatus::joint_limit_reached;
-        CHECK(ok == steps - 2 || (parked && ok > steps / 2));
-        CHECK_MSG(counts.total() == 0, strategy->name() + ": controller or simulation allocated");
-        CHECK_MSG(step_counts.total() == 0, strategy->name() + ": the step allocated");
+            positions[5000].x() = std::numeric_limits<double>::quiet_NaN();  // rejected: invalid_pose
+            quaternions[6000] *= 1.5;                                        // rejected: non_unit_quaternion
+            const Eigen::VectorXd qd = Eigen::VectorXd::Constant(n, 0.1);
+            int ok = 0, first_failure = -1;
+            StepStatus first_status = StepStatus::ok;
+            const counter::Counts counts = counter::count([&] {
+                for (int i = 0; i < 100; ++i) {
+                    controller->begin_step(w.q[i], qd);
+                    controller->compute(d, w.q[i], qd);
+                    sink += controller->torque()[0];
+                }
+                for (int k = 0; k < 100; ++k) simulation->step();
+            });
+            step.reset(q0);  // setup-time API, outside the counted region
+            const counter::Counts step_counts = counter::count([&] {
+                for (int k = 0; k < steps; ++k) {
+                    const StepStatus status = step.step(positions[k], quaternions[k]);
+                    ok += status == StepStatus::ok ? 1 : 0;
+                    if (status != StepStatus::ok && k != 5000 && k != 6000 && first_failure < 0) {
+                        first_failure = k;
+                        first_status = status;
+                    }
+                }
+            });
+            if (first_failure >= 0)
+                std::printf("  first unexpected status at step %d: %s\n", first_failure, to_string(first_status));
+            std::printf("  %-14s %s: %d of %d steps ok, %ld allocations / %ld releases\n", strategy->name().c_str(),
+                        strategy->name() == "active" ? (std::dynamic_pointer_cast<ActiveStrategy>(strategy)->timing() ==
+                                                                GradientTiming::zero_order_hold
+                                                            ? "(zoh)        "
+                                                            : "(every stage)")
+                                                     : "             ",
+                        ok, steps, step_counts.allocations, step_counts.releases);
+            std::printf("    controller + simulation: %ld allocations\n", counts.allocations);
+            // elbow_up has no joint-limit barrier: its (bounded) descent parks a joint at a limit, and the
+            // circle then needs that joint past it; from there every step is rejected (the rejection path
+            // is counted too). Every other strategy follows the whole circle.
+            const bool parked = strategy->name() == "elbow_up" && first_status == StepStatus::joint_limit_reached;
+            CHECK(ok == steps - 2 || (parked && ok > steps / 2));
+            CHECK_MSG(counts.total() == 0, strategy->name() + ": controller or simulation allocated");
+            CHECK_MSG(step_counts.total() == 0, strategy->name() + ": the step allocated");
+        }
+        CHECK(std::isfinite(sink));
     }
-    CHECK(std::isfinite(sink));
-  }
 }
 
 TEST_MAIN()

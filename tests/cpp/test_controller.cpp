@@ -12,9 +12,9 @@ std::shared_ptr<ActiveStrategy> mass_friction_strategy(const std::shared_ptr<con
                                                        const Eigen::VectorXd& q0,
                                                        GradientTiming timing = GradientTiming::zero_order_hold) {
     Data data(model);
-    Measure measure(*model,
-                    {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5), MeasureTerm::joint_limits(0.1, 1.0)},
-                    std::make_shared<AtanFriction>(model->dof()));
+    Measure measure(
+        *model, {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5), MeasureTerm::joint_limits(0.1, 1.0)},
+        std::make_shared<AtanFriction>(model->dof()));
     measure.normalize_at(*model, data, q0);
     return std::make_shared<ActiveStrategy>(model, measure, SentisGains{}, timing);
 }
@@ -31,7 +31,8 @@ class JointHoldTask : public Task {
 public:
     JointHoldTask(int dof, int joint, double target) : dof_(dof), joint_(joint), target_(target) {}
     int dimension() const override { return 1; }
-    void jacobian(const Data&, const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::MatrixXd> j) noexcept override {
+    void jacobian(const Data&, const Eigen::Ref<const Eigen::VectorXd>&,
+                  Eigen::Ref<Eigen::MatrixXd> j) noexcept override {
         j.setZero();
         j(0, joint_) = 1.0;
     }
@@ -97,8 +98,8 @@ TEST_CASE("under (22) the tool is a free body: xdd = Lambda^-1 w for a wrench w 
         // Plant: A qdd + b + g = Gamma + J^T w, with b + g from an independent RNE call.
         compute_bias_torque(*model, reference, q, qd);
         compute_operational_space(*model, reference, q);
-        const Eigen::VectorXd qdd =
-            reference.mass_llt.solve(controller->torque() - reference.bias_torque + reference.jacobian.transpose() * wrench);
+        const Eigen::VectorXd qdd = reference.mass_llt.solve(controller->torque() - reference.bias_torque +
+                                                             reference.jacobian.transpose() * wrench);
         compute_jacobian_dot_qdot(*model, reference, qd);
         const Eigen::Matrix<double, 6, 1> xdd = reference.jacobian * qdd + reference.jdot_qdot;
         const Eigen::Matrix<double, 6, 1> expected = reference.lambda_inv * wrench;
@@ -129,8 +130,8 @@ TEST_CASE("simulated self-motion: the tool twist stays at numerical zero while t
             max_rotation = std::max(max_rotation, drift.tail<3>().norm());
             moved = std::max(moved, (simulation.q() - q0).norm());
         }
-        std::printf("  trial %d: posture moved %.3f rad, max tool twist %.2e, drift %.2e m / %.2e rad over 2 s\n", trial,
-                    moved, max_twist, max_drift, max_rotation);
+        std::printf("  trial %d: posture moved %.3f rad, max tool twist %.2e, drift %.2e m / %.2e rad over 2 s\n",
+                    trial, moved, max_twist, max_drift, max_rotation);
         CHECK(moved > 1e-3);
         CHECK(max_twist < 1e-6);
         CHECK(max_drift < 1e-6);
@@ -165,8 +166,9 @@ TEST_CASE("a third task slots into the recursion (21) without touching the contr
     }
     {
         // Tool (6) + joint hold (1) use all 7 joints: nothing is left for the posture.
-        NullSpaceController controller(model, {std::make_shared<ToolTask>(), std::make_shared<JointHoldTask>(n, 0, q[0] + 0.1),
-                                               std::make_shared<PostureTask>(n, mass_friction_strategy(model, q))});
+        NullSpaceController controller(model,
+                                       {std::make_shared<ToolTask>(), std::make_shared<JointHoldTask>(n, 0, q[0] + 0.1),
+                                        std::make_shared<PostureTask>(n, mass_friction_strategy(model, q))});
         controller.begin_step(q, qd);
         controller.compute(data, q, qd);
         const Eigen::VectorXd a2 = data.mass_inverse * controller.task_torque(1);

@@ -22,9 +22,10 @@ Rig make_rig(const std::shared_ptr<const RobotModel>& plant, const std::shared_p
              const Eigen::VectorXd& q0, GradientTiming timing) {
     Rig rig;
     Data data(controller_model);
-    Measure measure(*controller_model,
-                    {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5), MeasureTerm::joint_limits(0.1, 1.0)},
-                    std::make_shared<AtanFriction>(controller_model->dof()));
+    Measure measure(
+        *controller_model,
+        {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5), MeasureTerm::joint_limits(0.1, 1.0)},
+        std::make_shared<AtanFriction>(controller_model->dof()));
     measure.normalize_at(*controller_model, data, q0);
     rig.strategy = std::make_shared<ActiveStrategy>(controller_model, measure, SentisGains{}, timing);
     rig.simulation = std::make_shared<Simulation>(plant, NullSpaceController::two_task(controller_model, rig.strategy));
@@ -40,47 +41,48 @@ Rig make_rig(const std::shared_ptr<const RobotModel>& plant, const std::shared_p
 }  // namespace
 
 TEST_CASE("the step's shared start-of-step evaluation equals the general path to 1e-10 relative") {
-  // The LWR, and the LWR with a coupled mimic follower (the shared evaluation runs through the coupling).
-  for (bool mimic : {false, true}) {
-    const auto model = mimic ? fixtures::lwr_with_mimic() : fixtures::lwr();
-    const auto copy = mimic ? fixtures::lwr_with_mimic() : fixtures::lwr();  // the controller's: nothing shared
-    std::printf("  %s\n", mimic ? "LWR 4+ with a mimic follower" : "LWR 4+");
-    std::mt19937 rng(8);
-    for (GradientTiming timing : {GradientTiming::zero_order_hold, GradientTiming::every_stage}) {
-        for (int trial = 0; trial < 2; ++trial) {
-            const Eigen::VectorXd q0 = fixtures::random_configuration(*model, rng, 0.6);
-            Rig fast = make_rig(model, model, q0, timing);
-            Rig general = make_rig(model, copy, q0, timing);
-            Data kinematics(model);
-            compute_kinematics(*model, kinematics, q0);
-            const KDL::Frame start = kinematics.tool_pose;
-            double worst = 0.0;
-            int ok = 0, bounded = 0;
-            for (int k = 1; k <= 1500; ++k) {
-                const double phase = 2.0 * M_PI * 0.2 * 1e-3 * k;
-                const Eigen::Vector3d position(start.p.x() + 0.05 * (std::cos(phase) - 1.0),
-                                               start.p.y() + 0.05 * std::sin(phase), start.p.z());
-                double x, y, z, w;
-                start.M.GetQuaternion(x, y, z, w);
-                const Eigen::Vector4d quaternion(w, x, y, z);
-                const StepStatus a = fast.step->step(position, quaternion);
-                const StepStatus b = general.step->step(position, quaternion);
-                CHECK(a == b);  // a rejected step (a joint limit ahead, say) must be rejected by both
-                ok += a == StepStatus::ok ? 1 : 0;
-                bounded += fast.step->self_motion_bounded() ? 1 : 0;
-                const Eigen::VectorXd& q = fast.step->q_desired();
-                worst = std::max(worst, (q - general.step->q_desired()).norm() / q.norm());
-                worst = std::max(worst, (fast.step->self_motion_velocity() - general.step->self_motion_velocity()).norm() /
-                                            std::max(1.0, fast.step->self_motion_velocity().norm()));
+    // The LWR, and the LWR with a coupled mimic follower (the shared evaluation runs through the coupling).
+    for (bool mimic : {false, true}) {
+        const auto model = mimic ? fixtures::lwr_with_mimic() : fixtures::lwr();
+        const auto copy = mimic ? fixtures::lwr_with_mimic() : fixtures::lwr();  // the controller's: nothing shared
+        std::printf("  %s\n", mimic ? "LWR 4+ with a mimic follower" : "LWR 4+");
+        std::mt19937 rng(8);
+        for (GradientTiming timing : {GradientTiming::zero_order_hold, GradientTiming::every_stage}) {
+            for (int trial = 0; trial < 2; ++trial) {
+                const Eigen::VectorXd q0 = fixtures::random_configuration(*model, rng, 0.6);
+                Rig fast = make_rig(model, model, q0, timing);
+                Rig general = make_rig(model, copy, q0, timing);
+                Data kinematics(model);
+                compute_kinematics(*model, kinematics, q0);
+                const KDL::Frame start = kinematics.tool_pose;
+                double worst = 0.0;
+                int ok = 0, bounded = 0;
+                for (int k = 1; k <= 1500; ++k) {
+                    const double phase = 2.0 * M_PI * 0.2 * 1e-3 * k;
+                    const Eigen::Vector3d position(start.p.x() + 0.05 * (std::cos(phase) - 1.0),
+                                                   start.p.y() + 0.05 * std::sin(phase), start.p.z());
+                    double x, y, z, w;
+                    start.M.GetQuaternion(x, y, z, w);
+                    const Eigen::Vector4d quaternion(w, x, y, z);
+                    const StepStatus a = fast.step->step(position, quaternion);
+                    const StepStatus b = general.step->step(position, quaternion);
+                    CHECK(a == b);  // a rejected step (a joint limit ahead, say) must be rejected by both
+                    ok += a == StepStatus::ok ? 1 : 0;
+                    bounded += fast.step->self_motion_bounded() ? 1 : 0;
+                    const Eigen::VectorXd& q = fast.step->q_desired();
+                    worst = std::max(worst, (q - general.step->q_desired()).norm() / q.norm());
+                    worst = std::max(worst,
+                                     (fast.step->self_motion_velocity() - general.step->self_motion_velocity()).norm() /
+                                         std::max(1.0, fast.step->self_motion_velocity().norm()));
+                }
+                std::printf("  %s, trial %d: %d ok steps (%d bounded), worst relative difference %.2e\n",
+                            timing == GradientTiming::zero_order_hold ? "zero-order hold" : "every stage", trial, ok,
+                            bounded, worst);
+                CHECK(ok >= 100);
+                CHECK(worst <= 1e-10);
             }
-            std::printf("  %s, trial %d: %d ok steps (%d bounded), worst relative difference %.2e\n",
-                        timing == GradientTiming::zero_order_hold ? "zero-order hold" : "every stage", trial, ok,
-                        bounded, worst);
-            CHECK(ok >= 100);
-            CHECK(worst <= 1e-10);
         }
     }
-  }
 }
 
 TEST_MAIN()

@@ -14,7 +14,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 //! Fourth-order central difference of torque(joint, .) at qd.
 double slope_fd(const FrictionModel& f, int joint, double qd, double h) {
-    return (8.0 * (f.torque(joint, qd + h) - f.torque(joint, qd - h)) - (f.torque(joint, qd + 2 * h) - f.torque(joint, qd - 2 * h))) /
+    return (8.0 * (f.torque(joint, qd + h) - f.torque(joint, qd - h)) -
+            (f.torque(joint, qd + 2 * h) - f.torque(joint, qd - 2 * h))) /
            (12.0 * h);
 }
 
@@ -41,8 +42,8 @@ TEST_CASE("AtanFriction: torque and slope vs tau_max (2/pi) atan(beta qd) and a 
             }
         }
     }
-    std::printf("  worst |torque - formula| %.1e Nm, slope relative %.1e, slope vs finite difference %.1e\n", worst_torque,
-                worst_slope, worst_fd);
+    std::printf("  worst |torque - formula| %.1e Nm, slope relative %.1e, slope vs finite difference %.1e\n",
+                worst_torque, worst_slope, worst_fd);
     CHECK(worst_torque < 1e-15);
     CHECK(worst_slope < 1e-15);
     CHECK(worst_fd < 1e-8);

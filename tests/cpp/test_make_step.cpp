@@ -17,8 +17,9 @@ namespace {
 std::unique_ptr<RealtimeStep> by_hand(const std::shared_ptr<const RobotModel>& model, const Eigen::VectorXd& q0,
                                       double time_constant) {
     Data data(model);
-    Measure measure(*model, {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5), MeasureTerm::joint_limits(0.1, 1.0)},
-                    std::make_shared<AtanFriction>(model->dof(), 1.5, 100.0));
+    Measure measure(
+        *model, {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5), MeasureTerm::joint_limits(0.1, 1.0)},
+        std::make_shared<AtanFriction>(model->dof(), 1.5, 100.0));
     measure.normalize_at(*model, data, q0);
     SentisGains gains;
     gains.kp = 50.0;

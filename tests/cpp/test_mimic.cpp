@@ -55,17 +55,17 @@ Probe follower_between() {
     using reference::joint;
     using reference::link;
     Probe p;
-    p.urdf = reference::robot(
-        "probe", reference::empty_link("base") + link("l1", b1) + link("l2", b2) + link("l3", b3) +
-                     reference::empty_link("tool") +
-                     joint("j1", "revolute", "base", "l1", o1, Vec3::Zero(), Vec3::UnitZ(),
-                           "<limit lower=\"-2\" upper=\"2\" effort=\"10\" velocity=\"2\"/>"
-                           "<dynamics friction=\"0.5\" damping=\"0.1\"/>") +
-                     joint("j2", "revolute", "l1", "l2", o2, r2, Vec3::UnitY(),
-                           "<limit lower=\"-1\" upper=\"1.5\" effort=\"5\" velocity=\"1\"/>"
-                           "<dynamics friction=\"0.3\" damping=\"0.2\"/>"
-                           "<mimic joint=\"j1\" multiplier=\"-0.7\" offset=\"0.2\"/>") +
-                     joint("j3", "revolute", "l2", "l3", o3, r3, axis3) + joint("tcp", "fixed", "l3", "tool", tool));
+    p.urdf = reference::robot("probe", reference::empty_link("base") + link("l1", b1) + link("l2", b2) +
+                                           link("l3", b3) + reference::empty_link("tool") +
+                                           joint("j1", "revolute", "base", "l1", o1, Vec3::Zero(), Vec3::UnitZ(),
+                                                 "<limit lower=\"-2\" upper=\"2\" effort=\"10\" velocity=\"2\"/>"
+                                                 "<dynamics friction=\"0.5\" damping=\"0.1\"/>") +
+                                           joint("j2", "revolute", "l1", "l2", o2, r2, Vec3::UnitY(),
+                                                 "<limit lower=\"-1\" upper=\"1.5\" effort=\"5\" velocity=\"1\"/>"
+                                                 "<dynamics friction=\"0.3\" damping=\"0.2\"/>"
+                                                 "<mimic joint=\"j1\" multiplier=\"-0.7\" offset=\"0.2\"/>") +
+                                           joint("j3", "revolute", "l2", "l3", o3, r3, axis3) +
+                                           joint("tcp", "fixed", "l3", "tool", tool));
     p.chain.joints = {{reference::pose(o1), Vec3::UnitZ(), false},
                       {reference::pose(o2, r2), Vec3::UnitY(), false},
                       {reference::pose(o3, r3), axis3, false}};
@@ -89,16 +89,16 @@ Probe followers_around() {
     using reference::joint;
     using reference::link;
     Probe p;
-    p.urdf = reference::robot(
-        "probe2", reference::empty_link("base") + link("l1", b1) + link("l2", b2) + link("l3", b3) + link("l4", b4) +
-                      joint("f1", "prismatic", "base", "l1", o1, Vec3::Zero(), Vec3::UnitX(),
-                            "<limit lower=\"-0.5\" upper=\"0.5\" effort=\"10\" velocity=\"1\"/>"
-                            "<mimic joint=\"j2\" multiplier=\"0.05\" offset=\"0.01\"/>") +
-                      joint("j2", "revolute", "l1", "l2", o2, r2, Vec3::UnitZ()) +
-                      joint("f3", "revolute", "l2", "l3", o3, Vec3::Zero(), Vec3::UnitY(),
-                            "<limit lower=\"-3\" upper=\"3\" effort=\"10\" velocity=\"5\"/>"
-                            "<mimic joint=\"f1\" multiplier=\"4\" offset=\"-0.1\"/>") +
-                      joint("j4", "revolute", "l3", "l4", o4, r4, Vec3::UnitY()));
+    p.urdf = reference::robot("probe2", reference::empty_link("base") + link("l1", b1) + link("l2", b2) +
+                                            link("l3", b3) + link("l4", b4) +
+                                            joint("f1", "prismatic", "base", "l1", o1, Vec3::Zero(), Vec3::UnitX(),
+                                                  "<limit lower=\"-0.5\" upper=\"0.5\" effort=\"10\" velocity=\"1\"/>"
+                                                  "<mimic joint=\"j2\" multiplier=\"0.05\" offset=\"0.01\"/>") +
+                                            joint("j2", "revolute", "l1", "l2", o2, r2, Vec3::UnitZ()) +
+                                            joint("f3", "revolute", "l2", "l3", o3, Vec3::Zero(), Vec3::UnitY(),
+                                                  "<limit lower=\"-3\" upper=\"3\" effort=\"10\" velocity=\"5\"/>"
+                                                  "<mimic joint=\"f1\" multiplier=\"4\" offset=\"-0.1\"/>") +
+                                            joint("j4", "revolute", "l3", "l4", o4, r4, Vec3::UnitY()));
     p.chain.joints = {{reference::pose(o1), Vec3::UnitX(), true},
                       {reference::pose(o2, r2), Vec3::UnitZ(), false},
                       {reference::pose(o3), Vec3::UnitY(), false},
@@ -137,7 +137,8 @@ void check_probe(const Probe& p, int seed, const char* what) {
         CHECK(((d.q_chain - p.chain_q(q)).norm() < 1e-15));
         const Eigen::MatrixXd a = p.mass(q);
         const Eigen::VectorXd g = p.g.transpose() * reference::gravity_torque(p.chain, p.chain_q(q));
-        const Eigen::VectorXd b = reference::coriolis_from_mass([&](const Eigen::VectorXd& x) { return p.mass(x); }, q, qd);
+        const Eigen::VectorXd b =
+            reference::coriolis_from_mass([&](const Eigen::VectorXd& x) { return p.mass(x); }, q, qd);
         worst_x = std::max(worst_x, pose_error(to_pose(d.tool_pose), reference::tool_pose(p.chain, p.chain_q(q))));
         worst_j = std::max(worst_j, (Eigen::MatrixXd(d.jacobian) - p.jacobian(q)).norm());
         worst_a = std::max(worst_a, (d.mass_matrix - a).norm() / a.norm());
@@ -156,7 +157,8 @@ void check_probe(const Probe& p, int seed, const char* what) {
                 return mass ? p.mass(x) : p.jacobian(x);
             };
             const Eigen::MatrixXd da = (8.0 * (at(1, true) - at(-1, true)) - (at(2, true) - at(-2, true))) / (12.0 * h);
-            const Eigen::MatrixXd dj = (8.0 * (at(1, false) - at(-1, false)) - (at(2, false) - at(-2, false))) / (12.0 * h);
+            const Eigen::MatrixXd dj =
+                (8.0 * (at(1, false) - at(-1, false)) - (at(2, false) - at(-2, false))) / (12.0 * h);
             worst_da = std::max(worst_da, (d.dmass_dq[k] - da).norm() / a.norm());
             worst_dj = std::max(worst_dj, (Eigen::MatrixXd(d.djacobian_dq[k]) - dj).norm());
         }
@@ -221,18 +223,19 @@ TEST_CASE("limits: a follower's position and velocity limits are translated to i
     CHECK_NEAR(m->lower_limits[0], -1.3 / 0.7, 1e-15);
     CHECK_NEAR(m->upper_limits[0], 1.2 / 0.7, 1e-15);
     CHECK_NEAR(m->velocity_limits[0], 1.0 / 0.7, 1e-15);  // below j1's own 2 rad/s
-    CHECK(m->effort_limits[0] == 10.0);                    // the leader's
+    CHECK(m->effort_limits[0] == 10.0);                   // the leader's
     // Friction by virtual work: Coulomb 0.5 + 0.7 * 0.3, viscous 0.1 + 0.49 * 0.2.
     CHECK_NEAR(m->urdf_friction[0], 0.5 + 0.7 * 0.3, 1e-15);
     CHECK_NEAR(m->urdf_damping[0], 0.1 + 0.49 * 0.2, 1e-15);
     CHECK(m->urdf_friction[1] == 0.0);
     // The leader's own limits stay where they are tighter; a continuous follower adds none.
-    const auto wide = load_urdf_string(
-        urdf_with("<limit lower=\"-10\" upper=\"10\" effort=\"1\" velocity=\"100\"/><mimic joint=\"j1\" multiplier=\"2\"/>"));
+    const auto wide = load_urdf_string(urdf_with(
+        "<limit lower=\"-10\" upper=\"10\" effort=\"1\" velocity=\"100\"/><mimic joint=\"j1\" multiplier=\"2\"/>"));
     CHECK(wide->dof() == 1 && wide->chain_dof() == 2);
     CHECK(wide->lower_limits[0] == -2.0 && wide->upper_limits[0] == 2.0 && wide->velocity_limits[0] == 2.0);
     std::string continuous = urdf_with("<mimic joint=\"j1\" multiplier=\"2\"/>");
-    continuous.replace(continuous.rfind("type=\"revolute\""), std::string("type=\"revolute\"").size(), "type=\"continuous\"");
+    continuous.replace(continuous.rfind("type=\"revolute\""), std::string("type=\"revolute\"").size(),
+                       "type=\"continuous\"");
     const auto c = load_urdf_string(continuous);
     CHECK(c->chain_dof() == 2 && c->lower_limits[0] == -2.0 && c->upper_limits[0] == 2.0);
     // A follower below the tip is off the chain: lumped, locked (at 2 * 0 + 0), not a chain joint.
@@ -245,9 +248,9 @@ TEST_CASE("limits: a follower's position and velocity limits are translated to i
 }
 
 TEST_CASE("limits: an empty intersection is a load error naming the follower, the leader and both ranges") {
-    const std::string e = error_of(
-        urdf_with("<limit lower=\"1.5\" upper=\"1.6\" effort=\"1\" velocity=\"1\"/><mimic joint=\"j1\"/>",
-                  "lower=\"-1\" upper=\"1\""));
+    const std::string e =
+        error_of(urdf_with("<limit lower=\"1.5\" upper=\"1.6\" effort=\"1\" velocity=\"1\"/><mimic joint=\"j1\"/>",
+                           "lower=\"-1\" upper=\"1\""));
     std::printf("  %s\n", e.c_str());
     CHECK(e.find("mimic joint 'j2'") != std::string::npos);
     CHECK(e.find("j1 in [1.5, 1.6]") != std::string::npos);
@@ -290,22 +293,25 @@ TEST_CASE("locked: followers of a locked leader, with multiplier 0, named, or of
     lock_leader.locked_positions = {{"j1", 0.3}};
     const auto a = load_urdf_string(p.urdf, lock_leader);
     CHECK(a->dof() == 1 && a->chain_dof() == 1 && !a->coupled);
-    check_locked(a, p.chain, [](const Eigen::VectorXd& q) { return Eigen::Vector3d(0.3, -0.01, q[0]); }, {2},
-                 "leader locked at 0.3");
+    check_locked(
+        a, p.chain, [](const Eigen::VectorXd& q) { return Eigen::Vector3d(0.3, -0.01, q[0]); }, {2},
+        "leader locked at 0.3");
     // The follower named: locked at its own given position.
     ModelOptions lock_follower;
     lock_follower.locked_positions = {{"j2", 0.5}};
     const auto b = load_urdf_string(p.urdf, lock_follower);
     CHECK(b->dof() == 2 && b->chain_dof() == 2 && !b->coupled);
-    check_locked(b, p.chain, [](const Eigen::VectorXd& q) { return Eigen::Vector3d(q[0], 0.5, q[1]); }, {0, 2},
-                 "follower named at 0.5");
+    check_locked(
+        b, p.chain, [](const Eigen::VectorXd& q) { return Eigen::Vector3d(q[0], 0.5, q[1]); }, {0, 2},
+        "follower named at 0.5");
     // Multiplier 0: the follower stays at its offset.
     std::string zero = p.urdf;
     zero.replace(zero.find("multiplier=\"-0.7\""), std::string("multiplier=\"-0.7\"").size(), "multiplier=\"0\"");
     const auto c = load_urdf_string(zero);
     CHECK(c->dof() == 2 && c->chain_dof() == 2 && !c->coupled);
-    check_locked(c, p.chain, [](const Eigen::VectorXd& q) { return Eigen::Vector3d(q[0], 0.2, q[1]); }, {0, 2},
-                 "multiplier 0: follower at its offset 0.2");
+    check_locked(
+        c, p.chain, [](const Eigen::VectorXd& q) { return Eigen::Vector3d(q[0], 0.2, q[1]); }, {0, 2},
+        "multiplier 0: follower at its offset 0.2");
 
     // A follower on the chain whose leader is off the chain (a branch) follows the leader's locked
     // position: the tool's yaw is q1 + 2 q_x + 0.1.
@@ -336,13 +342,11 @@ TEST_CASE("errors: mimic joints that follow each other in a cycle") {
     const Body b = body(1.0, Vec3(0.1, 0, 0), 0.01, 0.01, 0.01, 0.0);
     using reference::joint;
     const std::string urdf = reference::robot(
-        "cycle", reference::empty_link("base") + reference::link("l1", b) + reference::link("l2", b) +
-                     reference::link("l3", b) +
-                     joint("j1", "revolute", "base", "l1", Vec3::Zero(), Vec3::Zero(), Vec3::UnitZ()) +
-                     joint("j2", "revolute", "l1", "l2", Vec3(0.2, 0, 0), Vec3::Zero(), Vec3::UnitZ(),
-                           "<mimic joint=\"j3\"/>") +
-                     joint("j3", "revolute", "l2", "l3", Vec3(0.2, 0, 0), Vec3::Zero(), Vec3::UnitZ(),
-                           "<mimic joint=\"j2\"/>"));
+        "cycle",
+        reference::empty_link("base") + reference::link("l1", b) + reference::link("l2", b) + reference::link("l3", b) +
+            joint("j1", "revolute", "base", "l1", Vec3::Zero(), Vec3::Zero(), Vec3::UnitZ()) +
+            joint("j2", "revolute", "l1", "l2", Vec3(0.2, 0, 0), Vec3::Zero(), Vec3::UnitZ(), "<mimic joint=\"j3\"/>") +
+            joint("j3", "revolute", "l2", "l3", Vec3(0.2, 0, 0), Vec3::Zero(), Vec3::UnitZ(), "<mimic joint=\"j2\"/>"));
     const std::string e = error_of(urdf);
     std::printf("  %s\n", e.c_str());
     CHECK(e.find("cycle") != std::string::npos);
@@ -365,8 +369,8 @@ TEST_CASE("elbow_up on a coupled chain: the elbow's height gradient against cent
         };
         const Eigen::VectorXd expected = gains.kp * fixtures::central_difference(height, q);  // -kp grad(-z)
         CHECK_NEAR(strategy.elbow_height(), height(q), 1e-15);
-        std::printf("  elbow %d: force vs -kp grad c by differences %.1e (|F| %.2f)\n", elbow, (force - expected).norm(),
-                    force.norm());
+        std::printf("  elbow %d: force vs -kp grad c by differences %.1e (|F| %.2f)\n", elbow,
+                    (force - expected).norm(), force.norm());
         CHECK((force - expected).norm() < 1e-8 * std::max(1.0, expected.norm()));
     }
 }
@@ -377,7 +381,8 @@ public:
     SpringTask(std::shared_ptr<const RobotModel> model, Eigen::VectorXd target, double stiffness)
         : data_(model), target_(std::move(target)), stiffness_(stiffness) {}
     int dimension() const override { return static_cast<int>(target_.size()); }
-    void jacobian(const Data&, const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::MatrixXd> j) noexcept override {
+    void jacobian(const Data&, const Eigen::Ref<const Eigen::VectorXd>&,
+                  Eigen::Ref<Eigen::MatrixXd> j) noexcept override {
         j.setIdentity();
     }
     bool needs_lambda() const override { return false; }
@@ -450,7 +455,8 @@ TEST_CASE("the real-time step on a coupled chain: the tool follows, coordinates 
                                 start.p.z());
         ok += step->step(p, Eigen::Vector4d(w, x, y, z)) == StepStatus::ok ? 1 : 0;
         compute_kinematics(*m, d, step->q_desired());
-        worst_tool = std::max(worst_tool, (Eigen::Vector3d(d.tool_pose.p.x(), d.tool_pose.p.y(), d.tool_pose.p.z()) - p).norm());
+        worst_tool =
+            std::max(worst_tool, (Eigen::Vector3d(d.tool_pose.p.x(), d.tool_pose.p.y(), d.tool_pose.p.z()) - p).norm());
         const double qf = d.q_chain[follower];
         worst_follower_excess = std::max(worst_follower_excess, std::max(qf - 1.0, -1.0 - qf));
         closest = std::min(closest, 1.0 - std::abs(qf));
@@ -458,8 +464,10 @@ TEST_CASE("the real-time step on a coupled chain: the tool follows, coordinates 
             CHECK(step->q_desired()[i] >= m->lower_limits[i] && step->q_desired()[i] <= m->upper_limits[i]);
         }
     }
-    std::printf("  %d of %d steps ok; tool off the hand by at most %.1e m; follower beyond its limits by %.1e rad "
-                "(closest %.3f rad inside)\n", ok, steps, worst_tool, worst_follower_excess, closest);
+    std::printf(
+        "  %d of %d steps ok; tool off the hand by at most %.1e m; follower beyond its limits by %.1e rad "
+        "(closest %.3f rad inside)\n",
+        ok, steps, worst_tool, worst_follower_excess, closest);
     CHECK(ok == steps);
     CHECK(worst_tool < 1e-6);
     CHECK(worst_follower_excess <= 1e-12);

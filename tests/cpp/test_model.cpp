@@ -77,8 +77,8 @@ void check_against_reference(const std::shared_ptr<const RobotModel>& m, const r
         compute_coriolis(*m, d, q, qd);
         const Eigen::MatrixXd a = reference::mass_matrix(ref, q);
         const Eigen::VectorXd g = reference::gravity_torque(ref, q);
-        const Eigen::VectorXd b =
-            reference::coriolis_from_mass([&](const Eigen::VectorXd& x) { return reference::mass_matrix(ref, x); }, q, qd);
+        const Eigen::VectorXd b = reference::coriolis_from_mass(
+            [&](const Eigen::VectorXd& x) { return reference::mass_matrix(ref, x); }, q, qd);
         worst_a = std::max(worst_a, (d.mass_matrix - a).norm() / a.norm());
         worst_g = std::max(worst_g, (d.gravity_torque - g).norm() / std::max(1.0, g.norm()));
         worst_b = std::max(worst_b, (d.coriolis - b).norm() / std::max(1e-3, b.norm()));
@@ -117,7 +117,8 @@ void check_same_dynamics(const std::shared_ptr<const RobotModel>& a, const std::
             compute_coriolis(m, *d, q, qd);
         }
         worst = std::max(worst, (da.mass_matrix - db.mass_matrix).norm() / db.mass_matrix.norm());
-        worst = std::max(worst, (da.gravity_torque - db.gravity_torque).norm() / std::max(1.0, db.gravity_torque.norm()));
+        worst =
+            std::max(worst, (da.gravity_torque - db.gravity_torque).norm() / std::max(1.0, db.gravity_torque.norm()));
         worst = std::max(worst, (da.coriolis - db.coriolis).norm() / std::max(1.0, db.coriolis.norm()));
         worst = std::max(worst, (da.jacobian - db.jacobian).norm());
         worst = std::max(worst, pose_error(to_pose(da.tool_pose), to_pose(db.tool_pose)));
@@ -161,22 +162,23 @@ struct Arm {
     std::string urdf() const {
         using namespace reference;
         const std::string finger_limit = "<limit lower=\"0\" upper=\"0.04\" effort=\"20\" velocity=\"0.1\"/>";
-        return robot("lumping_arm",
-                     empty_link("world") + link("base", base) + link("pedestal", pedestal) + link("link1", link1) +
-                         link("sensor", sensor, sensor_com_rpy) + link("link2", link2) + link("link3", link3) +
-                         link("tool", tool, tool_com_rpy) + link("finger_l", finger) + link("finger_r", finger) +
-                         joint("world_joint", "fixed", "world", "base", world_to_base.translation(), Vec3(0, 0, 0.4)) +
-                         joint("pedestal_joint", "fixed", "base", "pedestal", Vec3(0, 0, -0.1)) +
-                         joint("j1", "revolute", "base", "link1", j1.translation(), Vec3::Zero(), Vec3::UnitZ(),
-                               "<dynamics friction=\"0.7\" damping=\"0.2\"/>") +
-                         joint("sensor_joint", "fixed", "link1", "sensor", sensor_joint.translation(), Vec3(0.3, 0, -0.2)) +
-                         joint("j2", "revolute", "link1", "link2", j2.translation(), Vec3(0.2, 0, 0), Vec3::UnitY()) +
-                         joint("j3", "revolute", "link2", "link3", j3.translation(), Vec3(0, 0.1, 0), j3_axis) +
-                         joint("tool_joint", "fixed", "link3", "tool", tool_joint.translation(), Vec3(0.3, -0.2, 0.5)) +
-                         joint("finger_l", "prismatic", "tool", "finger_l", finger_l_xyz, Vec3::Zero(), Vec3::UnitY(),
-                               finger_limit) +
-                         joint("finger_r", "prismatic", "tool", "finger_r", finger_r_xyz, Vec3::Zero(), -Vec3::UnitY(),
-                               finger_limit + "<mimic joint=\"finger_l\" multiplier=\"1\" offset=\"0\"/>"));
+        return robot(
+            "lumping_arm",
+            empty_link("world") + link("base", base) + link("pedestal", pedestal) + link("link1", link1) +
+                link("sensor", sensor, sensor_com_rpy) + link("link2", link2) + link("link3", link3) +
+                link("tool", tool, tool_com_rpy) + link("finger_l", finger) + link("finger_r", finger) +
+                joint("world_joint", "fixed", "world", "base", world_to_base.translation(), Vec3(0, 0, 0.4)) +
+                joint("pedestal_joint", "fixed", "base", "pedestal", Vec3(0, 0, -0.1)) +
+                joint("j1", "revolute", "base", "link1", j1.translation(), Vec3::Zero(), Vec3::UnitZ(),
+                      "<dynamics friction=\"0.7\" damping=\"0.2\"/>") +
+                joint("sensor_joint", "fixed", "link1", "sensor", sensor_joint.translation(), Vec3(0.3, 0, -0.2)) +
+                joint("j2", "revolute", "link1", "link2", j2.translation(), Vec3(0.2, 0, 0), Vec3::UnitY()) +
+                joint("j3", "revolute", "link2", "link3", j3.translation(), Vec3(0, 0.1, 0), j3_axis) +
+                joint("tool_joint", "fixed", "link3", "tool", tool_joint.translation(), Vec3(0.3, -0.2, 0.5)) +
+                joint("finger_l", "prismatic", "tool", "finger_l", finger_l_xyz, Vec3::Zero(), Vec3::UnitY(),
+                      finger_limit) +
+                joint("finger_r", "prismatic", "tool", "finger_r", finger_r_xyz, Vec3::Zero(), -Vec3::UnitY(),
+                      finger_limit + "<mimic joint=\"finger_l\" multiplier=\"1\" offset=\"0\"/>"));
     }
 
     //! Bodies 1..3 merged by hand, each in its child link frame (link1, link2, link3), fingers at s_l, s_r.
@@ -224,12 +226,12 @@ struct Flanged {
 
     std::string urdf() const {
         using namespace reference;
-        return robot("flanged", empty_link("base") + link("link1", link1) + link("link2", link2) +
-                                    link("flange", flange) +
-                                    joint("j1", "revolute", "base", "link1", Vec3(0, 0, 0.2), Vec3::Zero(), Vec3::UnitY()) +
-                                    joint("j2", "continuous", "link1", "link2", Vec3(0.25, 0, 0), Vec3::Zero(), Vec3::UnitZ()) +
-                                    joint("flange_joint", "fixed", "link2", "flange", flange_joint.translation(),
-                                          Vec3(0.0, 1.2, 0.3)));
+        return robot(
+            "flanged",
+            empty_link("base") + link("link1", link1) + link("link2", link2) + link("flange", flange) +
+                joint("j1", "revolute", "base", "link1", Vec3(0, 0, 0.2), Vec3::Zero(), Vec3::UnitY()) +
+                joint("j2", "continuous", "link1", "link2", Vec3(0.25, 0, 0), Vec3::Zero(), Vec3::UnitZ()) +
+                joint("flange_joint", "fixed", "link2", "flange", flange_joint.translation(), Vec3(0.0, 1.2, 0.3)));
     }
     reference::Chain chain(const Pose& tool = Pose::Identity()) const {
         reference::Chain c;
@@ -270,7 +272,8 @@ TEST_CASE("LWR 4+ from file and from string: same model, defaults root link and 
     // way. The moved-prefix case is checked by the downstream consumer (make downstream).
     const std::string installed = installed_model_path("kuka_lwr4plus.urdf");
     const std::string suffix = "/models/kuka_lwr4plus.urdf";
-    CHECK(installed.size() > suffix.size() && installed.compare(installed.size() - suffix.size(), suffix.size(), suffix) == 0);
+    CHECK(installed.size() > suffix.size() &&
+          installed.compare(installed.size() - suffix.size(), suffix.size(), suffix) == 0);
     CHECK(std::filesystem::is_regular_file(installed));
 }
 
@@ -345,9 +348,9 @@ TEST_CASE("errors: missing file, malformed XML, unknown links, bad tip, no joint
     CHECK_THROWS_WITH(load_urdf_string("this is not xml"), ModelError, "malformed");
     CHECK_THROWS_WITH(load_urdf_string(""), ModelError, "malformed");
     // Well-formed XML, invalid URDF: a joint whose parent link does not exist.
-    const std::string dangling = reference::robot(
-        "dangling", reference::empty_link("a") + reference::empty_link("b") +
-                        reference::joint("j", "revolute", "ghost_link", "b", Vec3::Zero()));
+    const std::string dangling =
+        reference::robot("dangling", reference::empty_link("a") + reference::empty_link("b") +
+                                         reference::joint("j", "revolute", "ghost_link", "b", Vec3::Zero()));
     CHECK_THROWS_WITH(load_urdf_string(dangling), ModelError, "ghost_link");
 
     ModelOptions o;
@@ -430,8 +433,8 @@ TEST_CASE("lumping: sensor on a middle link, tool with offset CoM on the last, f
     CHECK_NEAR(m->urdf_damping[0], 0.2, 0);
     CHECK(m->urdf_friction[1] == 0.0);
     // Moving mass: everything after j1, not the base or the pedestal.
-    const double moving = arm.link1.mass + arm.sensor.mass + arm.link2.mass + arm.link3.mass + arm.tool.mass +
-                          2 * arm.finger.mass;
+    const double moving =
+        arm.link1.mass + arm.sensor.mass + arm.link2.mass + arm.link3.mass + arm.tool.mass + 2 * arm.finger.mass;
     CHECK_NEAR(m->moving_mass, moving, 1e-12);
 
     const std::vector<Body> b = arm.merged_bodies(0.0, 0.0);
@@ -505,8 +508,8 @@ TEST_CASE("lumping: the tip is a fixed child with its own inertia (default tip =
     // Segment 2 carries link2 + flange, expressed in the flange frame: by hand, the centre of mass is
     // (0.7 c2 + 0.4 (R_f c_f + p_f)) / 1.1 in link2 coordinates.
     const Vec3 com_link2 = (0.7 * f.link2.com + 0.4 * (f.flange_joint * f.flange.com)) / 1.1;
-    const Body expected = reference::transformed(reference::merged(f.link2, reference::transformed(f.flange, f.flange_joint)),
-                                                 f.flange_joint.inverse());
+    const Body expected = reference::transformed(
+        reference::merged(f.link2, reference::transformed(f.flange, f.flange_joint)), f.flange_joint.inverse());
     CHECK((expected.com - f.flange_joint.inverse() * com_link2).norm() < 1e-15);
     check_segment(*m, 1, expected, 1e-12, "segment 2 (link2 + flange, flange frame)");
     check_segment(*m, 0, f.link1, 1e-15, "segment 1");
@@ -567,8 +570,8 @@ TEST_CASE("tool-centre-point offset: pose, Jacobian at the TCP, dynamics unchang
     CHECK(worst_pose < 1e-13);
     CHECK(worst_a < 1e-13);
     CHECK(worst_g < 1e-12);
-    const Body in_flange = reference::transformed(reference::merged(f.link2, reference::transformed(f.flange, f.flange_joint)),
-                                                  f.flange_joint.inverse());
+    const Body in_flange = reference::transformed(
+        reference::merged(f.link2, reference::transformed(f.flange, f.flange_joint)), f.flange_joint.inverse());
     check_segment(*with_tool, 1, reference::transformed(in_flange, tcp.inverse()), 1e-12, "segment 2 in the TCP frame");
     check_against_reference(with_tool, f.chain(tcp), 42, "flanged arm with TCP offset");
 }

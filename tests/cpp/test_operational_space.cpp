@@ -64,7 +64,8 @@ Eigen::Matrix<double, N, N> random_rotation(std::mt19937& rng) {
 }
 
 template <int N>
-Eigen::Matrix<double, N, N> with_eigenvalues(const Eigen::Matrix<double, N, N>& v, const Eigen::Matrix<double, N, 1>& l) {
+Eigen::Matrix<double, N, N> with_eigenvalues(const Eigen::Matrix<double, N, N>& v,
+                                             const Eigen::Matrix<double, N, 1>& l) {
     Eigen::Matrix<double, N, N> m = v * l.asDiagonal() * v.transpose();
     return 0.5 * (m + m.transpose());
 }
@@ -137,9 +138,7 @@ struct Residuals {
         lambda_max = std::max(lambda_max, r.lambda_max);
         finite = finite && r.finite;
     }
-    double worst_identity() const {
-        return std::max({jjbar, jbar_a_jbar, lambda_lambda_inv, jn, nn, symmetric});
-    }
+    double worst_identity() const { return std::max({jjbar, jbar_a_jbar, lambda_lambda_inv, jn, nn, symmetric}); }
 };
 
 Residuals residuals(const Data& d) {
@@ -169,7 +168,8 @@ Residuals residuals(const Data& d) {
         const Eigen::MatrixXd jjb = b.j * b.j_bar;
         r.jjbar = std::max(r.jjbar, (jjb - hl).norm() / kappa);
         const Eigen::MatrixXd lf2 = matrix_function(li, [&](double x) { return std::max(x, 0.0) * f(x) * f(x); });
-        r.jbar_a_jbar = std::max(r.jbar_a_jbar, (b.j_bar.transpose() * a * b.j_bar - lf2).norm() / (kappa * b.lambda.norm()));
+        r.jbar_a_jbar =
+            std::max(r.jbar_a_jbar, (b.j_bar.transpose() * a * b.j_bar - lf2).norm() / (kappa * b.lambda.norm()));
         r.lambda_lambda_inv = std::max(r.lambda_lambda_inv, (b.lambda * b.lambda_inv - hl).norm() / kappa);
         const Eigen::MatrixXd p = projector_above(li, e0);
         r.projected = std::max(r.projected, (p * (jjb - Eigen::MatrixXd::Identity(k, k))).norm() / kappa);
@@ -181,7 +181,8 @@ Residuals residuals(const Data& d) {
             r.projected = std::max(r.projected, (p * jn).norm() / (j.norm() * grow * kappa));
             const Eigen::MatrixXd kf = matrix_function(li, [&](double x) { return f(x) * (h(x) - 1.0); });
             r.nn = std::max(r.nn, (n * n - n - a_inv * j.transpose() * kf * j).norm() / (grow * grow * kappa));
-            r.symmetric = std::max(r.symmetric, (a_inv * n.transpose() - n * a_inv).norm() / (a_inv.norm() * grow * kappa));
+            r.symmetric =
+                std::max(r.symmetric, (a_inv * n.transpose() - n * a_inv).norm() / (a_inv.norm() * grow * kappa));
         }
     }
     r.lambda_max = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(d.lambda_v.inverse()).eigenvalues().maxCoeff() *
@@ -264,18 +265,20 @@ TEST_CASE("LWR 4+, 50 random configurations: Lambda, J_bar, N identities (none s
     }
     std::printf("  min eigenvalues: Lambda_v^-1 %.3e 1/kg, Lambda_w^-1 %.3e 1/(kg m^2), Lambda^-1 %.3e (mixed units)\n",
                 min_eig_v, min_eig_w, min_eig);
-    std::printf("  thresholds: Lambda_v %.0e, Lambda_w %.0e, Lambda %.0e; %d of 50 configurations have a damped block:%s\n",
-                d.lambda_v.threshold(), d.lambda_w.threshold(), d.lambda.threshold(), 50 - undamped,
-                damped_list.empty() ? " none" : damped_list.c_str());
+    std::printf(
+        "  thresholds: Lambda_v %.0e, Lambda_w %.0e, Lambda %.0e; %d of 50 configurations have a damped block:%s\n",
+        d.lambda_v.threshold(), d.lambda_w.threshold(), d.lambda.threshold(), 50 - undamped,
+        damped_list.empty() ? " none" : damped_list.c_str());
     std::printf("  textbook identities on the %d undamped configurations (largest cond(Lambda^-1) %.1e):\n", undamped,
                 worst_cond);
     std::printf("    %-42s %-22s %s\n", "identity", "residual/factor norms", "  ... / condition number");
     for (const Worst& x : w) std::printf("    %-42s %.2e               %.2e\n", x.name, x.raw, x.value);
     std::printf("  damping-consistent identities on all 50 (residual / (factor norms * effective cond)):\n");
-    std::printf("    J J_bar = h(L^-1) %.1e  J_bar^T A J_bar = (l f^2)(L^-1) %.1e  Lambda Lambda^-1 = h %.1e\n"
-                "    J N = (I-h) J %.1e  N N - N = A^-1 J^T (f(h-1)) J %.1e  A^-1 N^T = N A^-1 %.1e  "
-                "non-singular directions %.1e\n",
-                all.jjbar, all.jbar_a_jbar, all.lambda_lambda_inv, all.jn, all.nn, all.symmetric, all.projected);
+    std::printf(
+        "    J J_bar = h(L^-1) %.1e  J_bar^T A J_bar = (l f^2)(L^-1) %.1e  Lambda Lambda^-1 = h %.1e\n"
+        "    J N = (I-h) J %.1e  N N - N = A^-1 J^T (f(h-1)) J %.1e  A^-1 N^T = N A^-1 %.1e  "
+        "non-singular directions %.1e\n",
+        all.jjbar, all.jbar_a_jbar, all.lambda_lambda_inv, all.jn, all.nn, all.symmetric, all.projected);
     CHECK(undamped >= 45);
     for (const Worst& x : w) CHECK_MSG(x.value < 1e-13, x.name);
     CHECK(all.finite);
@@ -305,7 +308,8 @@ TEST_CASE("SpectralInverse: exact inverse above the threshold") {
         SpectralInverse<6> s6(e0);
         s6.compute(with_eigenvalues<6>(v6, l6));
         const Matrix6d expected6 = v6 * l6.cwiseInverse().asDiagonal() * v6.transpose();
-        worst6 = std::max(worst6, (s6.inverse() - expected6).norm() / expected6.norm() / (l6.maxCoeff() / l6.minCoeff()));
+        worst6 =
+            std::max(worst6, (s6.inverse() - expected6).norm() / expected6.norm() / (l6.maxCoeff() / l6.minCoeff()));
     }
     std::printf("  worst relative error / condition number: 3x3 %.1e  6x6 %.1e\n", worst3, worst6);
     CHECK(worst3 < 1e-14);
@@ -331,10 +335,12 @@ TEST_CASE("SpectralInverse: below the threshold finite, bounded, equal to the st
         const Eigen::Matrix3d expected = v * f.asDiagonal() * v.transpose();
         // Eigenvalue rounding (eps ||M||) is magnified by |f'| <= 1/e0^2.
         worst = std::max(worst, (s.inverse() - expected).norm() * e0);
-        largest = std::max(largest, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(s.inverse()).eigenvalues().maxCoeff());
+        largest =
+            std::max(largest, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(s.inverse()).eigenvalues().maxCoeff());
     }
-    std::printf("  worst |inverse - V f(L) V^T| * e0 = %.1e; largest eigenvalue of the inverse %.4f / e0 (sup f = %.4f / e0)\n",
-                worst, largest * e0, bound * e0);
+    std::printf(
+        "  worst |inverse - V f(L) V^T| * e0 = %.1e; largest eigenvalue of the inverse %.4f / e0 (sup f = %.4f / e0)\n",
+        worst, largest * e0, bound * e0);
     CHECK(worst < 1e-10);
     CHECK(largest <= bound * (1 + 1e-9));
 }
@@ -398,11 +404,15 @@ TEST_CASE("SpectralInverse::derivative vs central differences of inverse(), abov
     const double e0 = 1e-3;
     std::mt19937 rng(204);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    auto above3 = [&](std::mt19937& r) { return Eigen::Vector3d(e0 * (2 + 100 * u(r)), e0 * (2 + 500 * u(r)), 0.5 + u(r)); };
+    auto above3 = [&](std::mt19937& r) {
+        return Eigen::Vector3d(e0 * (2 + 100 * u(r)), e0 * (2 + 500 * u(r)), 0.5 + u(r));
+    };
     auto below3 = [&](std::mt19937& r) {
         return Eigen::Vector3d(e0 * (0.05 + 0.9 * u(r)), e0 * (0.05 + 0.9 * u(r)), e0 * (0.05 + 0.9 * u(r)));
     };
-    auto mixed3 = [&](std::mt19937& r) { return Eigen::Vector3d(e0 * (0.05 + 0.9 * u(r)), e0 * (1.1 + 3 * u(r)), u(r) + 0.1); };
+    auto mixed3 = [&](std::mt19937& r) {
+        return Eigen::Vector3d(e0 * (0.05 + 0.9 * u(r)), e0 * (1.1 + 3 * u(r)), u(r) + 0.1);
+    };
     // Repeated eigenvalues exercise the divided difference's f' branch.
     auto repeated_below = [&](std::mt19937& r) {
         const double l = e0 * (0.1 + 0.8 * u(r));
@@ -417,11 +427,11 @@ TEST_CASE("SpectralInverse::derivative vs central differences of inverse(), abov
         l << e0 * (0.05 + 0.9 * u(r)), e0 * (0.05 + 0.9 * u(r)), e0 * (1.2 + 5 * u(r)), 0.1 + u(r), 1 + u(r), 3 + u(r);
         return l;
     };
-    const double errors[] = {derivative_error<3>(e0, rng, above3), derivative_error<3>(e0, rng, below3),
-                             derivative_error<3>(e0, rng, mixed3), derivative_error<3>(e0, rng, repeated_below),
+    const double errors[] = {derivative_error<3>(e0, rng, above3),         derivative_error<3>(e0, rng, below3),
+                             derivative_error<3>(e0, rng, mixed3),         derivative_error<3>(e0, rng, repeated_below),
                              derivative_error<3>(e0, rng, repeated_above), derivative_error<6>(e0, rng, mixed6)};
-    const char* names[] = {"3x3 all above", "3x3 all below", "3x3 mixed", "3x3 repeated below", "3x3 repeated above",
-                           "6x6 mixed"};
+    const char* names[] = {"3x3 all above",      "3x3 all below",      "3x3 mixed",
+                           "3x3 repeated below", "3x3 repeated above", "6x6 mixed"};
     for (int i = 0; i < 6; ++i) {
         std::printf("  %-20s worst relative error %.1e\n", names[i], errors[i]);
         CHECK_MSG(errors[i] < 1e-7, names[i]);
@@ -460,10 +470,11 @@ TEST_CASE("LWR 4+ singularities: q = 0, q = t q_random (t -> 0), wrist q6 = 0: f
     for (auto [name, rep] : {std::pair<const char*, Residuals*>{"q = 0", &stretched},
                              {"q = t q_random", &approach},
                              {"wrist q6 = 0", &wrist}}) {
-        std::printf("  %-15s J J_bar %.1e  J_bar^T A J_bar %.1e  Lambda Lambda^-1 %.1e  J N %.1e  N N %.1e  "
-                    "A^-1 N^T %.1e  non-singular directions %.1e  max eig Lambda_v = %.4f / e0  finite %s\n",
-                    name, rep->jjbar, rep->jbar_a_jbar, rep->lambda_lambda_inv, rep->jn, rep->nn, rep->symmetric,
-                    rep->projected, rep->lambda_max, rep->finite ? "yes" : "NO");
+        std::printf(
+            "  %-15s J J_bar %.1e  J_bar^T A J_bar %.1e  Lambda Lambda^-1 %.1e  J N %.1e  N N %.1e  "
+            "A^-1 N^T %.1e  non-singular directions %.1e  max eig Lambda_v = %.4f / e0  finite %s\n",
+            name, rep->jjbar, rep->jbar_a_jbar, rep->lambda_lambda_inv, rep->jn, rep->nn, rep->symmetric,
+            rep->projected, rep->lambda_max, rep->finite ? "yes" : "NO");
         CHECK(rep->finite);
         CHECK(rep->worst_identity() < 1e-12);
         CHECK(rep->projected < 1e-12);
@@ -477,11 +488,17 @@ TEST_CASE("LWR 4+ singularities: every measure and its gradient finite, derivati
     auto friction = std::make_shared<AtanFriction>(model->dof());
     const Eigen::Vector3d u = Eigen::Vector3d::UnitZ();  // the stretched arm's blocked direction
     const std::vector<MeasureTerm> terms = {
-        MeasureTerm::mass(), MeasureTerm::inertia(), MeasureTerm::directional_mass(u, 1),
-        MeasureTerm::directional_mass(u, -1), MeasureTerm::directional_inertia(Eigen::Vector3d::UnitZ(), 1),
-        MeasureTerm::directional_inertia(Eigen::Vector3d::UnitX(), -1), MeasureTerm::friction_force(),
-        MeasureTerm::friction_torque(), MeasureTerm::directional_friction_force(u),
-        MeasureTerm::directional_friction_torque(Eigen::Vector3d::UnitX()), MeasureTerm::joint_limits(),
+        MeasureTerm::mass(),
+        MeasureTerm::inertia(),
+        MeasureTerm::directional_mass(u, 1),
+        MeasureTerm::directional_mass(u, -1),
+        MeasureTerm::directional_inertia(Eigen::Vector3d::UnitZ(), 1),
+        MeasureTerm::directional_inertia(Eigen::Vector3d::UnitX(), -1),
+        MeasureTerm::friction_force(),
+        MeasureTerm::friction_torque(),
+        MeasureTerm::directional_friction_force(u),
+        MeasureTerm::directional_friction_torque(Eigen::Vector3d::UnitX()),
+        MeasureTerm::joint_limits(),
     };
     CHECK(fixtures::covers_every_kind(terms));
     std::mt19937 rng(301);

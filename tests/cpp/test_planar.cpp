@@ -155,7 +155,8 @@ Eigen::Matrix3d mass_3r(const Eigen::Vector3d& q) {
     Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
     for (int j = 0; j < 3; ++j)
         for (int k = 0; k < 3; ++k)
-            for (int i = std::max(j, k); i < 3; ++i) a(j, k) += m3r[i] * com_column_3r(q, i, j).dot(com_column_3r(q, i, k)) + i3r[i];
+            for (int i = std::max(j, k); i < 3; ++i)
+                a(j, k) += m3r[i] * com_column_3r(q, i, j).dot(com_column_3r(q, i, k)) + i3r[i];
     return a;
 }
 
@@ -196,7 +197,8 @@ TEST_CASE("2R x-z plane: forward kinematics and Jacobian vs closed form") {
         const Eigen::VectorXd q = random_q(rng, 2);
         compute_kinematics(*model, d, q);
         const double phi = q[0] + q[1];
-        const Eigen::Vector3d p(l1 * std::cos(q[0]) + l2 * std::cos(phi), 0.0, l1 * std::sin(q[0]) + l2 * std::sin(phi));
+        const Eigen::Vector3d p(l1 * std::cos(q[0]) + l2 * std::cos(phi), 0.0,
+                                l1 * std::sin(q[0]) + l2 * std::sin(phi));
         Eigen::Matrix3d r;  // rotation by phi about -y
         r << std::cos(phi), 0, -std::sin(phi), 0, 1, 0, std::sin(phi), 0, std::cos(phi);
         for (int i = 0; i < 3; ++i) {
@@ -288,8 +290,8 @@ TEST_CASE("2R x-z plane: Lambda_v^-1, Lambda_v, Lambda_w^-1 and Jv_bar vs J A^-1
         expected_w(1, 1) = w;
         worst_w = std::max(worst_w, (d.lambda_w_inv - expected_w).norm() / w);
     }
-    std::printf("  worst relative: Lambda_v^-1 %.1e  Lambda_v (/rounding bound) %.1e  Jv_bar %.1e  Lambda_w^-1 %.1e\n", worst_inv,
-                worst_lambda, worst_bar, worst_w);
+    std::printf("  worst relative: Lambda_v^-1 %.1e  Lambda_v (/rounding bound) %.1e  Jv_bar %.1e  Lambda_w^-1 %.1e\n",
+                worst_inv, worst_lambda, worst_bar, worst_w);
     CHECK(worst_inv < 1e-13);
     CHECK(worst_lambda < 10.0);
     CHECK(worst_bar < 1e-11);
@@ -352,7 +354,8 @@ TEST_CASE("2R x-z plane: measures and gradients vs closed forms and their centra
                 worst_gradient = std::max(worst_gradient, gradient.norm() * 1e6);
             } else {
                 worst_value = std::max(worst_value, std::abs(value - expected) / std::abs(expected));
-                worst_gradient = std::max(worst_gradient, (gradient - expected_gradient).norm() / expected_gradient.norm());
+                worst_gradient =
+                    std::max(worst_gradient, (gradient - expected_gradient).norm() / expected_gradient.norm());
             }
         }
         std::printf("  %-28s w=%+.1f  worst relative: value %.1e  gradient %.1e\n", c.term.name().c_str(),
@@ -384,8 +387,8 @@ TEST_CASE("3R x-y plane: FK, J, A, b (Christoffel symbols of the closed-form A),
             y += l3r[k] * std::sin(th);
         }
         const Eigen::Matrix3d r = Eigen::AngleAxisd(th, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-        worst_x = std::max(worst_x, std::abs(d.tool_pose.p.x() - x) + std::abs(d.tool_pose.p.y() - y) +
-                                        std::abs(d.tool_pose.p.z()));
+        worst_x = std::max(
+            worst_x, std::abs(d.tool_pose.p.x() - x) + std::abs(d.tool_pose.p.y() - y) + std::abs(d.tool_pose.p.z()));
         for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j) worst_x = std::max(worst_x, std::abs(d.tool_pose.M(i, j) - r(i, j)));
         Matrix6Xd jac = Matrix6Xd::Zero(6, 3);
@@ -394,8 +397,8 @@ TEST_CASE("3R x-y plane: FK, J, A, b (Christoffel symbols of the closed-form A),
         worst_j = std::max(worst_j, (d.jacobian - jac).cwiseAbs().maxCoeff());
         const Eigen::Matrix3d a = mass_3r(q);
         worst_a = std::max(worst_a, (d.mass_matrix - a).cwiseAbs().maxCoeff());
-        const Eigen::VectorXd b = reference::coriolis_from_mass(
-            [](const Eigen::VectorXd& x) { return Eigen::MatrixXd(mass_3r(x)); }, q, qd);
+        const Eigen::VectorXd b =
+            reference::coriolis_from_mass([](const Eigen::VectorXd& x) { return Eigen::MatrixXd(mass_3r(x)); }, q, qd);
         worst_b = std::max(worst_b, (d.coriolis - b).cwiseAbs().maxCoeff());
         worst_g = std::max(worst_g, d.gravity_torque.cwiseAbs().maxCoeff());
     }

@@ -118,7 +118,8 @@ TEST_CASE("project_to_pose: damping, clamping, rejection at the limits, iteratio
     const KDL::Frame beyond_target = pose_at(*model, data, beyond);
     Eigen::VectorXd near = beyond;
     near.array() += 1e-3;
-    const PoseProjectionResult free_result = project_to_pose(*model, data, beyond_target, near, PoseProjectionOptions{});
+    const PoseProjectionResult free_result =
+        project_to_pose(*model, data, beyond_target, near, PoseProjectionOptions{});
     CHECK(free_result.converged());
     CHECK(free_result.q[2] > model->upper_limits[2] + 0.04);
     PoseProjectionOptions reject;
@@ -174,7 +175,8 @@ TEST_CASE("PoseProjectionOptions::validate and project_to_pose name the bad fiel
     PoseProjectionOptions o;
     o.validate();
     o.tolerance = 0.0;
-    CHECK_THROWS_WITH(o.validate(), std::invalid_argument, "PoseProjectionOptions.tolerance must be finite and > 0, got 0");
+    CHECK_THROWS_WITH(o.validate(), std::invalid_argument,
+                      "PoseProjectionOptions.tolerance must be finite and > 0, got 0");
     o = {};
     o.acceptance = 1e-13;
     CHECK_THROWS_WITH(o.validate(), std::invalid_argument, "acceptance");
@@ -187,7 +189,8 @@ TEST_CASE("PoseProjectionOptions::validate and project_to_pose name the bad fiel
     o = {};
     o.limit_tolerance = std::numeric_limits<double>::quiet_NaN();
     CHECK_THROWS_WITH(o.validate(), std::invalid_argument, "limit_tolerance");
-    CHECK_THROWS_WITH(project_to_pose(*model, data, target, Eigen::VectorXd::Zero(3)), std::invalid_argument, "q0 must have 7");
+    CHECK_THROWS_WITH(project_to_pose(*model, data, target, Eigen::VectorXd::Zero(3)), std::invalid_argument,
+                      "q0 must have 7");
     Eigen::VectorXd bad = q;
     bad[2] = std::numeric_limits<double>::infinity();
     CHECK_THROWS_WITH(project_to_pose(*model, data, target, bad), std::invalid_argument, "q0 must be finite");

@@ -81,9 +81,10 @@ TEST_CASE("generated: XML nested 40,000 deep is refused before the recursive par
     deep += "</robot>";
     CHECK_THROWS_WITH(load_urdf_string(deep), ModelError, "nested deeper than 256");
     // Comments, CDATA, self-closing elements and '>' inside attribute values do not count as nesting.
-    std::string flat = lwr_with("<!-- <a><b><c> --><![CDATA[<x><y>]]><link name=\"extra\" note=\"a>b\"/>"
-                                "<joint name=\"extra_joint\" type=\"fixed\"><parent link=\"lwr_link_7\"/>"
-                                "<child link=\"extra\"/></joint>");
+    std::string flat = lwr_with(
+        "<!-- <a><b><c> --><![CDATA[<x><y>]]><link name=\"extra\" note=\"a>b\"/>"
+        "<joint name=\"extra_joint\" type=\"fixed\"><parent link=\"lwr_link_7\"/>"
+        "<child link=\"extra\"/></joint>");
     for (int i = 0; i < 1000; ++i) flat.insert(flat.rfind("</robot>"), "<!-- <open> -->");
     CHECK(load_urdf_string(flat, ModelOptions{"", "lwr_link_7"})->dof() == 7);
 }
@@ -92,9 +93,11 @@ TEST_CASE("generated: a 1000-joint chain is refused at once, naming the bound") 
     std::string text = "<robot name=\"long\"><link name=\"l0\"/>";
     for (int i = 1; i <= 1000; ++i) {
         const std::string k = std::to_string(i), p = std::to_string(i - 1);
-        text += "<link name=\"l" + k + "\"><inertial><mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" "
-                "ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link><joint name=\"j" + k + "\" type=\"revolute\"><parent link=\"l" +
-                p + "\"/><child link=\"l" + k + "\"/><origin xyz=\"0 0 0.1\"/><axis xyz=\"0 1 0\"/>"
+        text += "<link name=\"l" + k +
+                "\"><inertial><mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" "
+                "ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link><joint name=\"j" +
+                k + "\" type=\"revolute\"><parent link=\"l" + p + "\"/><child link=\"l" + k +
+                "\"/><origin xyz=\"0 0 0.1\"/><axis xyz=\"0 1 0\"/>"
                 "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>";
     }
     text += "</robot>";
@@ -105,8 +108,10 @@ TEST_CASE("generated: a 1000-joint chain is refused at once, naming the bound") 
 
 TEST_CASE("valid: a joint with lower == upper is locked at that position") {
     std::string text = lwr_text();
-    const std::string limit = "<limit lower=\"-2.0944\" upper=\"2.0944\" velocity=\"2.23402\" effort=\"100\"/>";  // lwr_a3
-    text.replace(text.find(limit), limit.size(), "<limit lower=\"0.7\" upper=\"0.7\" velocity=\"2.23402\" effort=\"100\"/>");
+    const std::string limit =
+        "<limit lower=\"-2.0944\" upper=\"2.0944\" velocity=\"2.23402\" effort=\"100\"/>";  // lwr_a3
+    text.replace(text.find(limit), limit.size(),
+                 "<limit lower=\"0.7\" upper=\"0.7\" velocity=\"2.23402\" effort=\"100\"/>");
     const auto pinned = load_urdf_string(text);
     CHECK(pinned->dof() == 6);
     CHECK(std::find(pinned->joint_names.begin(), pinned->joint_names.end(), "lwr_a3") == pinned->joint_names.end());
@@ -124,7 +129,8 @@ TEST_CASE("valid: a joint with lower == upper is locked at that position") {
 
 TEST_CASE("valid: floating and planar joints off the chain are locked at their neutral pose") {
     const std::string object =
-        "<link name=\"held\"><inertial><origin xyz=\"0 0 0.05\"/><mass value=\"0.5\"/><inertia ixx=\"1e-3\" iyy=\"1e-3\" "
+        "<link name=\"held\"><inertial><origin xyz=\"0 0 0.05\"/><mass value=\"0.5\"/><inertia ixx=\"1e-3\" "
+        "iyy=\"1e-3\" "
         "izz=\"1e-3\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>"
         "<joint name=\"grip\" type=\"floating\"><parent link=\"lwr_link_7\"/><child link=\"held\"/>"
         "<origin xyz=\"0 0 0.02\"/></joint>"
@@ -134,10 +140,11 @@ TEST_CASE("valid: floating and planar joints off the chain are locked at their n
     o.tip = "lwr_link_7";
     const auto with_object = load_urdf_string(lwr_with(object), o);
     // The same body attached by a fixed joint at the joint origin.
-    const std::string fixed = "<link name=\"held\"><inertial><origin xyz=\"0 0 0.05\"/><mass value=\"0.5\"/><inertia "
-                              "ixx=\"1e-3\" iyy=\"1e-3\" izz=\"1e-3\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>"
-                              "<joint name=\"grip\" type=\"fixed\"><parent link=\"lwr_link_7\"/><child link=\"held\"/>"
-                              "<origin xyz=\"0 0 0.02\"/></joint>";
+    const std::string fixed =
+        "<link name=\"held\"><inertial><origin xyz=\"0 0 0.05\"/><mass value=\"0.5\"/><inertia "
+        "ixx=\"1e-3\" iyy=\"1e-3\" izz=\"1e-3\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>"
+        "<joint name=\"grip\" type=\"fixed\"><parent link=\"lwr_link_7\"/><child link=\"held\"/>"
+        "<origin xyz=\"0 0 0.02\"/></joint>";
     const auto with_fixed = load_urdf_string(lwr_with(fixed), o);
     CHECK(with_object->dof() == 7);
     CHECK(std::abs(with_object->moving_mass - with_fixed->moving_mass) < 1e-15);
@@ -237,7 +244,8 @@ TEST_CASE("threads: one model shared by 4 threads, each with its own Data, gives
             const Result r = evaluate(d, i);
             elbow->posture_force(d, qs[i], qds[i], force);
             const Result& e = reference[i];
-            const bool same = same_frame(r.pose, e.pose) && r.mass == e.mass && r.coriolis == e.coriolis && r.bias == e.bias;
+            const bool same =
+                same_frame(r.pose, e.pose) && r.mass == e.mass && r.coriolis == e.coriolis && r.bias == e.bias;
             if (!same) ++wrong;
             ++evaluations;
         }

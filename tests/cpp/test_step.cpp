@@ -20,9 +20,10 @@ Rig make_rig(const Eigen::VectorXd& q0, GradientTiming timing = GradientTiming::
     Rig rig;
     rig.model = fixtures::lwr();
     Data data(rig.model);
-    Measure measure(*rig.model,
-                    {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5), MeasureTerm::joint_limits(0.1, 1.0)},
-                    std::make_shared<AtanFriction>(rig.model->dof()));
+    Measure measure(
+        *rig.model,
+        {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5), MeasureTerm::joint_limits(0.1, 1.0)},
+        std::make_shared<AtanFriction>(rig.model->dof()));
     measure.normalize_at(*rig.model, data, q0);
     rig.strategy = std::make_shared<ActiveStrategy>(rig.model, measure, SentisGains{}, timing);
     rig.simulation = std::make_shared<Simulation>(rig.model, NullSpaceController::two_task(rig.model, rig.strategy));
@@ -78,7 +79,8 @@ TEST_CASE("a tool moving at 5 cm/s: the simulated tool stays within 0.1 mm and 1
             worst_position = std::max(worst_position, e.head<3>().norm());
             worst_rotation = std::max(worst_rotation, e.tail<3>().norm());
         }
-        std::printf("  trial %d: %d ok steps, worst tool error %.2e m, %.2e rad\n", trial, ok, worst_position, worst_rotation);
+        std::printf("  trial %d: %d ok steps, worst tool error %.2e m, %.2e rad\n", trial, ok, worst_position,
+                    worst_rotation);
         CHECK(ok == 2000);
         CHECK(worst_position < 1e-4);
         CHECK(worst_rotation < 1e-3);
@@ -105,7 +107,8 @@ TEST_CASE("holding x_EE for 10 s: the measure falls to a local optimum, the tool
             worst_rotation = std::max(worst_rotation, rig.step->rotation_error());
             fastest = std::max(fastest, rig.step->qd().cwiseAbs().maxCoeff());
             for (int i = 0; i < rig.model->dof(); ++i) {
-                within_limits = within_limits && q[i] >= rig.model->lower_limits[i] && q[i] <= rig.model->upper_limits[i];
+                within_limits =
+                    within_limits && q[i] >= rig.model->lower_limits[i] && q[i] <= rig.model->upper_limits[i];
             }
             if (k % 10 == 9) {
                 const double c = measure.value(*rig.model, data, q);
@@ -118,10 +121,12 @@ TEST_CASE("holding x_EE for 10 s: the measure falls to a local optimum, the tool
         measure.value_and_gradient(*rig.model, data, rig.step->q_desired(), gradient);
         compute_operational_space(*rig.model, data, rig.step->q_desired());
         const double projected = (data.nullspace.transpose() * gradient).norm();
-        std::printf("  trial %d: c %.4f -> %.4f, largest rise %.1e, |N^T grad c| %.1e (|grad c| %.1e), |qd| %.1e, max |qd_i| %.3f rad/s, "
-                    "tool %.1e m %.1e rad\n",
-                    trial, initial, previous, largest_rise, projected, gradient.norm(), rig.step->qd().norm(), fastest,
-                    worst_position, worst_rotation);
+        std::printf(
+            "  trial %d: c %.4f -> %.4f, largest rise %.1e, |N^T grad c| %.1e (|grad c| %.1e), |qd| %.1e, max |qd_i| "
+            "%.3f rad/s, "
+            "tool %.1e m %.1e rad\n",
+            trial, initial, previous, largest_rise, projected, gradient.norm(), rig.step->qd().norm(), fastest,
+            worst_position, worst_rotation);
         CHECK(previous < initial);
         // Not strictly monotone: (20) is a damped second-order descent, so momentum can carry c up a
         // little on a curved valley. Every rise must be tiny against the total decrease.
@@ -169,7 +174,8 @@ TEST_CASE("bad input returns an error status, keeps the last q_D, never emits Na
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const double inf = std::numeric_limits<double>::infinity();
 
-    auto expect = [&](StepStatus expected, const Eigen::Vector3d& p, const Eigen::Vector4d& quat, const double* q = nullptr) {
+    auto expect = [&](StepStatus expected, const Eigen::Vector3d& p, const Eigen::Vector4d& quat,
+                      const double* q = nullptr) {
         const Eigen::VectorXd before = rig.step->q_desired();
         const StepStatus got = rig.step->step(p, quat, q);
         if (got != expected) std::printf("  expected %s, got %s\n", to_string(expected), to_string(got));
@@ -204,7 +210,8 @@ TEST_CASE("bad input returns an error status, keeps the last q_D, never emits Na
     CHECK(rig.step->step(good.position, good.quaternion, measured.data()) == StepStatus::ok);
 
     // Before any reset: not initialised, unless a measured q consistent with the pose is given.
-    auto fresh_simulation = std::make_shared<Simulation>(rig.model, NullSpaceController::two_task(rig.model, rig.strategy));
+    auto fresh_simulation =
+        std::make_shared<Simulation>(rig.model, NullSpaceController::two_task(rig.model, rig.strategy));
     RealtimeStep fresh(fresh_simulation);
     CHECK(fresh.step(good.position, good.quaternion) == StepStatus::not_initialized);
     CHECK(fresh.q_desired().allFinite());
@@ -216,7 +223,8 @@ TEST_CASE("bad input returns an error status, keeps the last q_D, never emits Na
     const Pose far = pose_of(tool_pose(*rig.model, elsewhere));
     CHECK(fresh.step(far.position, far.quaternion) == StepStatus::pose_jump);
     CHECK(fresh.step(far.position, far.quaternion, elsewhere.data()) == StepStatus::ok);
-    const Eigen::Matrix<double, 6, 1> e = pose_error(tool_pose(*rig.model, fresh.q_desired()), tool_pose(*rig.model, elsewhere));
+    const Eigen::Matrix<double, 6, 1> e =
+        pose_error(tool_pose(*rig.model, fresh.q_desired()), tool_pose(*rig.model, elsewhere));
     CHECK(e.norm() < 1e-6);
     (void)n;
 }
@@ -231,9 +239,10 @@ TEST_CASE("optimize_posture: local minimum and maximum of the mass measure, the 
         const Measure maximise(*model, {MeasureTerm::mass(-1.0)});
         const PostureOptimizationResult low = optimize_posture(model, minimise, q0);
         const PostureOptimizationResult high = optimize_posture(model, maximise, q0);
-        std::printf("  trial %d: c_mass start %.4f, min %.4f (%.2f s, converged %d, limit %d), max %.4f (%.2f s, %d, %d)\n",
-                    trial, low.initial_value, low.value, low.time, low.converged, low.at_joint_limit, -high.value,
-                    high.time, high.converged, high.at_joint_limit);
+        std::printf(
+            "  trial %d: c_mass start %.4f, min %.4f (%.2f s, converged %d, limit %d), max %.4f (%.2f s, %d, %d)\n",
+            trial, low.initial_value, low.value, low.time, low.converged, low.at_joint_limit, -high.value, high.time,
+            high.converged, high.at_joint_limit);
         CHECK(low.value <= low.initial_value);
         CHECK(-high.value >= low.initial_value);
         CHECK(low.tool_position_error < 1e-9 && high.tool_position_error < 1e-9);
@@ -262,8 +271,8 @@ TEST_CASE("optimize_posture, kinematic path: same optimum as the simulation, sta
         measure.normalize_at(*model, data, q0);
         const PostureOptimizationResult fast = optimize_posture(model, measure, q0, kinematic);
         const PostureOptimizationResult slow = optimize_posture(model, measure, q0, simulated);
-        std::printf("  trial %d: kinematic %.6f (%d steps, limit %d), simulation %.6f (%.2f s, limit %d), |dq| %.1e\n", trial,
-                    fast.value, fast.iterations, fast.at_joint_limit, slow.value, slow.time, slow.at_joint_limit,
+        std::printf("  trial %d: kinematic %.6f (%d steps, limit %d), simulation %.6f (%.2f s, limit %d), |dq| %.1e\n",
+                    trial, fast.value, fast.iterations, fast.at_joint_limit, slow.value, slow.time, slow.at_joint_limit,
                     (fast.q - slow.q).norm());
         CHECK(fast.converged && fast.value <= fast.initial_value);
         CHECK(fast.tool_position_error < 1e-9 && fast.tool_rotation_error < 1e-9);
@@ -307,8 +316,8 @@ TEST_CASE("hands-on simulation: no hand, no friction, at rest: the tool does not
     pulled.reset(q0);
     const HandsOnRecord moved = pulled.run(hand, velocity, normal);
     const long last = moved.samples.rows() - 1;
-    CHECK(moved.samples(0, 8) > 0.0);                         // first force along +x
-    CHECK(moved.samples(last, 1) - start.x() > 0.0);          // the tool moved towards the hand
+    CHECK(moved.samples(0, 8) > 0.0);                 // first force along +x
+    CHECK(moved.samples(last, 1) - start.x() > 0.0);  // the tool moved towards the hand
     CHECK(moved.samples.allFinite());
     bool threw = false;
     try {
@@ -417,72 +426,74 @@ double link_speed_kdl(const RobotModel& model, const Eigen::VectorXd& q, const E
 }  // namespace
 
 TEST_CASE("self-motion bounds hold over random starts and tool motions (speed, link speed, acceleration)") {
-  // The defaults (the joint speed bound is the one that acts) and a set where only the link speed acts.
-  for (const SelfMotionLimits limits : {SelfMotionLimits{}, SelfMotionLimits{std::numeric_limits<double>::infinity(), 0.05, 2.0}}) {
-    std::mt19937 rng(31);
-    std::uniform_real_distribution<double> unit(-1.0, 1.0), speed(0.0, 0.06);
-    auto model = fixtures::lwr();
-    const double dt = 1e-3;
-    double worst_speed = 0.0, worst_link = 0.0, worst_change = 0.0, worst_tool = 0.0;
-    int bounded = 0, steps = 0;
-    for (int trial = 0; trial < 6; ++trial) {
-        const Eigen::VectorXd q0 = fixtures::random_configuration(*model, rng, 0.3);
-        Rig rig = make_rig(q0);  // the paper's gains: a self-motion far faster than the bounds without them
-        StepOptions options;
-        options.self_motion = limits;
-        rig.step = std::make_unique<RealtimeStep>(rig.simulation, options);
-        rig.step->reset(q0);
-        const KDL::Frame start = tool_pose(*model, q0);
-        const KDL::Vector direction = KDL::Vector(unit(rng), unit(rng), unit(rng));
-        const KDL::Vector axis = KDL::Vector(unit(rng), unit(rng), unit(rng));
-        const double v = speed(rng), w = 0.3 * unit(rng);
-        Eigen::VectorXd previous_q = q0, previous_v = Eigen::VectorXd::Zero(model->dof());
-        for (int k = 1; k <= 3000; ++k) {
-            const double t = dt * k;
-            KDL::Frame target = start;
-            target.p = start.p + direction / direction.Norm() * (v * std::sin(t));  // back and forth
-            target.M = KDL::Rotation::Rot(axis, w * std::sin(t)) * start.M;
-            const Pose input = pose_of(target);
-            const StepStatus status = rig.step->step(input.position, input.quaternion);
-            if (status != StepStatus::ok) {  // the hand's motion may reach a limit or a singularity
-                std::printf("  trial %d ends at step %d: %s\n", trial, k, to_string(status));
-                CHECK(status == StepStatus::joint_limit_reached || status == StepStatus::projection_failed);
-                break;
+    // The defaults (the joint speed bound is the one that acts) and a set where only the link speed acts.
+    for (const SelfMotionLimits limits :
+         {SelfMotionLimits{}, SelfMotionLimits{std::numeric_limits<double>::infinity(), 0.05, 2.0}}) {
+        std::mt19937 rng(31);
+        std::uniform_real_distribution<double> unit(-1.0, 1.0), speed(0.0, 0.06);
+        auto model = fixtures::lwr();
+        const double dt = 1e-3;
+        double worst_speed = 0.0, worst_link = 0.0, worst_change = 0.0, worst_tool = 0.0;
+        int bounded = 0, steps = 0;
+        for (int trial = 0; trial < 6; ++trial) {
+            const Eigen::VectorXd q0 = fixtures::random_configuration(*model, rng, 0.3);
+            Rig rig = make_rig(q0);  // the paper's gains: a self-motion far faster than the bounds without them
+            StepOptions options;
+            options.self_motion = limits;
+            rig.step = std::make_unique<RealtimeStep>(rig.simulation, options);
+            rig.step->reset(q0);
+            const KDL::Frame start = tool_pose(*model, q0);
+            const KDL::Vector direction = KDL::Vector(unit(rng), unit(rng), unit(rng));
+            const KDL::Vector axis = KDL::Vector(unit(rng), unit(rng), unit(rng));
+            const double v = speed(rng), w = 0.3 * unit(rng);
+            Eigen::VectorXd previous_q = q0, previous_v = Eigen::VectorXd::Zero(model->dof());
+            for (int k = 1; k <= 3000; ++k) {
+                const double t = dt * k;
+                KDL::Frame target = start;
+                target.p = start.p + direction / direction.Norm() * (v * std::sin(t));  // back and forth
+                target.M = KDL::Rotation::Rot(axis, w * std::sin(t)) * start.M;
+                const Pose input = pose_of(target);
+                const StepStatus status = rig.step->step(input.position, input.quaternion);
+                if (status != StepStatus::ok) {  // the hand's motion may reach a limit or a singularity
+                    std::printf("  trial %d ends at step %d: %s\n", trial, k, to_string(status));
+                    CHECK(status == StepStatus::joint_limit_reached || status == StepStatus::projection_failed);
+                    break;
+                }
+                ++steps;
+                const Eigen::VectorXd& sm = rig.step->self_motion_velocity();
+                bounded += rig.step->self_motion_bounded() ? 1 : 0;
+                worst_speed = std::max(worst_speed, sm.norm());
+                worst_link = std::max(worst_link, link_speed_kdl(*model, previous_q, sm));
+                worst_tool = std::max(worst_tool, rig.step->position_error());
+                // Independent: the null-space part of q_D's motion is dt * qd_s.
+                Data data(model);
+                compute_operational_space(*model, data, previous_q);
+                const Eigen::VectorXd moved = data.nullspace * (rig.step->q_desired() - previous_q) / dt;
+                CHECK((moved - sm).norm() < 1e-3 + 1e-2 * sm.norm());
+                // The change from the last qd_s carried into this null space is bounded unless a speed
+                // bound holds qd_s back (the speed bounds take precedence).
+                const Eigen::VectorXd carried = data.nullspace * previous_v;
+                const bool at_speed_bound = sm.norm() >= limits.joint_speed * (1.0 - 1e-9) ||
+                                            rig.step->self_motion_link_speed() >= limits.link_speed * (1.0 - 1e-9);
+                if (!rig.step->limited() && !at_speed_bound) {
+                    worst_change = std::max(worst_change, (sm - carried).norm() / dt);
+                }
+                previous_q = rig.step->q_desired();
+                previous_v = sm;
             }
-            ++steps;
-            const Eigen::VectorXd& sm = rig.step->self_motion_velocity();
-            bounded += rig.step->self_motion_bounded() ? 1 : 0;
-            worst_speed = std::max(worst_speed, sm.norm());
-            worst_link = std::max(worst_link, link_speed_kdl(*model, previous_q, sm));
-            worst_tool = std::max(worst_tool, rig.step->position_error());
-            // Independent: the null-space part of q_D's motion is dt * qd_s.
-            Data data(model);
-            compute_operational_space(*model, data, previous_q);
-            const Eigen::VectorXd moved = data.nullspace * (rig.step->q_desired() - previous_q) / dt;
-            CHECK((moved - sm).norm() < 1e-3 + 1e-2 * sm.norm());
-            // The change from the last qd_s carried into this null space is bounded unless a speed
-            // bound holds qd_s back (the speed bounds take precedence).
-            const Eigen::VectorXd carried = data.nullspace * previous_v;
-            const bool at_speed_bound = sm.norm() >= limits.joint_speed * (1.0 - 1e-9) ||
-                                        rig.step->self_motion_link_speed() >= limits.link_speed * (1.0 - 1e-9);
-            if (!rig.step->limited() && !at_speed_bound) {
-                worst_change = std::max(worst_change, (sm - carried).norm() / dt);
-            }
-            previous_q = rig.step->q_desired();
-            previous_v = sm;
         }
+        std::printf(
+            "  %d steps (%d bounded): max |qd_s| %.4f rad/s (bound %.2f), max link speed %.4f m/s (bound %.2f), "
+            "max |d qd_s/dt| %.3f rad/s^2 (bound %.1f), tool error %.1e m\n",
+            steps, bounded, worst_speed, limits.joint_speed, worst_link, limits.link_speed, worst_change,
+            limits.joint_acceleration, worst_tool);
+        CHECK(steps >= 4 * 3000);
+        CHECK(bounded > 0);  // the bounds were active, so the checks below test them
+        CHECK(worst_speed <= limits.joint_speed * (1.0 + 1e-9));
+        CHECK(worst_link <= limits.link_speed * (1.0 + 1e-6));
+        CHECK(worst_change <= limits.joint_acceleration * (1.0 + 1e-6));
+        CHECK(worst_tool < 1e-4);
     }
-    std::printf("  %d steps (%d bounded): max |qd_s| %.4f rad/s (bound %.2f), max link speed %.4f m/s (bound %.2f), "
-                "max |d qd_s/dt| %.3f rad/s^2 (bound %.1f), tool error %.1e m\n",
-                steps, bounded, worst_speed, limits.joint_speed, worst_link, limits.link_speed, worst_change,
-                limits.joint_acceleration, worst_tool);
-    CHECK(steps >= 4 * 3000);
-    CHECK(bounded > 0);  // the bounds were active, so the checks below test them
-    CHECK(worst_speed <= limits.joint_speed * (1.0 + 1e-9));
-    CHECK(worst_link <= limits.link_speed * (1.0 + 1e-6));
-    CHECK(worst_change <= limits.joint_acceleration * (1.0 + 1e-6));
-    CHECK(worst_tool < 1e-4);
-  }
 }
 
 TEST_CASE("without bounds (unbounded()) the paper's gains give a self-motion above 0.5 rad/s") {
@@ -568,12 +579,14 @@ TEST_CASE("robot torque compensation: the friction feed-forward of the commanded
     std::normal_distribution<double> speed(0.0, 0.5);
     auto friction = std::make_shared<AtanFriction>(n, 1.5, 100.0);
     Data data(model), reference(model);
-    RobotTorqueController plain(model, NullSpaceImpedance{}, friction, TorqueCompensation{SelfMotionFriction::off, false});
+    RobotTorqueController plain(model, NullSpaceImpedance{}, friction,
+                                TorqueCompensation{SelfMotionFriction::off, false});
     RobotTorqueController feedforward(model, NullSpaceImpedance{}, friction,
                                       TorqueCompensation{SelfMotionFriction::commanded, false});
     RobotTorqueController measured(model, NullSpaceImpedance{}, friction,
                                    TorqueCompensation{SelfMotionFriction::measured, false});
-    RobotTorqueController tool(model, NullSpaceImpedance{}, friction, TorqueCompensation{SelfMotionFriction::off, true});
+    RobotTorqueController tool(model, NullSpaceImpedance{}, friction,
+                               TorqueCompensation{SelfMotionFriction::off, true});
     RobotTorqueController frictionless(model, NullSpaceImpedance{}, nullptr,
                                        TorqueCompensation{SelfMotionFriction::measured, false});
     for (int trial = 0; trial < 10; ++trial) {
@@ -600,7 +613,8 @@ TEST_CASE("robot torque compensation: the friction feed-forward of the commanded
         measured.compute(data, q, qd, q, self_motion);
         worst = 0.0;
         for (int i = 0; i < n; ++i) {
-            worst = std::max(worst, std::abs(measured.compensation_torque()[i] - (friction->torque(i, qd[i]) - friction->torque(i, hand[i]))));
+            worst = std::max(worst, std::abs(measured.compensation_torque()[i] -
+                                             (friction->torque(i, qd[i]) - friction->torque(i, hand[i]))));
         }
         CHECK(worst < 1e-9);
         frictionless.compute(data, q, qd, q, self_motion);

@@ -118,7 +118,8 @@ TEST_CASE("StepOptions and SelfMotionLimits::validate name the field; RealtimeSt
         {"StepOptions.self_motion.link_speed", "nan m/s", with<O>([](O& o) { o.self_motion.link_speed = kNan; })},
         {"StepOptions.self_motion.joint_acceleration", "-2 rad/s^2",
          with<O>([](O& o) { o.self_motion.joint_acceleration = -2.0; })},
-        {"SelfMotionLimits.joint_speed", "-1 rad/s", with<SelfMotionLimits>([](SelfMotionLimits& l) { l.joint_speed = -1.0; })},
+        {"SelfMotionLimits.joint_speed", "-1 rad/s",
+         with<SelfMotionLimits>([](SelfMotionLimits& l) { l.joint_speed = -1.0; })},
     });
     auto model = fixtures::lwr();
     auto strategy = std::make_shared<DampedStrategy>();
@@ -137,7 +138,8 @@ TEST_CASE("SimulationOptions, HandsOnOptions, ActiveStepOptions, SentisGains, De
         {"HandsOnOptions.record_every", "0", with<HandsOnOptions>([](HandsOnOptions& o) { o.record_every = 0; })},
         {"HandsOnOptions.tool_axis", "norm 2",
          with<HandsOnOptions>([](HandsOnOptions& o) { o.tool_axis = Eigen::Vector3d(0.0, 0.0, 2.0); })},
-        {"ActiveStepOptions.mass_weight", "nan", with<ActiveStepOptions>([](ActiveStepOptions& o) { o.mass_weight = kNan; })},
+        {"ActiveStepOptions.mass_weight", "nan",
+         with<ActiveStepOptions>([](ActiveStepOptions& o) { o.mass_weight = kNan; })},
         {"ActiveStepOptions.friction_weight", "inf",
          with<ActiveStepOptions>([](ActiveStepOptions& o) { o.friction_weight = kInf; })},
         {"ActiveStepOptions.joint_limit_weight", "nan",
@@ -159,7 +161,11 @@ TEST_CASE("SimulationOptions, HandsOnOptions, ActiveStepOptions, SentisGains, De
         {"DescentTiming.search_step", "-1 rad", with<DescentTiming>([](DescentTiming& t) { t.search_step = -1.0; })},
         {"DescentTiming.max_search_steps", "0", with<DescentTiming>([](DescentTiming& t) { t.max_search_steps = 0; })},
     });
-    CHECK(message_of([] { SentisGains g; g.w_max = kInf; g.validate(); }).empty());  // inf: no saturation
+    CHECK(message_of([] {
+              SentisGains g;
+              g.w_max = kInf;
+              g.validate();
+          }).empty());  // inf: no saturation
 }
 
 TEST_CASE("the measure kinds table: one entry per kind, read by the factories, names, flags and checks") {
@@ -188,7 +194,8 @@ TEST_CASE("the measure kinds table: one entry per kind, read by the factories, n
         MeasureTerm bad = t;
         bad.speed = -1.0;
         const std::string speed = message_of([&] { bad.validate(); });
-        CHECK(k.speed.used ? contains(speed, "speed must be finite and > 0") && contains(speed, "got -1 " + std::string(k.speed.unit))
+        CHECK(k.speed.used ? contains(speed, "speed must be finite and > 0") &&
+                                 contains(speed, "got -1 " + std::string(k.speed.unit))
                            : speed.empty());
         bad = t;
         bad.speed = 2.0 * k.speed.upper;
@@ -221,9 +228,8 @@ TEST_CASE("the measure kinds table: one entry per kind, read by the factories, n
     CHECK(MeasureTerm::joint_limits().margin == traits(MeasureTerm::Kind::joint_limits).margin.default_value);
     // Measure names the term's index and kind in front of the term's message.
     auto model = fixtures::lwr();
-    const std::string message = message_of([&] {
-        Measure m(*model, {MeasureTerm::mass(), MeasureTerm::joint_limits(0.9)});
-    });
+    const std::string message =
+        message_of([&] { Measure m(*model, {MeasureTerm::mass(), MeasureTerm::joint_limits(0.9)}); });
     CHECK(contains(message, "measure term 1 (joint_limits): margin must be in (0, 0.5], got 0.9"));
 }
 

@@ -21,7 +21,6 @@ import argparse
 import contextlib
 import gzip
 import io
-import math
 import random
 import re
 import sys
@@ -29,11 +28,10 @@ import time
 import warnings
 from pathlib import Path
 
+import natmotion
 import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
-import natmotion
 from natmotion import ModelError, Robot, cli
 
 REPO = Path(__file__).resolve().parents[2]
@@ -61,15 +59,17 @@ def mutate_urdf(text: str, draw) -> str:
     for index, match in enumerate(values):
         if index in chosen and match.group(1) != "name":
             value = draw(st.one_of(NUMBERS.map(str), TEXT)).replace('"', "").replace("<", "").replace("&", "")
-            pieces.append(text[last:match.start(2)] + value)
+            pieces.append(text[last : match.start(2)] + value)
             last = match.end(2)
     text = "".join(pieces) + text[last:]
     for _ in range(draw(st.integers(0, 2))):
         parent, child = draw(st.sampled_from(LINKS)), draw(st.sampled_from(LINKS))
         kind = draw(st.sampled_from(["fixed", "revolute", "floating", "planar", "continuous", "prismatic"]))
-        joint = (f'<joint name="fuzz{draw(st.integers(0, 99))}" type="{kind}"><parent link="{parent}"/>'
-                 f'<child link="{child}"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>'
-                 "</joint>")
+        joint = (
+            f'<joint name="fuzz{draw(st.integers(0, 99))}" type="{kind}"><parent link="{parent}"/>'
+            f'<child link="{child}"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>'
+            "</joint>"
+        )
         text = text.replace("</robot>", joint + "</robot>")
     if draw(st.booleans()):  # a mimic joint: coupled on the chain, locked off it, or an error (cycle, limits)
         joints = re.findall(r'<joint name="([^"]+)"', text)
@@ -82,7 +82,7 @@ def mutate_urdf(text: str, draw) -> str:
         elements = list(re.finditer(r"<(inertial|limit|dynamics|origin|mimic)[^>]*?(/>|>.*?</\1>)", text, re.S))
         if elements:
             e = elements[draw(st.integers(0, len(elements) - 1))]
-            text = text[:e.start()] + (e.group(0) * 2 if draw(st.booleans()) else "") + text[e.end():]
+            text = text[: e.start()] + (e.group(0) * 2 if draw(st.booleans()) else "") + text[e.end() :]
     return text
 
 
@@ -102,14 +102,17 @@ def loader_property(out: Path):
             return  # singular A, reported
         for name in ("mass_matrix", "jacobian", "lambda_v", "lambda_w", "lambda_inv", "jv_bar", "nullspace"):
             assert np.isfinite(getattr(ops, name)).all(), name
+
     return prop
 
 
 def cli_property(out: Path):
     options = ["--beta", "--tau-max", "--speed", "--angular-speed", "--q", "--tip", "--base"]
 
-    @given(st.lists(st.tuples(st.sampled_from(options), st.one_of(NUMBERS.map(str), TEXT)), max_size=3),
-           st.lists(NUMBERS, min_size=0, max_size=8))
+    @given(
+        st.lists(st.tuples(st.sampled_from(options), st.one_of(NUMBERS.map(str), TEXT)), max_size=3),
+        st.lists(NUMBERS, min_size=0, max_size=8),
+    )
     def prop(pairs, q):
         argv = ["inspect", "--robot", "lwr4plus", "--q", ",".join(str(v) for v in q)]
         for option, value in pairs:
@@ -121,6 +124,7 @@ def cli_property(out: Path):
             status = cli.main(argv)
         assert status in (0, 2), (argv, status)
         assert len(err.getvalue().strip().splitlines()) <= 1, err.getvalue()
+
     return prop
 
 
@@ -129,21 +133,31 @@ def step_property(out: Path):
     lower, upper = robot.lower_limits, robot.upper_limits
     q0 = np.array([0.3, -0.6, 0.2, 1.2, -0.4, 0.8, 0.1])
 
-    @given(st.lists(st.tuples(st.lists(st.floats(-0.02, 0.02), min_size=3, max_size=3),
-                              st.lists(st.floats(-1.1, 1.1), min_size=4, max_size=4),
-                              st.one_of(st.none(), st.lists(st.floats(-3.2, 3.2), min_size=7, max_size=7))),
-                    min_size=1, max_size=40))
+    @given(
+        st.lists(
+            st.tuples(
+                st.lists(st.floats(-0.02, 0.02), min_size=3, max_size=3),
+                st.lists(st.floats(-1.1, 1.1), min_size=4, max_size=4),
+                st.one_of(st.none(), st.lists(st.floats(-3.2, 3.2), min_size=7, max_size=7)),
+            ),
+            min_size=1,
+            max_size=40,
+        )
+    )
     def prop(inputs):
         record(out, "step", inputs)
         step = natmotion.make_step(robot, "damped", q0)
         home = robot.forward_kinematics(q0)
         for offset, quaternion, measured in inputs:
             position = home[:3, 3] + np.array(offset)
-            status = step.step(position, quaternion, measured) if measured is not None else step.step(position, quaternion)
+            status = (
+                step.step(position, quaternion, measured) if measured is not None else step.step(position, quaternion)
+            )
             assert isinstance(status, natmotion.StepStatus)
             qd = step.q_desired
             assert np.isfinite(qd).all()
             assert (qd >= lower).all() and (qd <= upper).all(), (status, qd)
+
     return prop
 
 
@@ -185,6 +199,7 @@ def trials_property(out: Path):
             except ValueError:
                 return
         assert np.isfinite(frame[["time", "fx", "px"]].to_numpy(dtype=float)).all()
+
     return prop
 
 
@@ -199,8 +214,9 @@ def run_for(make_property, seconds: float, round_examples: int, deadline_ms: int
     end = time.monotonic() + seconds
     rounds = 0
     while time.monotonic() < end:
-        settings(max_examples=round_examples, deadline=deadline_ms, database=None,
-                 suppress_health_check=list(HealthCheck))(make_property())()
+        settings(
+            max_examples=round_examples, deadline=deadline_ms, database=None, suppress_health_check=list(HealthCheck)
+        )(make_property())()
         rounds += 1
     return rounds
 
@@ -219,13 +235,23 @@ def main() -> int:
     for target in targets:
         started = time.monotonic()
         try:
-            rounds = run_for(lambda target=target: TARGETS[target](out), args.seconds / len(targets), ROUND_EXAMPLES[target],
-                             DEADLINE_MS[target])
-            print(f"fuzz {target:7s}: {rounds * ROUND_EXAMPLES[target]} examples in {time.monotonic() - started:.0f} s, no failure", flush=True)
+            rounds = run_for(
+                lambda target=target: TARGETS[target](out),
+                args.seconds / len(targets),
+                ROUND_EXAMPLES[target],
+                DEADLINE_MS[target],
+            )
+            print(
+                f"fuzz {target:7s}: {rounds * ROUND_EXAMPLES[target]} examples in {time.monotonic() - started:.0f} s, no failure",
+                flush=True,
+            )
         except Exception as error:  # a failed property: hypothesis has printed the falsifying example
             failed += 1
-            print(f"fuzz {target:7s}: FAILED after {time.monotonic() - started:.0f} s: {type(error).__name__}: "
-                  f"{str(error)[:500]}", flush=True)
+            print(
+                f"fuzz {target:7s}: FAILED after {time.monotonic() - started:.0f} s: {type(error).__name__}: "
+                f"{str(error)[:500]}",
+                flush=True,
+            )
     return 1 if failed else 0
 
 

@@ -2,9 +2,8 @@
 
 from pathlib import Path
 
-import pytest
-
 import natmotion
+import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 LWR_URDF = REPO / "models" / "kuka_lwr4plus.urdf"

@@ -17,10 +17,12 @@ def central_difference(f, q, h=1e-5):
     q = np.asarray(q, dtype=float)
     out = []
     for k in range(q.size):
+
         def at(s, k=k):
             x = q.copy()
             x[k] += s * h
             return np.asarray(f(x), dtype=float)
+
         out.append((8.0 * (at(1) - at(-1)) - (at(2) - at(-2))) / (12.0 * h))
     return np.array(out)
 

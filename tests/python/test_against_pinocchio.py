@@ -13,11 +13,10 @@ follower between two joints, and example-robot-data's PR2 gripper-finger chain.
 import importlib.metadata
 from pathlib import Path
 
+import natmotion
 import numpy as np
 import pinocchio as pin
 import pytest
-
-import natmotion
 from helpers import MIMIC_PROBE, assert_close, random_configurations
 
 RTOL = 1e-9
@@ -29,8 +28,10 @@ def panda_urdf():
     try:  # older releases ship a Python module
         import example_robot_data
 
-        path = Path(example_robot_data.getModelPath("panda_description/urdf/panda.urdf")) / \
-            "panda_description/urdf/panda.urdf"
+        path = (
+            Path(example_robot_data.getModelPath("panda_description/urdf/panda.urdf"))
+            / "panda_description/urdf/panda.urdf"
+        )
         if path.is_file():
             return path
     except Exception:  # no such module in example-robot-data >= 5: use its file list
@@ -70,8 +71,9 @@ class Reference:
         if tool is not None:
             tip = self.model.frames[self.frame]
             placement = tip.placement * pin.SE3(tool[:3, :3], tool[:3, 3])
-            self.frame = self.model.addFrame(pin.Frame("natmotion_tool", tip.parentJoint, self.frame, placement,
-                                                       pin.FrameType.OP_FRAME))
+            self.frame = self.model.addFrame(
+                pin.Frame("natmotion_tool", tip.parentJoint, self.frame, placement, pin.FrameType.OP_FRAME)
+            )
         self.data = self.model.createData()
 
     def vector(self, ours):
@@ -124,8 +126,10 @@ def test_panda_against_pinocchio(tip):
     robot = natmotion.Robot.from_urdf(urdf, tip=tip)
     assert robot.dof == 7
     assert robot.joint_names == [f"panda_joint{i}" for i in range(1, 8)]
-    off_chain = {"panda_hand_tcp": {"panda_leftfinger", "panda_rightfinger"},
-                 "panda_link8": {"panda_hand", "panda_hand_tcp", "panda_leftfinger", "panda_rightfinger"}}
+    off_chain = {
+        "panda_hand_tcp": {"panda_leftfinger", "panda_rightfinger"},
+        "panda_link8": {"panda_hand", "panda_hand_tcp", "panda_leftfinger", "panda_rightfinger"},
+    }
     assert set(robot.lumped_links) == off_chain[tip]
     reference = Reference(urdf, robot)
     assert sorted(reference.locked) == ["panda_finger_joint1", "panda_finger_joint2"]
@@ -151,15 +155,17 @@ def test_tool_transform_against_pinocchio():
 def test_locked_finger_position_against_pinocchio():
     """Fingers opened to 3 cm: natmotion's lumping at a non-zero locked position vs Pinocchio's."""
     urdf = panda_urdf()
-    robot = natmotion.Robot.from_urdf(urdf, tip="panda_link8",
-                                      locked={"panda_finger_joint1": 0.03, "panda_finger_joint2": 0.03})
+    robot = natmotion.Robot.from_urdf(
+        urdf, tip="panda_link8", locked={"panda_finger_joint1": 0.03, "panda_finger_joint2": 0.03}
+    )
     full = pin.buildModelFromUrdf(str(urdf))
     q_ref = pin.neutral(full)
     for name in ("panda_finger_joint1", "panda_finger_joint2"):
         q_ref[full.joints[full.getJointId(name)].idx_q] = 0.03
     reference = Reference.__new__(Reference)
     reference.model = pin.buildReducedModel(
-        full, [full.getJointId("panda_finger_joint1"), full.getJointId("panda_finger_joint2")], q_ref)
+        full, [full.getJointId("panda_finger_joint1"), full.getJointId("panda_finger_joint2")], q_ref
+    )
     reference.index = [reference.model.joints[reference.model.getJointId(n)].idx_q for n in robot.joint_names]
     reference.frame = reference.model.getFrameId("panda_link8")
     reference.data = reference.model.createData()
@@ -195,8 +201,11 @@ class MimicReference:
             joint = full.parents[joint]
         locked = [full.getJointId(n) for n in list(full.names)[1:] if n not in path]
         self.model = pin.buildReducedModel(full, locked, pin.neutral(full)) if locked else full
-        self.mimic_followers = [self.model.names[i] for i in range(1, self.model.njoints)
-                                if self.model.joints[i].shortname() == "JointModelMimic"]
+        self.mimic_followers = [
+            self.model.names[i]
+            for i in range(1, self.model.njoints)
+            if self.model.joints[i].shortname() == "JointModelMimic"
+        ]
         assert self.model.nv == robot.dof
         self.joints = [self.model.joints[self.model.getJointId(n)] for n in robot.joint_names]
         self.v_index = [j.idx_v for j in self.joints]
@@ -209,7 +218,7 @@ class MimicReference:
         out = pin.neutral(self.model)
         for joint, value in zip(self.joints, q):
             if joint.nq == 2:  # continuous: (cos, sin)
-                out[joint.idx_q:joint.idx_q + 2] = [np.cos(value), np.sin(value)]
+                out[joint.idx_q : joint.idx_q + 2] = [np.cos(value), np.sin(value)]
             else:
                 out[joint.idx_q] = value
         return out
@@ -235,8 +244,13 @@ class MimicReference:
         # Pinocchio's second route to A, column by column from rnea(q, 0, e_i) - g: the same to rounding.
         columns = np.column_stack([pin.rnea(m, d, qp, np.zeros(m.nv), e) - g for e in np.eye(m.nv)])
         assert_close(columns, a, rtol=1e-12, what="Pinocchio's crba vs its rnea columns")
-        return {"pose": pose, "jacobian": jacobian, "mass_matrix": a[np.ix_(ix, ix)], "gravity": g[ix],
-                "coriolis": b[ix]}
+        return {
+            "pose": pose,
+            "jacobian": jacobian,
+            "mass_matrix": a[np.ix_(ix, ix)],
+            "gravity": g[ix],
+            "coriolis": b[ix],
+        }
 
 
 def finite_range(robot):
@@ -254,14 +268,18 @@ def compare_mimic(robot, reference, seed):
         q = rng.uniform(lower, upper)
         qd = rng.uniform(-1.0, 1.0, robot.dof) * np.minimum(robot.velocity_limits, 3.0)
         expected = reference.evaluate(q, qd)
-        ours = {"pose": robot.forward_kinematics(q), "jacobian": robot.jacobian(q), "mass_matrix": robot.mass_matrix(q),
-                "gravity": robot.gravity_torque(q), "coriolis": robot.coriolis(q, qd)}
+        ours = {
+            "pose": robot.forward_kinematics(q),
+            "jacobian": robot.jacobian(q),
+            "mass_matrix": robot.mass_matrix(q),
+            "gravity": robot.gravity_torque(q),
+            "coriolis": robot.coriolis(q, qd),
+        }
         for key, value in ours.items():
             assert_close(value, expected[key], rtol=RTOL, what=f"{key} #{i}")
             scale = max(1.0, float(np.max(np.abs(expected[key]))))
             worst[key] = max(worst.get(key, 0.0), float(np.max(np.abs(value - expected[key]))) / scale)
-    print("worst relative error against Pinocchio's mimic model:",
-          ", ".join(f"{k} {v:.1e}" for k, v in worst.items()))
+    print("worst relative error against Pinocchio's mimic model:", ", ".join(f"{k} {v:.1e}" for k, v in worst.items()))
 
 
 def test_mimic_probe_against_pinocchio(tmp_path):
@@ -303,6 +321,10 @@ def test_pr2_gripper_finger_chain_against_pinocchio():
     assert robot.chain_joint_names == robot.joint_names + ["r_gripper_l_finger_tip_joint"]
     # The right finger, the parallel links and the right finger tip follow the chain's finger joint off the
     # chain: locked at their offset, in natmotion as in Pinocchio's reduced model.
-    assert sorted(robot.uncoupled_followers) == ["r_gripper_l_parallel_root_joint", "r_gripper_r_finger_joint",
-                                                 "r_gripper_r_finger_tip_joint", "r_gripper_r_parallel_root_joint"]
+    assert sorted(robot.uncoupled_followers) == [
+        "r_gripper_l_parallel_root_joint",
+        "r_gripper_r_finger_joint",
+        "r_gripper_r_finger_tip_joint",
+        "r_gripper_r_parallel_root_joint",
+    ]
     compare_mimic(robot, reference, seed=606)

@@ -6,10 +6,10 @@ import inspect
 import math
 import weakref
 
+import natmotion
 import numpy as np
 import pytest
-
-import natmotion
+from helpers import assert_close, central_difference, random_configurations
 from natmotion import (
     AtanFriction,
     CoulombViscousFriction,
@@ -20,7 +20,6 @@ from natmotion import (
     OperationalSpace,
     Robot,
 )
-from helpers import assert_close, central_difference, random_configurations
 
 Q0 = np.array([0.3, -0.6, 0.2, 1.2, -0.4, 0.8, 0.1])
 
@@ -78,13 +77,20 @@ def two_link_expected(q, qd, g=9.81):
     h = M2 * L1 * LC2 * s2
     b = np.array([-h * (2 * qd[0] * qd[1] + qd[1] ** 2), h * qd[0] ** 2])
     # Rotation about y by q maps x to (cos q, 0, -sin q): heights are -l sin(angle).
-    grav = np.array([-g * (M1 * LC1 * math.cos(q1) + M2 * (L1 * math.cos(q1) + LC2 * math.cos(q1 + q2))),
-                     -g * M2 * LC2 * math.cos(q1 + q2)])
-    p = np.array([L1 * math.cos(q1) + L2 * math.cos(q1 + q2), 0.0,
-                  -(L1 * math.sin(q1) + L2 * math.sin(q1 + q2))])
-    jv = np.array([[-L1 * math.sin(q1) - L2 * math.sin(q1 + q2), -L2 * math.sin(q1 + q2)],
-                   [0.0, 0.0],
-                   [-L1 * math.cos(q1) - L2 * math.cos(q1 + q2), -L2 * math.cos(q1 + q2)]])
+    grav = np.array(
+        [
+            -g * (M1 * LC1 * math.cos(q1) + M2 * (L1 * math.cos(q1) + LC2 * math.cos(q1 + q2))),
+            -g * M2 * LC2 * math.cos(q1 + q2),
+        ]
+    )
+    p = np.array([L1 * math.cos(q1) + L2 * math.cos(q1 + q2), 0.0, -(L1 * math.sin(q1) + L2 * math.sin(q1 + q2))])
+    jv = np.array(
+        [
+            [-L1 * math.sin(q1) - L2 * math.sin(q1 + q2), -L2 * math.sin(q1 + q2)],
+            [0.0, 0.0],
+            [-L1 * math.cos(q1) - L2 * math.cos(q1 + q2), -L2 * math.cos(q1 + q2)],
+        ]
+    )
     jw = np.array([[0.0, 0.0], [1.0, 1.0], [0.0, 0.0]])
     return np.array([[a11, a12], [a12, a22]]), b, grav, p, np.vstack([jv, jw])
 
@@ -123,8 +129,7 @@ def test_lwr_properties(lwr, lwr_path):
     assert lwr.name == "kuka_lwr4plus"
     assert lwr.joint_names == ["lwr_a1", "lwr_a2", "lwr_e1", "lwr_a3", "lwr_a4", "lwr_a5", "lwr_a6"]
     assert (lwr.base_link, lwr.tip_link) == ("lwr_link_0", "lwr_link_7")
-    for name in ("lower_limits", "upper_limits", "velocity_limits", "effort_limits", "urdf_friction",
-                 "urdf_damping"):
+    for name in ("lower_limits", "upper_limits", "velocity_limits", "effort_limits", "urdf_friction", "urdf_damping"):
         value = getattr(lwr, name)
         assert isinstance(value, np.ndarray) and value.dtype == np.float64 and value.shape == (7,), name
     assert np.all(lwr.lower_limits < lwr.upper_limits)
@@ -233,9 +238,22 @@ def test_output_shapes_and_dtypes(lwr):
     }
     ops = lwr.operational_space(Q0)
     assert isinstance(ops, OperationalSpace)
-    shapes = {"q": (n,), "tool_pose": (4, 4), "jacobian": (6, n), "mass_matrix": (n, n), "lambda_v_inv": (3, 3),
-              "lambda_w_inv": (3, 3), "lambda_v": (3, 3), "lambda_w": (3, 3), "lambda_inv": (6, 6),
-              "lambda_": (6, 6), "jv_bar": (n, 3), "jw_bar": (n, 3), "j_bar": (n, 6), "nullspace": (n, n)}
+    shapes = {
+        "q": (n,),
+        "tool_pose": (4, 4),
+        "jacobian": (6, n),
+        "mass_matrix": (n, n),
+        "lambda_v_inv": (3, 3),
+        "lambda_w_inv": (3, 3),
+        "lambda_v": (3, 3),
+        "lambda_w": (3, 3),
+        "lambda_inv": (6, 6),
+        "lambda_": (6, 6),
+        "jv_bar": (n, 3),
+        "jw_bar": (n, 3),
+        "j_bar": (n, 6),
+        "nullspace": (n, n),
+    }
     for name, shape in shapes.items():
         outputs["operational_space." + name] = (getattr(ops, name), shape)
     assert set(ops.as_dict()) == set(shapes)
@@ -262,22 +280,29 @@ def test_results_are_fresh_copies(lwr):
     assert np.any(ops.jv_bar != 0)
 
 
-@pytest.mark.parametrize("convert", [
-    lambda q: list(q),
-    lambda q: tuple(q),
-    lambda q: np.asfortranarray(q),
-    lambda q: np.repeat(q, 2)[::2],                          # non-contiguous view
-    lambda q: np.ascontiguousarray(np.tile(q, (3, 1)).T)[:, 1],  # column of a C-ordered matrix
-    lambda q: np.asfortranarray(np.tile(q, (3, 1)))[1],      # row of a Fortran-ordered matrix
-    lambda q: q[::-1][::-1],
-], ids=["list", "tuple", "fortran", "strided", "c-column", "f-row", "reversed-view"])
+@pytest.mark.parametrize(
+    "convert",
+    [
+        lambda q: list(q),
+        lambda q: tuple(q),
+        lambda q: np.asfortranarray(q),
+        lambda q: np.repeat(q, 2)[::2],  # non-contiguous view
+        lambda q: np.ascontiguousarray(np.tile(q, (3, 1)).T)[:, 1],  # column of a C-ordered matrix
+        lambda q: np.asfortranarray(np.tile(q, (3, 1)))[1],  # row of a Fortran-ordered matrix
+        lambda q: q[::-1][::-1],
+    ],
+    ids=["list", "tuple", "fortran", "strided", "c-column", "f-row", "reversed-view"],
+)
 def test_any_array_like_is_accepted(lwr, convert):
     q = convert(Q0.copy())
     assert_close(lwr.mass_matrix(q), lwr.mass_matrix(Q0), rtol=0)
     assert_close(lwr.jacobian(q), lwr.jacobian(Q0), rtol=0)
     assert_close(lwr.coriolis(q, q), lwr.coriolis(Q0, Q0), rtol=0)
-    assert_close(natmotion.standard_measures(lwr)["c_mass"].value_and_gradient(q)[1],
-                 natmotion.standard_measures(lwr)["c_mass"].value_and_gradient(Q0)[1], rtol=0)
+    assert_close(
+        natmotion.standard_measures(lwr)["c_mass"].value_and_gradient(q)[1],
+        natmotion.standard_measures(lwr)["c_mass"].value_and_gradient(Q0)[1],
+        rtol=0,
+    )
 
 
 @pytest.mark.parametrize("dtype", [np.int64, np.int32, np.uint8, np.float32, bool, ">f8", np.longdouble])
@@ -330,8 +355,9 @@ def test_operational_space_identities(lwr):
         assert_close(ops.nullspace, np.eye(n) - ops.j_bar @ j, what="N")
         # Dynamic consistency: null-space torques N^T tau produce no tool acceleration (J A^-1 N^T = 0).
         scale = np.abs(j @ ainv).max() * np.abs(ops.nullspace).max()
-        assert_close(j @ ainv @ ops.nullspace.T, np.zeros((6, n)), rtol=0, atol=1e-3 * full_rtol * scale,
-                     what="J A^-1 N^T")
+        assert_close(
+            j @ ainv @ ops.nullspace.T, np.zeros((6, n)), rtol=0, atol=1e-3 * full_rtol * scale, what="J A^-1 N^T"
+        )
         assert not (ops.damped or ops.damped_v or ops.damped_w)
 
 
@@ -417,17 +443,23 @@ MEASURE_TERMS = {
     "directional_friction_force": [MeasureTerm.directional_friction_force([0.0, 1.0, 0.0], speed=0.1)],
     "directional_friction_torque": [MeasureTerm.directional_friction_torque([0.6, 0.0, 0.8])],
     "joint_limits": [MeasureTerm.joint_limits(margin=0.45)],
-    "combined": [MeasureTerm.mass(weight=0.5), MeasureTerm.friction_force(weight=2.0),
-                 MeasureTerm.friction_torque(speed=0.2, weight=-1.0), MeasureTerm.inertia(weight=1e-9)],
+    "combined": [
+        MeasureTerm.mass(weight=0.5),
+        MeasureTerm.friction_force(weight=2.0),
+        MeasureTerm.friction_torque(speed=0.2, weight=-1.0),
+        MeasureTerm.inertia(weight=1e-9),
+    ],
 }
 
 
 @pytest.mark.parametrize("name", sorted(MEASURE_TERMS))
 @pytest.mark.parametrize("friction", ["atan", "atan-viscous", "coulomb-viscous"])
 def test_measure_gradients_match_central_differences(lwr, name, friction):
-    model = {"atan": AtanFriction(7),
-             "atan-viscous": AtanFriction(7, tau_max=1.5, beta=0.01),
-             "coulomb-viscous": CoulombViscousFriction([1.0] * 7, [0.5] * 7, smoothing=0.05)}[friction]
+    model = {
+        "atan": AtanFriction(7),
+        "atan-viscous": AtanFriction(7, tau_max=1.5, beta=0.01),
+        "coulomb-viscous": CoulombViscousFriction([1.0] * 7, [0.5] * 7, smoothing=0.05),
+    }[friction]
     m = Measure(lwr, MEASURE_TERMS[name], model)
     for q in nonsingular_configurations(lwr, 4, seed=31):
         c, g = m.value_and_gradient(q)
@@ -447,8 +479,7 @@ def atan_torque(qd, tau_max=1.5, beta=100.0):
 
 def test_standard_measures_against_numpy(lwr):
     beta, tau_max, speed, angular_speed = 30.0, 1.2, 0.08, 0.3
-    measures = natmotion.standard_measures(lwr, beta=beta, tau_max=tau_max, speed=speed,
-                                           angular_speed=angular_speed)
+    measures = natmotion.standard_measures(lwr, beta=beta, tau_max=tau_max, speed=speed, angular_speed=angular_speed)
     assert list(measures) == ["c_mass", "c_inertia", "c_friction_force", "c_friction_torque"]
     for q in random_configurations(lwr, 10, seed=41):
         ops = lwr.operational_space(q)
@@ -472,12 +503,24 @@ def test_directional_and_limit_terms_against_numpy(lwr):
     q = Q0
     ops = lwr.operational_space(q)
     f = AtanFriction(7)
-    m = Measure(lwr, [MeasureTerm.directional_mass(u), MeasureTerm.directional_mass(u, exponent=-1),
-                      MeasureTerm.directional_inertia(u), MeasureTerm.directional_friction_force(u, speed=0.1),
-                      MeasureTerm.directional_friction_torque(u, speed=0.2)], f)
-    expected = [u @ ops.lambda_v_inv @ u, 1 / (u @ ops.lambda_v_inv @ u), u @ ops.lambda_w_inv @ u,
-                np.sum((ops.jv_bar.T @ atan_torque(ops.jv_bar @ (0.1 * u))) ** 2),
-                np.sum((ops.jw_bar.T @ atan_torque(ops.jw_bar @ (0.2 * u))) ** 2)]
+    m = Measure(
+        lwr,
+        [
+            MeasureTerm.directional_mass(u),
+            MeasureTerm.directional_mass(u, exponent=-1),
+            MeasureTerm.directional_inertia(u),
+            MeasureTerm.directional_friction_force(u, speed=0.1),
+            MeasureTerm.directional_friction_torque(u, speed=0.2),
+        ],
+        f,
+    )
+    expected = [
+        u @ ops.lambda_v_inv @ u,
+        1 / (u @ ops.lambda_v_inv @ u),
+        u @ ops.lambda_w_inv @ u,
+        np.sum((ops.jv_bar.T @ atan_torque(ops.jv_bar @ (0.1 * u))) ** 2),
+        np.sum((ops.jw_bar.T @ atan_torque(ops.jw_bar @ (0.2 * u))) ** 2),
+    ]
     assert_close(m.term_values(q), expected, rtol=1e-10)
     # Joint limits: zero in the middle, ((m - d)/m)^3 inside the margin.
     limits = Measure(lwr, MeasureTerm.joint_limits(margin=0.1))
@@ -489,12 +532,12 @@ def test_directional_and_limit_terms_against_numpy(lwr):
 
 
 def test_term_values_weights_and_normalisation(lwr):
-    terms = [MeasureTerm.mass(weight=0.5), MeasureTerm.friction_force(weight=2.0),
-             MeasureTerm.joint_limits(weight=3.0)]
+    terms = [MeasureTerm.mass(weight=0.5), MeasureTerm.friction_force(weight=2.0), MeasureTerm.joint_limits(weight=3.0)]
     f = AtanFriction(7)
     m = Measure(lwr, terms, f)
-    singles = [Measure(lwr, [t], f) for t in (MeasureTerm.mass(), MeasureTerm.friction_force(),
-                                              MeasureTerm.joint_limits())]
+    singles = [
+        Measure(lwr, [t], f) for t in (MeasureTerm.mass(), MeasureTerm.friction_force(), MeasureTerm.joint_limits())
+    ]
     q = Q0
     values = m.term_values(q)
     assert_close(values, [s.value(q) for s in singles], rtol=1e-14)
@@ -509,8 +552,10 @@ def test_term_values_weights_and_normalisation(lwr):
     assert scales[2] == 1.0  # joint_limits keeps scale 1 (and is 0 here)
     assert m.value(q) == pytest.approx(0.5 * -1.0 + 2.0 * 1.0, rel=1e-12)
     q2 = random_configurations(lwr, 1, seed=43)[0]
-    assert m.value(q2) == pytest.approx(0.5 * singles[0].value(q2) / scales[0] + 2.0 * singles[1].value(q2)
-                                        / scales[1] + 3.0 * singles[2].value(q2), rel=1e-12)
+    assert m.value(q2) == pytest.approx(
+        0.5 * singles[0].value(q2) / scales[0] + 2.0 * singles[1].value(q2) / scales[1] + 3.0 * singles[2].value(q2),
+        rel=1e-12,
+    )
 
 
 def test_measure_term_fields():
@@ -574,8 +619,11 @@ def test_atan_friction():
     assert f.torque(np.zeros((2, 5)), joint=6).shape == (2, 5)
     per_joint = AtanFriction([1.0, 2.0, 3.0], beta=[10.0, 20.0, 30.0])
     assert per_joint.dof == 3
-    assert_close(per_joint.torque([0.1, 0.1, 0.1]),
-                 np.array([1, 2, 3]) * 2 / math.pi * np.arctan(np.array([1.0, 2.0, 3.0])), rtol=1e-14)
+    assert_close(
+        per_joint.torque([0.1, 0.1, 0.1]),
+        np.array([1, 2, 3]) * 2 / math.pi * np.arctan(np.array([1.0, 2.0, 3.0])),
+        rtol=1e-14,
+    )
     mixed = AtanFriction(2, tau_max=[1.0, 2.0], beta=5.0)
     assert_close(mixed.tau_max, [1, 2])
     assert_close(mixed.beta, [5, 5])
@@ -606,11 +654,17 @@ def test_coulomb_viscous_friction(lwr):
 def test_friction_errors():
     with pytest.raises(TypeError):
         FrictionModel()
-    for kwargs, field in [({"dof": 0}, "dof"), ({"dof": -3}, "dof"), ({"dof": 7, "beta": 0.0}, "beta"),
-                          ({"dof": 7, "beta": -1.0}, "beta"), ({"dof": 7, "tau_max": math.nan}, "tau_max"),
-                          ({"dof": 7, "tau_max": -1.0}, "tau_max"), ({"dof": 3, "tau_max": [1.0, 2.0]}, "tau_max"),
-                          ({"tau_max": [1.0, 2.0], "beta": [1.0, 2.0, 3.0]}, "beta"),
-                          ({"tau_max": 1.5}, "dof")]:
+    for kwargs, field in [
+        ({"dof": 0}, "dof"),
+        ({"dof": -3}, "dof"),
+        ({"dof": 7, "beta": 0.0}, "beta"),
+        ({"dof": 7, "beta": -1.0}, "beta"),
+        ({"dof": 7, "tau_max": math.nan}, "tau_max"),
+        ({"dof": 7, "tau_max": -1.0}, "tau_max"),
+        ({"dof": 3, "tau_max": [1.0, 2.0]}, "tau_max"),
+        ({"tau_max": [1.0, 2.0], "beta": [1.0, 2.0, 3.0]}, "beta"),
+        ({"tau_max": 1.5}, "dof"),
+    ]:
         with pytest.raises(ValueError, match=field):
             AtanFriction(**kwargs)
     with pytest.raises(ValueError, match="coulomb"):
@@ -660,22 +714,39 @@ def robot_calls(robot):
     ]
 
 
-@pytest.mark.parametrize("bad, exception, message", [
-    (np.zeros(6), ValueError, r"^q must have 7 entries, got 6$"),
-    ([0.0] * 8, ValueError, r"^q must have 7 entries, got 8$"),
-    ([], ValueError, r"^q must have 7 entries, got 0$"),
-    ([0, 0, math.nan, 0, 0, 0, 0], ValueError, r"^q\[2\] must be finite, got nan$"),
-    ([0, 0, 0, 0, 0, 0, math.inf], ValueError, r"^q\[6\] must be finite, got inf$"),
-    ([-math.inf, 0, 0, 0, 0, 0, 0], ValueError, r"^q\[0\] must be finite, got -inf$"),
-    (np.zeros((1, 7)), ValueError, r"^q must be a 1-D array with 7 entries, got shape \(1, 7\)$"),
-    (0.5, ValueError, r"^q must be a 1-D array with 7 entries, got a scalar$"),
-    ("0.1,0.2", TypeError, r"^q must be an array of real numbers"),
-    (["a"] * 7, TypeError, r"^q must be an array of real numbers"),
-    (None, TypeError, r"^q must be an array of real numbers"),
-    (np.zeros(7, dtype=complex), TypeError, r"^q must be an array of real numbers, got dtype complex128$"),
-    ([[0.0] * 7, [0.0]], ValueError, r"^q must be an array of real numbers"),
-], ids=["short", "long", "empty", "nan", "inf", "-inf", "2d", "scalar", "string", "strings", "none", "complex",
-        "ragged"])
+@pytest.mark.parametrize(
+    "bad, exception, message",
+    [
+        (np.zeros(6), ValueError, r"^q must have 7 entries, got 6$"),
+        ([0.0] * 8, ValueError, r"^q must have 7 entries, got 8$"),
+        ([], ValueError, r"^q must have 7 entries, got 0$"),
+        ([0, 0, math.nan, 0, 0, 0, 0], ValueError, r"^q\[2\] must be finite, got nan$"),
+        ([0, 0, 0, 0, 0, 0, math.inf], ValueError, r"^q\[6\] must be finite, got inf$"),
+        ([-math.inf, 0, 0, 0, 0, 0, 0], ValueError, r"^q\[0\] must be finite, got -inf$"),
+        (np.zeros((1, 7)), ValueError, r"^q must be a 1-D array with 7 entries, got shape \(1, 7\)$"),
+        (0.5, ValueError, r"^q must be a 1-D array with 7 entries, got a scalar$"),
+        ("0.1,0.2", TypeError, r"^q must be an array of real numbers"),
+        (["a"] * 7, TypeError, r"^q must be an array of real numbers"),
+        (None, TypeError, r"^q must be an array of real numbers"),
+        (np.zeros(7, dtype=complex), TypeError, r"^q must be an array of real numbers, got dtype complex128$"),
+        ([[0.0] * 7, [0.0]], ValueError, r"^q must be an array of real numbers"),
+    ],
+    ids=[
+        "short",
+        "long",
+        "empty",
+        "nan",
+        "inf",
+        "-inf",
+        "2d",
+        "scalar",
+        "string",
+        "strings",
+        "none",
+        "complex",
+        "ragged",
+    ],
+)
 def test_bad_q_is_rejected_by_every_entry_point(lwr, bad, exception, message):
     for _name, call in robot_calls(lwr):
         with pytest.raises(exception, match=message):
@@ -733,16 +804,21 @@ def test_file_errors(tmp_path):
         Robot.from_urdf(12)
 
 
-@pytest.mark.parametrize("tool, message", [
-    (np.eye(3), r"tool must be a 4x4 homogeneous transform, got shape \(3, 3\)"),
-    (np.eye(4).ravel(), r"tool must be a 4x4 homogeneous transform, got shape \(16,\)"),
-    (np.where(np.eye(4) == 1, 1.0, np.where(np.arange(16).reshape(4, 4) == 7, math.nan, 0.0)),
-     r"tool\[1, 3\] must be finite, got nan"),
-    (np.diag([1.0, 1.0, 1.0, 2.0]), r"tool must have the bottom row \[0, 0, 0, 1\]"),
-    (np.diag([1.0, 2.0, 1.0, 1.0]), r"tool rotation .* must be orthonormal"),
-    (np.diag([1.0, 1.0, -1.0, 1.0]), r"tool rotation .* must be a proper rotation"),
-    ("eye", r"tool must be an array of real numbers"),
-])
+@pytest.mark.parametrize(
+    "tool, message",
+    [
+        (np.eye(3), r"tool must be a 4x4 homogeneous transform, got shape \(3, 3\)"),
+        (np.eye(4).ravel(), r"tool must be a 4x4 homogeneous transform, got shape \(16,\)"),
+        (
+            np.where(np.eye(4) == 1, 1.0, np.where(np.arange(16).reshape(4, 4) == 7, math.nan, 0.0)),
+            r"tool\[1, 3\] must be finite, got nan",
+        ),
+        (np.diag([1.0, 1.0, 1.0, 2.0]), r"tool must have the bottom row \[0, 0, 0, 1\]"),
+        (np.diag([1.0, 2.0, 1.0, 1.0]), r"tool rotation .* must be orthonormal"),
+        (np.diag([1.0, 1.0, -1.0, 1.0]), r"tool rotation .* must be a proper rotation"),
+        ("eye", r"tool must be an array of real numbers"),
+    ],
+)
 def test_bad_tool(lwr_path, tool, message):
     with pytest.raises((ValueError, TypeError), match=message):
         Robot.from_urdf(lwr_path, tool=tool)
@@ -801,8 +877,10 @@ def public_members(cls):
             yield name, member
 
 
-@pytest.mark.parametrize("cls", [Robot, OperationalSpace, FrictionModel, AtanFriction, CoulombViscousFriction,
-                                 MeasureTerm, Measure, ModelError])
+@pytest.mark.parametrize(
+    "cls",
+    [Robot, OperationalSpace, FrictionModel, AtanFriction, CoulombViscousFriction, MeasureTerm, Measure, ModelError],
+)
 def test_everything_has_a_docstring(cls):
     assert cls.__doc__ and cls.__doc__.strip(), cls
     for name, member in public_members(cls):
@@ -820,8 +898,12 @@ def test_python_modules_have_docstrings():
 
     for module in (natmotion, natmotion.cli, natmotion.measures, natmotion.models, natmotion._core):
         assert module.__doc__ and module.__doc__.strip(), module
-    for function in (natmotion.models.lwr4plus, natmotion.models.by_name, natmotion.standard_measures,
-                     natmotion.cli.main):
+    for function in (
+        natmotion.models.lwr4plus,
+        natmotion.models.by_name,
+        natmotion.standard_measures,
+        natmotion.cli.main,
+    ):
         assert function.__doc__ and function.__doc__.strip(), function
     assert natmotion.__version__ == "0.1.0"
 
@@ -832,9 +914,16 @@ def test_type_stubs_are_shipped():
     package = Path(natmotion.__file__).parent
     assert (package / "py.typed").is_file()
     stub = (package / "_core.pyi").read_text()
-    for name in ("class Robot", "class Measure", "class MeasureTerm", "class AtanFriction",
-                 "class CoulombViscousFriction", "class FrictionModel", "class OperationalSpace",
-                 "class ModelError"):
+    for name in (
+        "class Robot",
+        "class Measure",
+        "class MeasureTerm",
+        "class AtanFriction",
+        "class CoulombViscousFriction",
+        "class FrictionModel",
+        "class OperationalSpace",
+        "class ModelError",
+    ):
         assert name in stub
     # Every public name of the extension module is declared in the stub.
     for name in dir(natmotion._core):

@@ -7,16 +7,23 @@ import subprocess
 import sys
 from pathlib import Path
 
+import natmotion
 import numpy as np
 import pytest
-
-import natmotion
 from helpers import assert_close
 
 Q = [0.3, -0.6, 0.2, 1.2, -0.4, 0.8, 0.1]
 Q_NEGATIVE = [-0.5, 0.3, -0.2, -1.1, 0.4, -0.7, 0.2]
-KEYS_MATRIX = {"mass_matrix": (7, 7), "jacobian": (6, 7), "lambda_v_inv": (3, 3), "lambda_w_inv": (3, 3),
-               "lambda_v": (3, 3), "lambda_w": (3, 3), "dc_inverse_v": (7, 3), "dc_inverse_w": (7, 3)}
+KEYS_MATRIX = {
+    "mass_matrix": (7, 7),
+    "jacobian": (6, 7),
+    "lambda_v_inv": (3, 3),
+    "lambda_w_inv": (3, 3),
+    "lambda_v": (3, 3),
+    "lambda_w": (3, 3),
+    "dc_inverse_v": (7, 3),
+    "dc_inverse_w": (7, 3),
+}
 KEYS_NUMBER = ["c_mass", "c_inertia", "c_friction_force", "c_friction_torque"]
 KEYS_GRADIENT = ["grad_" + k for k in KEYS_NUMBER]
 
@@ -61,9 +68,16 @@ def test_json_keys_and_shapes():
 
 def check_against_api(data, robot, q, **measure_options):
     ops = robot.operational_space(q)
-    for key, attr in [("mass_matrix", "mass_matrix"), ("jacobian", "jacobian"), ("lambda_v_inv", "lambda_v_inv"),
-                      ("lambda_w_inv", "lambda_w_inv"), ("lambda_v", "lambda_v"), ("lambda_w", "lambda_w"),
-                      ("dc_inverse_v", "jv_bar"), ("dc_inverse_w", "jw_bar")]:
+    for key, attr in [
+        ("mass_matrix", "mass_matrix"),
+        ("jacobian", "jacobian"),
+        ("lambda_v_inv", "lambda_v_inv"),
+        ("lambda_w_inv", "lambda_w_inv"),
+        ("lambda_v", "lambda_v"),
+        ("lambda_w", "lambda_w"),
+        ("dc_inverse_v", "jv_bar"),
+        ("dc_inverse_w", "jw_bar"),
+    ]:
         assert_close(data[key], getattr(ops, attr), rtol=1e-14, what=key)
     measures = natmotion.standard_measures(robot, **measure_options)
     for key in KEYS_NUMBER:
@@ -89,8 +103,20 @@ def test_leading_minus_q():
 
 def test_friction_options():
     robot = natmotion.models.lwr4plus()
-    data = inspect_json("--robot", "lwr4plus", "--q", q_text(Q), "--beta", "0.01", "--tau-max", "2.5",
-                        "--speed", "0.1", "--angular-speed", "0.2")
+    data = inspect_json(
+        "--robot",
+        "lwr4plus",
+        "--q",
+        q_text(Q),
+        "--beta",
+        "0.01",
+        "--tau-max",
+        "2.5",
+        "--speed",
+        "0.1",
+        "--angular-speed",
+        "0.2",
+    )
     check_against_api(data, robot, Q, beta=0.01, tau_max=2.5, speed=0.1, angular_speed=0.2)
     default = inspect_json("--robot", "lwr4plus", "--q", q_text(Q))
     assert data["c_friction_force"] != pytest.approx(default["c_friction_force"], rel=1e-3)
@@ -119,8 +145,12 @@ def test_text_table():
     robot = natmotion.models.lwr4plus()
     for name in robot.joint_names:
         assert name in out
-    for key, unit in [("c_mass", "kg^-3"), ("c_inertia", "(kg m^2)^-3"), ("c_friction_force", "N^2"),
-                      ("c_friction_torque", "(Nm)^2")]:
+    for key, unit in [
+        ("c_mass", "kg^-3"),
+        ("c_inertia", "(kg m^2)^-3"),
+        ("c_friction_force", "N^2"),
+        ("c_friction_torque", "(Nm)^2"),
+    ]:
         line = next(line for line in out.splitlines() if line.startswith(key + " "))
         assert unit in line, line
     assert "effective mass along the principal axes" in out
@@ -178,13 +208,16 @@ def test_bad_input_is_one_line_and_exit_2(name, lwr_path):
     assert result.stdout == ""
 
 
-@pytest.mark.parametrize("args, fragment", [
-    (["--q", "0.1,0.2,0.3"], "q must have 7 entries, got 3"),
-    (["--q", "0,0,nan,0,0,0,0"], "q[2] must be finite"),
-    (["--q", "0,0,zero,0,0,0,0"], "'zero'"),
-    (["--q", "0,0,0,0,0,0,0", "--tip", "nope"], "tip link 'nope'"),
-    (["--q", "0,0,0,0,0,0,0", "--beta", "-1"], "beta"),
-])
+@pytest.mark.parametrize(
+    "args, fragment",
+    [
+        (["--q", "0.1,0.2,0.3"], "q must have 7 entries, got 3"),
+        (["--q", "0,0,nan,0,0,0,0"], "q[2] must be finite"),
+        (["--q", "0,0,zero,0,0,0,0"], "'zero'"),
+        (["--q", "0,0,0,0,0,0,0", "--tip", "nope"], "tip link 'nope'"),
+        (["--q", "0,0,0,0,0,0,0", "--beta", "-1"], "beta"),
+    ],
+)
 def test_error_messages_name_the_problem(args, fragment):
     result = run("inspect", "--robot", "lwr4plus", *args)
     assert result.returncode == 2

@@ -5,10 +5,9 @@ warns about limits and explains singular directions, and the tables explain them
 import json
 import math
 
+import natmotion
 import numpy as np
 import pytest
-
-import natmotion
 from natmotion.cli import COMMANDS
 from test_cli import run
 
@@ -26,11 +25,14 @@ def test_top_level_help_lists_every_registered_command():
         assert name in result.stdout and command.help[:30] in result.stdout
 
 
-@pytest.mark.parametrize("study, own, others", [
-    ("workspace", ["--compare-methods"], ["--weights", "--kinds", "--poses"]),
-    ("tradeoff", ["--weights"], ["--compare-methods", "--kinds", "--poses"]),
-    ("uncertainty", ["--kinds", "--poses"], ["--compare-methods", "--weights"]),
-])
+@pytest.mark.parametrize(
+    "study, own, others",
+    [
+        ("workspace", ["--compare-methods"], ["--weights", "--kinds", "--poses"]),
+        ("tradeoff", ["--weights"], ["--compare-methods", "--kinds", "--poses"]),
+        ("uncertainty", ["--kinds", "--poses"], ["--compare-methods", "--weights"]),
+    ],
+)
 def test_each_study_has_its_own_help(study, own, others):
     result = run("study", study, "--help")
     assert result.returncode == 0, result.stderr
@@ -39,8 +41,13 @@ def test_each_study_has_its_own_help(study, own, others):
         assert option in text
     for option in others:
         assert option not in text, option
-    for fragment in ("--kp KP descent (20) gain in Nm rad", "in Nm s/rad (default: 10.0)", "in rad/s (default: 10.0)",
-                     "in s/rad (default: 100.0)", "in m/s (default: 0.05)"):
+    for fragment in (
+        "--kp KP descent (20) gain in Nm rad",
+        "in Nm s/rad (default: 10.0)",
+        "in rad/s (default: 10.0)",
+        "in s/rad (default: 100.0)",
+        "in m/s (default: 0.05)",
+    ):
         assert fragment in text, fragment
     assert f"(default: {1000 if study != 'uncertainty' else 100})" in text
 
@@ -97,13 +104,31 @@ def test_inspect_explains_an_infinite_mass_at_a_singularity():
 
 
 def test_the_workspace_table_explains_itself(tmp_path):
-    result = run("study", "workspace", "--trials", "3", "--method", "kinematic", "--workers", "1", "--no-plots",
-                 "--out", str(tmp_path))
+    result = run(
+        "study",
+        "workspace",
+        "--trials",
+        "3",
+        "--method",
+        "kinematic",
+        "--workers",
+        "1",
+        "--no-plots",
+        "--out",
+        str(tmp_path),
+    )
     assert result.returncode == 0, result.stderr
     out = result.stdout
-    for fragment in ("poses", "higher is better", "largest principal mass [kg], reduction [%]",
-                     "friction force magnitude [N], reduction [%]", "mass minimum", "friction maximum",
-                     "any of the four", f"\"definitions\" in {tmp_path}/summary.json"):
+    for fragment in (
+        "poses",
+        "higher is better",
+        "largest principal mass [kg], reduction [%]",
+        "friction force magnitude [N], reduction [%]",
+        "mass minimum",
+        "friction maximum",
+        "any of the four",
+        f'"definitions" in {tmp_path}/summary.json',
+    ):
         assert fragment in out, fragment
     for internal in ("mass_min", "mass_max", "friction_min", "friction_max"):
         assert internal not in out, internal

@@ -8,11 +8,10 @@ import inspect
 import math
 import time
 
+import natmotion
 import numpy as np
 import pytest
 from helpers import assert_close, random_configurations
-
-import natmotion
 from natmotion import (
     ActiveStrategy,
     AtanFriction,
@@ -52,11 +51,13 @@ def rotation(axis, angle):
 def quaternion_matrix(w):
     """Rotation matrix of the unit quaternion (w, x, y, z)."""
     a, b, c, d = w
-    return np.array([
-        [1 - 2 * (c * c + d * d), 2 * (b * c - a * d), 2 * (b * d + a * c)],
-        [2 * (b * c + a * d), 1 - 2 * (b * b + d * d), 2 * (c * d - a * b)],
-        [2 * (b * d - a * c), 2 * (c * d + a * b), 1 - 2 * (b * b + c * c)],
-    ])
+    return np.array(
+        [
+            [1 - 2 * (c * c + d * d), 2 * (b * c - a * d), 2 * (b * d + a * c)],
+            [2 * (b * c + a * d), 1 - 2 * (b * b + d * d), 2 * (c * d - a * b)],
+            [2 * (b * d - a * c), 2 * (c * d + a * b), 1 - 2 * (b * b + c * c)],
+        ]
+    )
 
 
 def pose_errors(actual, target):
@@ -111,8 +112,10 @@ def test_hold_a_pose_for_two_seconds(lwr):
                 worst_position, worst_rotation = max(worst_position, e_p), max(worst_rotation, e_r)
         final = measure.value(step.q_desired)
         moved = float(np.linalg.norm(step.q_desired - q0))
-        print(f"trial {trial}: c {initial:.4f} -> {final:.4f}, |q - q0| {moved:.3f} rad, "
-              f"tool {worst_position:.1e} m {worst_rotation:.1e} rad")
+        print(
+            f"trial {trial}: c {initial:.4f} -> {final:.4f}, |q - q0| {moved:.3f} rad, "
+            f"tool {worst_position:.1e} m {worst_rotation:.1e} rad"
+        )
         assert final < initial
         assert moved > 1e-3  # the redundancy did move
         assert worst_position < 1e-4 and worst_rotation < 1e-3
@@ -233,8 +236,18 @@ def test_not_initialized_and_resync_by_measured_q(lwr, q0):
 
 
 def test_step_status_values():
-    names = ["ok", "not_initialized", "invalid_pose", "non_unit_quaternion", "pose_jump", "invalid_configuration",
-             "configuration_out_of_limits", "projection_failed", "simulation_diverged", "joint_limit_reached"]
+    names = [
+        "ok",
+        "not_initialized",
+        "invalid_pose",
+        "non_unit_quaternion",
+        "pose_jump",
+        "invalid_configuration",
+        "configuration_out_of_limits",
+        "projection_failed",
+        "simulation_diverged",
+        "joint_limit_reached",
+    ]
     assert list(StepStatus.__members__) == names
     for value, name in enumerate(names):
         status = getattr(StepStatus, name)
@@ -271,8 +284,10 @@ def test_step_rejects_wrong_sizes_and_types(lwr, q0):
 # --- every strategy ----------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("strategy, timing", [("active", "zoh"), ("active", "every_stage"), ("fixed_posture", "zoh"),
-                                              ("elbow_up", "zoh"), ("damped", "zoh")])
+@pytest.mark.parametrize(
+    "strategy, timing",
+    [("active", "zoh"), ("active", "every_stage"), ("fixed_posture", "zoh"), ("elbow_up", "zoh"), ("damped", "zoh")],
+)
 def test_every_strategy_holds_the_tool_for_one_second(lwr, q0, strategy, timing):
     step = make_step(lwr, strategy, q0, timing=timing)
     assert strategy_of(step).name == strategy
@@ -406,8 +421,9 @@ def test_a_controller_with_three_tasks_and_a_tool_impedance(lwr, q0):
     e_p, _ = pose_errors(lwr.forward_kinematics(simulation.q), target)
     assert e_p < 2e-3  # pulled 2 cm, friction leaves a little
     assert simulation.substeps == 2 and simulation.dt == 1e-3
-    three = NullSpaceController(lwr, [ToolTask(), PostureTask(lwr.dof, DampedStrategy()),
-                                      PostureTask(lwr.dof, FixedPostureStrategy(q0))])
+    three = NullSpaceController(
+        lwr, [ToolTask(), PostureTask(lwr.dof, DampedStrategy()), PostureTask(lwr.dof, FixedPostureStrategy(q0))]
+    )
     three.compute(q0, np.zeros(lwr.dof))
     assert [t.name for t in three.tasks] == ["tool", "posture:damped", "posture:fixed_posture"]
     assert np.all(np.isfinite(three.task_torque(2)))
@@ -437,8 +453,13 @@ def test_bad_setup_arguments_name_the_field(lwr, q0):
     with pytest.raises(ValueError, match="kp"):
         gains.kp = 0.0
     assert (gains.kp, gains.kd, gains.w_max) == (50.0, 10.0, 10.0)
-    for field in ("max_position_jump", "max_rotation_jump", "quaternion_tolerance", "projection_tolerance",
-                  "resync_tolerance"):
+    for field in (
+        "max_position_jump",
+        "max_rotation_jump",
+        "quaternion_tolerance",
+        "projection_tolerance",
+        "resync_tolerance",
+    ):
         raises(ValueError, field, StepOptions, **{field: 0.0})
         raises(ValueError, field, StepOptions, **{field: nan})
         options = StepOptions()
@@ -471,14 +492,20 @@ def test_bad_setup_arguments_name_the_field(lwr, q0):
 
     # tasks and controller
     raises(ValueError, "dof must be >= 1", PostureTask, 0, DampedStrategy())
-    raises(ValueError, r"strategy \(fixed_posture\) is for 7 joints, expected 6", PostureTask, 6,
-           FixedPostureStrategy(q0))
+    raises(
+        ValueError, r"strategy \(fixed_posture\) is for 7 joints, expected 6", PostureTask, 6, FixedPostureStrategy(q0)
+    )
     raises(TypeError, "strategy must be a RedundancyStrategy", PostureTask, n, "active")
     raises(ValueError, "tasks must hold at least one Task", NullSpaceController, lwr, [])
     raises(TypeError, r"tasks\[1\] must be a Task", NullSpaceController, lwr, [ToolTask(), DampedStrategy()])
     raises(TypeError, "tasks must be a sequence of Task", NullSpaceController, lwr, ToolTask())
-    raises(ValueError, r"tasks\[1\] \(PostureTask\) has dof 6", NullSpaceController, lwr,
-           [ToolTask(), PostureTask(6, DampedStrategy())])
+    raises(
+        ValueError,
+        r"tasks\[1\] \(PostureTask\) has dof 6",
+        NullSpaceController,
+        lwr,
+        [ToolTask(), PostureTask(6, DampedStrategy())],
+    )
     raises(ValueError, "singular_threshold", NullSpaceController, lwr, [ToolTask()], singular_threshold=0.0)
     raises(TypeError, "strategy must be a RedundancyStrategy", NullSpaceController.two_task, lwr, None)
     raises(ValueError, "strategy", NullSpaceController.two_task, lwr6, FixedPostureStrategy(q0))
@@ -552,8 +579,9 @@ def test_make_step_validation(lwr, q0):
         make_step(lwr, "active", q0, speed=0.0)
     with pytest.raises(ValueError, match=r"target\[0\] must be finite"):
         make_step(lwr, "fixed_posture", q0, target=np.r_[math.nan, q0[1:]])
-    step = make_step(lwr, "active", q0, weights=[1.0, 0.0], timing=GradientTiming.every_stage,
-                     gains=SentisGains(kp=20.0))
+    step = make_step(
+        lwr, "active", q0, weights=[1.0, 0.0], timing=GradientTiming.every_stage, gains=SentisGains(kp=20.0)
+    )
     strategy = strategy_of(step)
     assert strategy.timing == GradientTiming.every_stage and strategy.gains.kp == 20.0
     assert [t.weight for t in strategy.measure.terms] == [1.0, 0.0, 1.0]
@@ -585,17 +613,38 @@ def test_objects_stay_alive_through_the_step(q0):
 
 
 def test_new_classes_have_docstrings():
-    classes = [SentisGains, GradientTiming, RedundancyStrategy, ActiveStrategy, FixedPostureStrategy, ElbowUpStrategy,
-               DampedStrategy, Task, ToolTask, PostureTask, NullSpaceController, Simulation, StepOptions, StepStatus,
-               RealtimeStep, PostureOptimizationOptions, PostureOptimizationResult]
+    classes = [
+        SentisGains,
+        GradientTiming,
+        RedundancyStrategy,
+        ActiveStrategy,
+        FixedPostureStrategy,
+        ElbowUpStrategy,
+        DampedStrategy,
+        Task,
+        ToolTask,
+        PostureTask,
+        NullSpaceController,
+        Simulation,
+        StepOptions,
+        StepStatus,
+        RealtimeStep,
+        PostureOptimizationOptions,
+        PostureOptimizationResult,
+    ]
     for cls in classes:
         assert cls.__doc__ and cls.__doc__.strip(), cls
         for name, member in inspect.getmembers(cls):
             if name.startswith("_") or isinstance(member, (GradientTiming, StepStatus)) or name in ("name", "value"):
                 continue
             assert getattr(member, "__doc__", None) and member.__doc__.strip(), f"{cls.__name__}.{name}"
-    for function in (optimize_posture, make_step, pose_to_step_input, natmotion.controllers.make_strategy,
-                     natmotion.controllers.default_active_measure):
+    for function in (
+        optimize_posture,
+        make_step,
+        pose_to_step_input,
+        natmotion.controllers.make_strategy,
+        natmotion.controllers.default_active_measure,
+    ):
         assert function.__doc__ and function.__doc__.strip(), function
     assert natmotion.controllers.__doc__
     stub = (__import__("pathlib").Path(natmotion.__file__).parent / "_core.pyi").read_text()
@@ -625,8 +674,10 @@ def test_ten_seconds_of_steps_from_python_take_well_under_ten_seconds(lwr, q0):
         if step.step(position, quaternion) is not ok:
             break
     wall = time.perf_counter() - start
-    print(f"10 s of simulated time (10,000 RealtimeStep.step calls from Python): {wall:.2f} s wall time, "
-          f"{wall / 10000 * 1e6:.0f} us per step")
+    print(
+        f"10 s of simulated time (10,000 RealtimeStep.step calls from Python): {wall:.2f} s wall time, "
+        f"{wall / 10000 * 1e6:.0f} us per step"
+    )
     assert step.simulation.time == pytest.approx(10.0)
     assert wall < 10.0
 

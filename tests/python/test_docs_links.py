@@ -14,11 +14,15 @@ METHOD = REPO / "docs" / "method.md"
 
 
 def user_facing_files():
-    files = [REPO / "README.md", *sorted((REPO / "docs").glob("*.md")),
-             *sorted((REPO / "cpp" / "include" / "natmotion").glob("*.hpp")),
-             *sorted((REPO / "cpp" / "bindings").glob("*.?pp")),
-             *sorted((REPO / "python" / "natmotion").rglob("*.py")), REPO / "python" / "natmotion" / "_core.pyi",
-             *sorted((REPO / "models").glob("*.urdf"))]
+    files = [
+        REPO / "README.md",
+        *sorted((REPO / "docs").glob("*.md")),
+        *sorted((REPO / "cpp" / "include" / "natmotion").glob("*.hpp")),
+        *sorted((REPO / "cpp" / "bindings").glob("*.?pp")),
+        *sorted((REPO / "python" / "natmotion").rglob("*.py")),
+        REPO / "python" / "natmotion" / "_core.pyi",
+        *sorted((REPO / "models").glob("*.urdf")),
+    ]
     return [f for f in files if f.is_file()]
 
 
@@ -39,12 +43,14 @@ def test_nothing_points_outside_the_repository(path):
     in_docs = path.parent == REPO / "docs"
     for match in re.finditer(r"(\S*)method\.md", text):
         prefix = match.group(1).lstrip("`[(\"'")
-        assert prefix.endswith("docs/") or (in_docs and prefix in ("", "(")), \
+        assert prefix.endswith("docs/") or (in_docs and prefix in ("", "(")), (
             f"{path.relative_to(REPO)}: '{match.group(0)}' is not docs/method.md"
+        )
 
 
-@pytest.mark.parametrize("path", [p for p in user_facing_files() if p.suffix == ".md"],
-                         ids=lambda p: str(p.relative_to(REPO)))
+@pytest.mark.parametrize(
+    "path", [p for p in user_facing_files() if p.suffix == ".md"], ids=lambda p: str(p.relative_to(REPO))
+)
 def test_relative_links_resolve(path):
     for target in re.findall(r"\]\(([^)\s]+)\)", path.read_text()):
         if re.match(r"^[a-z]+://", target):
@@ -60,7 +66,9 @@ def test_section_references_name_sections_of_docs_method():
     names = headings()
     for path in user_facing_files():
         for section in re.findall(r'docs/method\.md[,:]? "([^"]+)"', path.read_text()):
-            assert any(section in h for h in names), f"{path.relative_to(REPO)}: no section '{section}' in docs/method.md"
+            assert any(section in h for h in names), (
+                f"{path.relative_to(REPO)}: no section '{section}' in docs/method.md"
+            )
 
 
 def test_every_cited_equation_is_stated_in_docs_method():

@@ -90,10 +90,11 @@ def import_graph(top_level_only: bool, package_dir: Path = PACKAGE) -> Dict[str,
             if isinstance(node, ast.Import):
                 targets.update(alias.name for alias in node.names)
             else:
-                base = package[:len(package) - node.level + 1] if node.level else []
+                base = package[: len(package) - node.level + 1] if node.level else []
                 module = ".".join(base + ([node.module] if node.module else []))
-                targets.update(f"{module}.{alias.name}" if f"{module}.{alias.name}" in known else module
-                               for alias in node.names)
+                targets.update(
+                    f"{module}.{alias.name}" if f"{module}.{alias.name}" in known else module for alias in node.names
+                )
         if not top_level_only and _imports_by_name(tree):
             for node in ast.walk(tree):
                 if isinstance(node, ast.Constant) and isinstance(node.value, str):
@@ -170,8 +171,11 @@ ISSUE_13_CYCLES = [
     ("natmotion/studies/command.py", "from .. import cli", ("natmotion.cli", "natmotion.studies.command")),
     ("natmotion/trials/command.py", "from ..cli import main", ("natmotion.cli", "natmotion.trials.command")),
     ("natmotion/report.py", "from . import cli", ("natmotion.cli", "natmotion.report")),
-    ("natmotion/trials/plots.py", "from .analysis import cumulative_work",
-     ("natmotion.trials.analysis", "natmotion.trials.plots")),
+    (
+        "natmotion/trials/plots.py",
+        "from .analysis import cumulative_work",
+        ("natmotion.trials.analysis", "natmotion.trials.plots"),
+    ),
 ]
 
 

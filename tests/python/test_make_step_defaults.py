@@ -4,9 +4,8 @@ and docs/method.md's stated choices."""
 
 import inspect
 
-import numpy as np
-
 import natmotion
+import numpy as np
 from natmotion.controllers import default_active_measure, make_step
 
 

@@ -5,10 +5,9 @@ import json
 import subprocess
 import sys
 
+import natmotion
 import numpy as np
 import pytest
-
-import natmotion
 from natmotion.cli import main
 from natmotion.trials import mujoco_plant, plants, simulate
 from natmotion.trials.format import read_trials
@@ -27,8 +26,9 @@ def robot():
 
 def _bare(robot, integrator="implicitfast", timestep=FREE_STEP):
     """MuJoCo's arm with friction, armature and joint limits off (the hand is never applied here)."""
-    model, site = mujoco_plant.build_model(robot, LWR_TEXT, timestep=timestep, integrator=integrator,
-                                           joint_limits=False)
+    model, site = mujoco_plant.build_model(
+        robot, LWR_TEXT, timestep=timestep, integrator=integrator, joint_limits=False
+    )
     return model, mujoco.MjData(model), site
 
 
@@ -56,8 +56,10 @@ def test_mass_matrix_bias_and_tool_kinematics_agree(robot):
         assert np.abs(data.site_xmat[site].reshape(3, 3) - pose[:3, :3]).max() < 1e-9
         mujoco.mj_jacSite(model, data, jac[:3], jac[3:], site)
         assert np.abs(jac - robot.jacobian(q)).max() < 1e-9
-    print(f"\nworst relative difference over 50 random states: mass matrix {worst['mass']:.1e}, "
-          f"bias forces {worst['bias']:.1e}")
+    print(
+        f"\nworst relative difference over 50 random states: mass matrix {worst['mass']:.1e}, "
+        f"bias forces {worst['bias']:.1e}"
+    )
     assert worst["mass"] < 1e-6 and worst["bias"] < 1e-6
 
 
@@ -107,9 +109,11 @@ def test_one_second_free_trajectory_agrees(robot):
             travelled = np.abs(q_ref - q0).max()
             rk4_error, rk4_speed_error = np.abs(q_rk4 - q_ref).max(), np.abs(qd_rk4 - qd_ref).max()
     ratio = errors[2 * FREE_STEP] / errors[FREE_STEP]
-    print(f"\n1 s free trajectory, max joint travel {travelled:.2f} rad: MuJoCo RK4 vs natmotion RK4 "
-          f"{rk4_error:.1e} rad (qd {rk4_speed_error:.1e} rad/s); implicitfast {errors[FREE_STEP]:.1e} rad at 0.5 ms, "
-          f"{errors[2 * FREE_STEP]:.1e} rad at 1 ms (ratio {ratio:.2f})")
+    print(
+        f"\n1 s free trajectory, max joint travel {travelled:.2f} rad: MuJoCo RK4 vs natmotion RK4 "
+        f"{rk4_error:.1e} rad (qd {rk4_speed_error:.1e} rad/s); implicitfast {errors[FREE_STEP]:.1e} rad at 0.5 ms, "
+        f"{errors[2 * FREE_STEP]:.1e} rad at 1 ms (ratio {ratio:.2f})"
+    )
     assert travelled > 1.0
     assert rk4_error < 1e-6
     assert 1.7 < ratio < 2.3 and errors[FREE_STEP] < 0.05
@@ -170,8 +174,9 @@ def test_same_arm_on_both_plants_gives_the_same_trial(robot):
     native = natmotion.HandsOnSimulation(robot, friction=friction, fixed_target=q0, substeps=1)
     native.reset(q0)
     expected = native.run(hand, velocity, simulate.TOOL_NORMAL)["samples"]
-    plant = mujoco_plant.MujocoHandsOnSimulation(robot, friction=friction, fixed_target=q0, armature_scale=0.0,
-                                                 friction_law="atan")
+    plant = mujoco_plant.MujocoHandsOnSimulation(
+        robot, friction=friction, fixed_target=q0, armature_scale=0.0, friction_law="atan"
+    )
     plant.reset(q0)
     samples = plant.run(hand, velocity, simulate.TOOL_NORMAL)["samples"]
     assert np.abs(expected[:, 1:4] - start).max() > 0.02
@@ -203,8 +208,28 @@ def test_small_protocol_through_the_cli(tmp_path, capsys, plant):
     plant named; the controllers without self-motion (fixed_posture, damped) keep the tool in the
     hand and take it to every reference point. (How far active's self-motion pulls the tool away on
     either plant is a result, reported by the full protocol, not asserted here.)"""
-    assert main(["trials", "run", "--plant", plant, "--subjects", "1", "--orders", "1", "--repetitions", "2",
-                 "--workers", "2", "--no-plots", "--out", str(tmp_path)]) == 0
+    assert (
+        main(
+            [
+                "trials",
+                "run",
+                "--plant",
+                plant,
+                "--subjects",
+                "1",
+                "--orders",
+                "1",
+                "--repetitions",
+                "2",
+                "--workers",
+                "2",
+                "--no-plots",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     out = capsys.readouterr().out
     assert "real time" in out and "Kruskal-Wallis" in out
     protocol = json.loads((tmp_path / "protocol.json").read_text())

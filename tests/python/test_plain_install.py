@@ -10,7 +10,6 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from plain_install import EXTRA_MODULES, REPO, plain_environment, run
 
 Q = "0.3,-0.6,0.2,1.2,-0.4,0.8,0.1"
@@ -38,11 +37,22 @@ def test_the_environment_has_no_extra(plain):
 
 def test_every_module_imports_without_an_extra(plain):
     """natmotion and every module the command line reaches at import time; no extra gets imported."""
-    modules = ["natmotion", "natmotion.cli", "natmotion.inspection", "natmotion.report", "natmotion.studies",
-               "natmotion.studies.command", "natmotion.controllers", "natmotion.plots", "natmotion.measures"]
-    code = ("import importlib, sys\n"
-            f"for m in {modules!r}: importlib.import_module(m)\n"
-            f"print([m for m in {list(EXTRA_MODULES)!r} if m in sys.modules])")
+    modules = [
+        "natmotion",
+        "natmotion.cli",
+        "natmotion.inspection",
+        "natmotion.report",
+        "natmotion.studies",
+        "natmotion.studies.command",
+        "natmotion.controllers",
+        "natmotion.plots",
+        "natmotion.measures",
+    ]
+    code = (
+        "import importlib, sys\n"
+        f"for m in {modules!r}: importlib.import_module(m)\n"
+        f"print([m for m in {list(EXTRA_MODULES)!r} if m in sys.modules])"
+    )
     result = run(plain, ["python", "-c", code])
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "[]"
@@ -50,11 +60,13 @@ def test_every_module_imports_without_an_extra(plain):
 
 def test_help_imports_no_command_module(plain):
     """``natmotion --help`` lists every command from the registry without importing one, nor numpy."""
-    code = ("import sys\nfrom natmotion.cli import COMMANDS, main\n"
-            "try:\n    main(['--help'])\nexcept SystemExit:\n    pass\n"
-            "loaded = sorted(m for m in sys.modules if m.startswith('natmotion.') and m not in "
-            "('natmotion._core', 'natmotion.cli', 'natmotion._cli_common'))\n"
-            "print('LOADED', loaded, 'numpy' in sys.modules)")
+    code = (
+        "import sys\nfrom natmotion.cli import COMMANDS, main\n"
+        "try:\n    main(['--help'])\nexcept SystemExit:\n    pass\n"
+        "loaded = sorted(m for m in sys.modules if m.startswith('natmotion.') and m not in "
+        "('natmotion._core', 'natmotion.cli', 'natmotion._cli_common'))\n"
+        "print('LOADED', loaded, 'numpy' in sys.modules)"
+    )
     result = run(plain, ["python", "-c", code])
     assert result.returncode == 0, result.stderr
     assert "LOADED [] False" in result.stdout, result.stdout
@@ -73,16 +85,22 @@ def test_help_and_inspect(plain):
     assert json.loads(data.stdout)["c_mass"] < 0
 
 
-@pytest.mark.parametrize("args, command, extra", [
-    (["study", "workspace", "--trials", "2"], "study workspace", "plots"),
-    (["study", "tradeoff", "--trials", "2", "--method", "kinematic"], "study tradeoff", "plots"),
-    (["study", "uncertainty", "--no-plots", "--scheduler", "tcp://127.0.0.1:1"], "study uncertainty", "dask"),
-    (["trials", "run", "--subjects", "1"], "trials", "stats"),  # the whole trials command needs stats
-    (["trials", "--help"], "trials", "stats"),
-])
+@pytest.mark.parametrize(
+    "args, command, extra",
+    [
+        (["study", "workspace", "--trials", "2"], "study workspace", "plots"),
+        (["study", "tradeoff", "--trials", "2", "--method", "kinematic"], "study tradeoff", "plots"),
+        (["study", "uncertainty", "--no-plots", "--scheduler", "tcp://127.0.0.1:1"], "study uncertainty", "dask"),
+        (["trials", "run", "--subjects", "1"], "trials", "stats"),  # the whole trials command needs stats
+        (["trials", "--help"], "trials", "stats"),
+    ],
+)
 def test_missing_extra_is_one_line_before_any_work(plain, tmp_path, args, command, extra):
-    result = run(plain, ["natmotion", *args, "--out", str(tmp_path / "out")] if "--help" not in args
-                 else ["natmotion", *args], cwd=tmp_path)
+    result = run(
+        plain,
+        ["natmotion", *args, "--out", str(tmp_path / "out")] if "--help" not in args else ["natmotion", *args],
+        cwd=tmp_path,
+    )
     line = one_line_error(result)
     assert line == f"natmotion {command}: needs the '{extra}' extra: pip install 'natmotion[{extra}]'"
     assert not (tmp_path / "out").exists() and not (tmp_path / "results").exists()
@@ -92,14 +110,31 @@ def test_an_extra_missing_deep_inside_a_command_is_still_one_line(plain, tmp_pat
     """report imports the trial analysis (pandas) only when there are trial results to report."""
     (tmp_path / "results" / "trials").mkdir(parents=True)
     (tmp_path / "results" / "trials" / "analysis.json").write_text("{}")
-    result = run(plain, ["natmotion", "report", "--results", str(tmp_path / "results"),
-                         "--out", str(tmp_path / "docs" / "results.md")])
+    result = run(
+        plain,
+        ["natmotion", "report", "--results", str(tmp_path / "results"), "--out", str(tmp_path / "docs" / "results.md")],
+    )
     assert one_line_error(result) == "natmotion report: needs the 'stats' extra: pip install 'natmotion[stats]'"
 
 
 def test_a_study_without_figures_needs_no_extra(plain, tmp_path):
-    result = run(plain, ["natmotion", "study", "workspace", "--trials", "2", "--method", "kinematic", "--workers", "1",
-                         "--no-plots", "--out", str(tmp_path / "ws")])
+    result = run(
+        plain,
+        [
+            "natmotion",
+            "study",
+            "workspace",
+            "--trials",
+            "2",
+            "--method",
+            "kinematic",
+            "--workers",
+            "1",
+            "--no-plots",
+            "--out",
+            str(tmp_path / "ws"),
+        ],
+    )
     assert result.returncode == 0, result.stderr
     assert (tmp_path / "ws" / "summary.json").is_file() and not list((tmp_path / "ws").glob("*.png"))
     assert "largest principal mass [kg], reduction [%]" in result.stdout
@@ -117,9 +152,8 @@ def test_the_extras_table_covers_pyproject():
 
 @pytest.mark.skipif(sys.platform != "linux", reason="the wheel is built for this Linux machine")
 def test_the_wheel_is_the_one_installed_here():
-    from plain_install import built_wheel
-
     import natmotion
+    from plain_install import built_wheel
 
     assert built_wheel().name.startswith(f"natmotion-{natmotion.__version__}-")
     assert Path(natmotion.__file__).resolve().parents[1].name in ("site-packages", "dist-packages")

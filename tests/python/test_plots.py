@@ -40,8 +40,9 @@ print(json.dumps({"before": before, "after": matplotlib.get_backend(),
 
 
 def test_drawing_keeps_the_callers_backend_and_never_loads_pyplot(tmp_path):
-    result = subprocess.run([sys.executable, "-c", DRAW_EVERYTHING, str(tmp_path)], capture_output=True, text=True,
-                            timeout=300)
+    result = subprocess.run(
+        [sys.executable, "-c", DRAW_EVERYTHING, str(tmp_path)], capture_output=True, text=True, timeout=300
+    )
     assert result.returncode == 0, result.stderr
     state = json.loads(result.stdout.strip().splitlines()[-1])
     assert state == {"before": "svg", "after": "svg", "pyplot": False}

@@ -3,12 +3,17 @@
 against closed forms down to 1e-8 rad, the projection against the Newton loops it replaced (kept
 below as references) on the studies' start poses and the trials' start postures, and its options."""
 
+import natmotion
 import numpy as np
 import pytest
-
-import natmotion
-from natmotion import (JointLimitHandling, PoseConstraint, PoseProjectionOptions, PoseProjectionStatus, pose_error,
-                       project_to_pose)
+from natmotion import (
+    JointLimitHandling,
+    PoseConstraint,
+    PoseProjectionOptions,
+    PoseProjectionStatus,
+    pose_error,
+    project_to_pose,
+)
 from natmotion.studies import self_motion
 from natmotion.studies.config import StudyConfig
 from natmotion.studies.optimize import sample_start_configurations
@@ -22,13 +27,14 @@ def rotation(axis, angle):
     return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k @ k
 
 
-def pose(r=np.eye(3), p=(0.0, 0.0, 0.0)):
+def pose(r=None, p=(0.0, 0.0, 0.0)):
     t = np.eye(4)
-    t[:3, :3], t[:3, 3] = r, p
+    t[:3, :3], t[:3, 3] = np.eye(3) if r is None else r, p
     return t
 
 
 # --- the loops project_to_pose replaced, as they were (references of the old behaviour) -------------
+
 
 def old_rotation_vector(r):
     axis = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
@@ -94,6 +100,7 @@ def study_starts():
 
 # --- pose error ------------------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("angle", [1e-8, 1e-10, 1e-6, 1e-3, 0.5, 2.0, np.pi - 1e-6])
 def test_pose_error_reads_the_rotation_angle_exactly(angle):
     axis = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
@@ -117,6 +124,7 @@ def test_pose_error_checks_its_arguments():
 
 
 # --- projection: the old behaviour on the studies' and the trials' starts ---------------------------
+
 
 def test_the_self_motion_correction_is_unchanged_on_the_study_starts(lwr, study_starts):
     rng = np.random.default_rng(1)
@@ -159,8 +167,9 @@ def test_the_trials_centre_posture_has_its_tool_axis_on_the_normal(lwr):
 
 
 def test_the_trials_moves_to_the_reference_points_are_unchanged(lwr):
-    q_centre = simulate.inverse_kinematics(lwr, simulate.tool_pose_target(simulate.TARGET_CENTRE),
-                                           simulate.NOMINAL_POSTURE, tool_axis_only=True)
+    q_centre = simulate.inverse_kinematics(
+        lwr, simulate.tool_pose_target(simulate.TARGET_CENTRE), simulate.NOMINAL_POSTURE, tool_axis_only=True
+    )
     for point in simulate.reference_points():
         new = simulate._moved(lwr, q_centre, simulate.TARGET_CENTRE, point)
         assert np.max(np.abs(new - old_moved(lwr, q_centre, simulate.TARGET_CENTRE, point))) < 1e-9
@@ -186,6 +195,7 @@ def test_the_self_motion_sweep_is_unchanged(lwr, study_starts):
 
 # --- projection: options and statuses --------------------------------------------------------------
 
+
 def test_statuses_of_the_projection(lwr, study_starts):
     q0 = study_starts[3]
     target = lwr.forward_kinematics(q0)
@@ -196,12 +206,19 @@ def test_statuses_of_the_projection(lwr, study_starts):
     assert one.status == PoseProjectionStatus.not_converged and not one.converged and one.iterations == 1
     beyond = np.array(q0)
     beyond[2] = lwr.upper_limits[2] + 0.05
-    outside = project_to_pose(lwr, lwr.forward_kinematics(beyond), beyond + 1e-3,
-                              PoseProjectionOptions(joint_limits=JointLimitHandling.reject))
+    outside = project_to_pose(
+        lwr,
+        lwr.forward_kinematics(beyond),
+        beyond + 1e-3,
+        PoseProjectionOptions(joint_limits=JointLimitHandling.reject),
+    )
     assert outside.status == PoseProjectionStatus.outside_joint_limits
-    clamped = project_to_pose(lwr, lwr.forward_kinematics(beyond), beyond + 1e-3,
-                              PoseProjectionOptions(joint_limits=JointLimitHandling.clamp, damping=1e-8,
-                                                    max_iterations=200))
+    clamped = project_to_pose(
+        lwr,
+        lwr.forward_kinematics(beyond),
+        beyond + 1e-3,
+        PoseProjectionOptions(joint_limits=JointLimitHandling.clamp, damping=1e-8, max_iterations=200),
+    )
     assert clamped.converged and np.all(clamped.q <= lwr.upper_limits) and np.all(clamped.q >= lwr.lower_limits)
 
 
@@ -218,9 +235,13 @@ def test_the_tool_axis_projection_leaves_the_rotation_about_the_axis_free(lwr, s
 def test_options_are_validated_by_the_core_naming_the_field(lwr):
     q = np.zeros(7)
     target = lwr.forward_kinematics(q)
-    for field, value, bound in (("tolerance", 0.0, "> 0"), ("acceptance", 1e-13, ">= tolerance"),
-                                ("damping", -1.0, ">= 0"), ("max_iterations", 0, ">= 1"),
-                                ("limit_tolerance", float("nan"), ">= 0")):
+    for field, value, bound in (
+        ("tolerance", 0.0, "> 0"),
+        ("acceptance", 1e-13, ">= tolerance"),
+        ("damping", -1.0, ">= 0"),
+        ("max_iterations", 0, ">= 1"),
+        ("limit_tolerance", float("nan"), ">= 0"),
+    ):
         options = PoseProjectionOptions(**{field: value})
         with pytest.raises(ValueError, match=f"PoseProjectionOptions.{field} must be .*{bound}"):
             options.validate()

@@ -29,7 +29,6 @@ from pathlib import Path
 from typing import Dict, List
 
 import pytest
-
 from plain_install import REPO, full_environment, plain_environment
 
 README = REPO / "README.md"
@@ -65,7 +64,9 @@ def blocks() -> List[Block]:
             while not lines[i].startswith("```"):
                 i += 1
             marker = NOT_RUN.match(previous)
-            found.append(Block(section, language, "\n".join(lines[start:i]) + "\n", start, marker.group(1) if marker else ""))
+            found.append(
+                Block(section, language, "\n".join(lines[start:i]) + "\n", start, marker.group(1) if marker else "")
+            )
         elif line.strip():
             previous = line.strip()
         i += 1
@@ -121,8 +122,11 @@ def _run(block: Block, bin_dir: Path, folder: Path, home: Path) -> subprocess.Co
     env.update(HOME=str(home), PATH=f"{bin_dir}{os.pathsep}{env.get('PATH', '')}", MPLBACKEND="Agg")
     script = folder / f"readme_line_{block.line}.{'py' if block.language == 'python' else 'sh'}"
     script.write_text(block.code)
-    command = [str(bin_dir / "python"), str(script)] if block.language == "python" else \
-        ["bash", "-euo", "pipefail", str(script)]
+    command = (
+        [str(bin_dir / "python"), str(script)]
+        if block.language == "python"
+        else ["bash", "-euo", "pipefail", str(script)]
+    )
     return subprocess.run(command, cwd=folder, env=env, capture_output=True, text=True, timeout=600)
 
 
@@ -143,8 +147,10 @@ def test_the_blocks_of_a_section_run(section, plain, tmp_path):
             continue
         environment = full_environment() if block.extras else plain
         result = _run(block, environment, folder, home)
-        assert result.returncode == 0, (f"README line {block.line} ({block.language}, "
-                                        f"{'extras ' + ','.join(block.extras) if block.extras else 'numpy only'}) "
-                                        f"failed:\n{block.code}\nstdout:\n{result.stdout[-3000:]}\n"
-                                        f"stderr:\n{result.stderr[-3000:]}")
+        assert result.returncode == 0, (
+            f"README line {block.line} ({block.language}, "
+            f"{'extras ' + ','.join(block.extras) if block.extras else 'numpy only'}) "
+            f"failed:\n{block.code}\nstdout:\n{result.stdout[-3000:]}\n"
+            f"stderr:\n{result.stderr[-3000:]}"
+        )
         sys.stdout.write(result.stdout[-2000:])

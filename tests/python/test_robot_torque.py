@@ -1,9 +1,8 @@
 """The robot's 1 kHz torque law (RobotTorqueController) and the simulated hand (HandImpedance) from Python."""
 
+import natmotion
 import numpy as np
 import pytest
-
-import natmotion
 
 
 def test_torque_law_matches_its_formula(lwr):

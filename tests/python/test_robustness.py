@@ -13,11 +13,10 @@ import threading
 import warnings
 from pathlib import Path
 
-import numpy as np
-import pytest
-
 import natmotion
 import natmotion.cli
+import numpy as np
+import pytest
 from natmotion import ModelError, Robot
 
 REPO = Path(__file__).resolve().parents[2]
@@ -31,7 +30,7 @@ Q = [0.3, -0.6, 0.2, 1.2, -0.4, 0.8, 0.1]
 def expected_error(path: Path) -> str:
     text = path.read_bytes().decode("utf-8", "replace")
     start = text.index(MARKER) + len(MARKER)
-    return text[start:text.index(" -->", start)]
+    return text[start : text.index(" -->", start)]
 
 
 def cli(*args):
@@ -132,10 +131,12 @@ def test_overflow_prone_inputs_are_refused_with_the_bound(lwr):
 
 def test_singular_mass_matrix_is_a_value_error_not_nan():
     # A point mass on the axis of the only joint: it loads (mass > 0) but A = 0 at every q.
-    urdf = ("<robot name='on_axis'><link name='base'/><link name='rotor'><inertial><mass value='1'/>"
-            "<inertia ixx='0' iyy='0' izz='0' ixy='0' ixz='0' iyz='0'/></inertial></link>"
-            "<joint name='j' type='revolute'><parent link='base'/><child link='rotor'/><axis xyz='0 0 1'/>"
-            "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>")
+    urdf = (
+        "<robot name='on_axis'><link name='base'/><link name='rotor'><inertial><mass value='1'/>"
+        "<inertia ixx='0' iyy='0' izz='0' ixy='0' ixz='0' iyz='0'/></inertial></link>"
+        "<joint name='j' type='revolute'><parent link='base'/><child link='rotor'/><axis xyz='0 0 1'/>"
+        "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>"
+    )
     robot = Robot.from_urdf_string(urdf)
     with pytest.raises(ValueError, match="not positive definite"):
         robot.operational_space([0.2])
@@ -175,14 +176,17 @@ def test_one_robot_shared_by_four_threads_gives_the_serial_results(lwr):
 # --- CLI ------------------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("args, message", [
-    (["--angular-speed", "-1"], "--angular-speed must be finite and > 0, got -1"),
-    (["--beta", "-1e-300"], "--beta must be finite and > 0, got -1e-300"),
-    (["--speed", "1e300"], "--speed must be at most 10000, got 1e+300"),
-    (["--q", "0,10,0,0,0,0,0"], "--q: joint lwr_a2 = 10 is outside its limits [-2.0944, 2.0944]"),
-    (["--q", "0,0,0,1e300,0,0,0"], "--q: joint lwr_a3 = 1e+300 is outside its limits"),
-    (["--tip", ""], "tip must be a link name or None"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--angular-speed", "-1"], "--angular-speed must be finite and > 0, got -1"),
+        (["--beta", "-1e-300"], "--beta must be finite and > 0, got -1e-300"),
+        (["--speed", "1e300"], "--speed must be at most 10000, got 1e+300"),
+        (["--q", "0,10,0,0,0,0,0"], "--q: joint lwr_a2 = 10 is outside its limits [-2.0944, 2.0944]"),
+        (["--q", "0,0,0,1e300,0,0,0"], "--q: joint lwr_a3 = 1e+300 is outside its limits"),
+        (["--tip", ""], "tip must be a link name or None"),
+    ],
+)
 def test_cli_inputs_give_one_line_naming_the_option(args, message):
     base = ["inspect", "--robot", "lwr4plus"]
     if "--q" not in args:

@@ -5,17 +5,21 @@ import numpy as np
 import pytest
 
 hypothesis = pytest.importorskip("hypothesis")
-from hypothesis import given, settings, strategies as st  # noqa: E402
-
 import natmotion  # noqa: E402
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st
 from natmotion.controllers import make_step, pose_to_step_input  # noqa: E402
 
 LIMITS = natmotion.SelfMotionLimits()
 
 
 @settings(max_examples=8, deadline=None)
-@given(seed=st.integers(0, 2**31 - 1), strategy=st.sampled_from(["active", "elbow_up"]),
-       speed=st.floats(0.0, 0.08), spin=st.floats(-0.3, 0.3))
+@given(
+    seed=st.integers(0, 2**31 - 1),
+    strategy=st.sampled_from(["active", "elbow_up"]),
+    speed=st.floats(0.0, 0.08),
+    spin=st.floats(-0.3, 0.3),
+)
 def test_self_motion_bounds_hold(seed, strategy, speed, spin):
     lwr = natmotion.models.lwr4plus()
     rng = np.random.default_rng(seed)

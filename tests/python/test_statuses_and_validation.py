@@ -5,14 +5,12 @@ validate() naming the field for every options class, and the studies' job timing
 import concurrent.futures
 import math
 
+import natmotion
 import numpy as np
 import pytest
-
-import natmotion
 from natmotion import MeasureTerm, PostureOptimizationMethod, PostureOptimizationOptions, PostureOptimizationStatus
 from natmotion.studies import StudyConfig, run_workspace
 from natmotion.studies.runner import run_jobs, timing_summary
-
 from test_api import MEASURE_TERMS
 
 
@@ -54,8 +52,15 @@ def test_measure_kinds_table_drives_the_factories_and_their_checks():
 
 def test_every_status_is_exposed_and_reached(lwr):
     assert set(PostureOptimizationStatus.__members__) == {
-        "converged", "stationary", "no_descent", "joint_limit", "step_rejected", "time_limit", "iteration_limit",
-        "not_finite"}
+        "converged",
+        "stationary",
+        "no_descent",
+        "joint_limit",
+        "step_rejected",
+        "time_limit",
+        "iteration_limit",
+        "not_finite",
+    }
     q0 = np.array([0.3, 0.6, -0.2, -1.2, 0.4, 0.8, 0.1])
     measure = natmotion.Measure(lwr, [MeasureTerm.mass()])
     measure.normalize_at(q0)
@@ -78,18 +83,30 @@ def test_every_status_is_exposed_and_reached(lwr):
     assert converged.gradient_norm < 4e-4  # below the tolerance 1 ms before the end
 
 
-@pytest.mark.parametrize("make, field", [
-    (lambda: PostureOptimizationOptions(dt=0.0), "PostureOptimizationOptions.dt must be finite and > 0, got 0 s"),
-    (lambda: PostureOptimizationOptions(settle_time=-1.0), "PostureOptimizationOptions.settle_time"),
-    (lambda: PostureOptimizationOptions(rest_gradient_tolerance=-1.0), "PostureOptimizationOptions.rest_gradient"),
-    (lambda: PostureOptimizationOptions(min_step=1.0), r"PostureOptimizationOptions.min_step must be <= initial_step"),
-    (lambda: PostureOptimizationOptions(max_iterations=0), "PostureOptimizationOptions.max_iterations must be >= 1"),
-    (lambda: natmotion.StepOptions(max_position_jump=-1.0), "StepOptions.max_position_jump .* got -1 m"),
-    (lambda: natmotion.StepOptions(quaternion_tolerance=2.0), "StepOptions.quaternion_tolerance must be < 1, got 2"),
-    (lambda: natmotion.SelfMotionLimits(link_speed=0.0), "SelfMotionLimits.link_speed .* got 0 m/s"),
-    (lambda: natmotion.SentisGains(kd=0.0), r"SentisGains.kd must be finite and > 0, got 0 Nm s/rad"),
-    (lambda: natmotion.DescentTiming(probe_step=-0.1), "DescentTiming.probe_step .* got -0.1 rad"),
-])
+@pytest.mark.parametrize(
+    "make, field",
+    [
+        (lambda: PostureOptimizationOptions(dt=0.0), "PostureOptimizationOptions.dt must be finite and > 0, got 0 s"),
+        (lambda: PostureOptimizationOptions(settle_time=-1.0), "PostureOptimizationOptions.settle_time"),
+        (lambda: PostureOptimizationOptions(rest_gradient_tolerance=-1.0), "PostureOptimizationOptions.rest_gradient"),
+        (
+            lambda: PostureOptimizationOptions(min_step=1.0),
+            r"PostureOptimizationOptions.min_step must be <= initial_step",
+        ),
+        (
+            lambda: PostureOptimizationOptions(max_iterations=0),
+            "PostureOptimizationOptions.max_iterations must be >= 1",
+        ),
+        (lambda: natmotion.StepOptions(max_position_jump=-1.0), "StepOptions.max_position_jump .* got -1 m"),
+        (
+            lambda: natmotion.StepOptions(quaternion_tolerance=2.0),
+            "StepOptions.quaternion_tolerance must be < 1, got 2",
+        ),
+        (lambda: natmotion.SelfMotionLimits(link_speed=0.0), "SelfMotionLimits.link_speed .* got 0 m/s"),
+        (lambda: natmotion.SentisGains(kd=0.0), r"SentisGains.kd must be finite and > 0, got 0 Nm s/rad"),
+        (lambda: natmotion.DescentTiming(probe_step=-0.1), "DescentTiming.probe_step .* got -0.1 rad"),
+    ],
+)
 def test_validate_names_the_field_value_and_bound(make, field):
     with pytest.raises(ValueError, match=field):
         make()
@@ -124,8 +141,9 @@ def _count_job(job):
 @pytest.mark.parametrize("executor", ["threads", "processes"])
 def test_jobs_time_themselves_for_any_executor(executor):
     jobs = [{"index": i, "n": 200_000} for i in range(4)]
-    pool = (concurrent.futures.ThreadPoolExecutor(2) if executor == "threads"
-            else concurrent.futures.ProcessPoolExecutor(2))
+    pool = (
+        concurrent.futures.ThreadPoolExecutor(2) if executor == "threads" else concurrent.futures.ProcessPoolExecutor(2)
+    )
     with pool:
         outputs = run_jobs(_count_job, jobs, pool, progress=False)
     assert [o["index"] for o in outputs] == [0, 1, 2, 3]
@@ -142,11 +160,13 @@ def test_workspace_counts_statuses_and_sums_job_times():
     with concurrent.futures.ThreadPoolExecutor(2) as pool:
         result = run_workspace(config, pool, progress=False)
     s = result.summary
-    for label, counts in s["status"]["kinematic"].items():
+    for counts in s["status"]["kinematic"].values():
         assert sum(counts.values()) == 3
         assert set(counts) <= set(PostureOptimizationStatus.__members__)
     t = s["timing"]
-    cpu = sum(o[label]["cpu_s"] for o in result.raw for label in ("mass_min", "mass_max", "friction_min", "friction_max"))
+    cpu = sum(
+        o[label]["cpu_s"] for o in result.raw for label in ("mass_min", "mass_max", "friction_min", "friction_max")
+    )
     assert t["optimizations"] == 12 and t["jobs"] == 3
     assert cpu <= t["job_cpu_s"]  # the jobs' CPU time includes their optimizations'
     assert t["per_method"]["kinematic"]["cpu_per_optimization_ms"] == pytest.approx(1e3 * cpu / 12)

@@ -15,8 +15,15 @@ COMMITTED = REPO / "python" / "natmotion" / "_core.pyi"
 def test_the_committed_stub_is_the_generated_one(tmp_path):
     generated = generate_stubs.generate(tmp_path).read_text()
     committed = COMMITTED.read_text()
-    diff = "".join(difflib.unified_diff(committed.splitlines(True), generated.splitlines(True),
-                                        "python/natmotion/_core.pyi (committed)", "generated", n=1))
+    diff = "".join(
+        difflib.unified_diff(
+            committed.splitlines(True),
+            generated.splitlines(True),
+            "python/natmotion/_core.pyi (committed)",
+            "generated",
+            n=1,
+        )
+    )
     assert generated == committed, f"the stub is out of date: run `make stubs`\n{diff[:4000]}"
 
 

@@ -5,10 +5,9 @@ import concurrent.futures
 import json
 import math
 
+import natmotion
 import numpy as np
 import pytest
-
-import natmotion
 from natmotion.cli import main
 from natmotion.studies import StudyConfig, perturb_inertials, run_tradeoff, run_uncertainty, run_workspace
 from natmotion.studies.optimize import Objective, measure, sample_start_configurations
@@ -117,8 +116,9 @@ def test_workspace_writes_summary_rows_and_figures(tmp_path, threads):
 def test_workspace_regression():
     """A fixed small study; the numbers were recorded from this implementation (not the paper) and
     guard against unintended changes."""
-    result = run_workspace(StudyConfig(trials=3, seed=123, method="kinematic"), concurrent.futures.ThreadPoolExecutor(1),
-                           progress=False)
+    result = run_workspace(
+        StudyConfig(trials=3, seed=123, method="kinematic"), concurrent.futures.ThreadPoolExecutor(1), progress=False
+    )
     mass = [r["mass_reduction_pct"] for r in result.rows]
     friction = [r["friction_reduction_pct"] for r in result.rows]
     assert mass == pytest.approx(REGRESSION_MASS, rel=1e-6, abs=1e-6)
@@ -133,8 +133,13 @@ def test_tradeoff_small(tmp_path, threads):
     config = StudyConfig(trials=3, seed=2, method="kinematic")
     result = run_tradeoff(config, threads, progress=False, sweep_samples=41)
     s = result.summary
-    assert list(s["weightings"]) == ["mass100_friction0", "mass90_friction10", "mass50_friction50",
-                                     "mass10_friction90", "mass0_friction100"]
+    assert list(s["weightings"]) == [
+        "mass100_friction0",
+        "mass90_friction10",
+        "mass50_friction50",
+        "mass10_friction90",
+        "mass0_friction100",
+    ]
     assert s["weightings"]["mass100_friction0"]["mass_increase_pct"]["max"] == pytest.approx(0.0, abs=1e-9)
     assert s["weightings"]["mass0_friction100"]["friction_increase_pct"]["max"] == pytest.approx(0.0, abs=1e-9)
     sweep = result.extra["sweep"]
@@ -166,9 +171,13 @@ def test_uncertainty_small_and_perturbation_is_physical(threads):
         assert m > 0
         changed += m != float(a.find("mass").get("value"))
         i = b.find("inertia")
-        t = np.array([[float(i.get("ixx")), float(i.get("ixy")), float(i.get("ixz"))],
-                      [float(i.get("ixy")), float(i.get("iyy")), float(i.get("iyz"))],
-                      [float(i.get("ixz")), float(i.get("iyz")), float(i.get("izz"))]])
+        t = np.array(
+            [
+                [float(i.get("ixx")), float(i.get("ixy")), float(i.get("ixz"))],
+                [float(i.get("ixy")), float(i.get("iyy")), float(i.get("iyz"))],
+                [float(i.get("ixz")), float(i.get("iyz")), float(i.get("izz"))],
+            ]
+        )
         e = np.linalg.eigvalsh(t)
         assert np.all(e > 0) and e[2] <= e[0] + e[1] + 1e-12
     assert changed >= 7
@@ -178,7 +187,9 @@ def test_uncertainty_small_and_perturbation_is_physical(threads):
 def test_dask_local_cluster_gives_the_same_numbers(threads):
     distributed = pytest.importorskip("distributed")
     config = KINEMATIC.replace(trials=2)
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
+    ) as cluster:
         with distributed.Client(cluster) as client:
             on_dask = run_workspace(config, client.get_executor(), progress=False)
     local = run_workspace(config, threads, progress=False)
@@ -187,8 +198,9 @@ def test_dask_local_cluster_gives_the_same_numbers(threads):
 
 def test_cli_study_and_report(tmp_path, capsys):
     out = tmp_path / "results" / "workspace_kinematic"
-    assert main(["study", "workspace", "--trials", "2", "--method", "kinematic", "--workers", "1",
-                 "--out", str(out)]) == 0
+    assert (
+        main(["study", "workspace", "--trials", "2", "--method", "kinematic", "--workers", "1", "--out", str(out)]) == 0
+    )
     text = capsys.readouterr().out
     assert "largest principal mass" in text and "friction force magnitude" in text
     assert (out / "summary.json").is_file()
@@ -199,15 +211,18 @@ def test_cli_study_and_report(tmp_path, capsys):
     assert (tmp_path / "docs" / "figures" / "workspace_kinematic_workspace_reductions.png").is_file()
 
 
-@pytest.mark.parametrize("argv, field", [
-    (["study", "workspace", "--trials", "0"], "trials"),
-    (["study", "workspace", "--beta", "-1"], "beta"),
-    (["study", "workspace", "--method", "magic"], "method"),
-    (["study", "nothing"], "STUDY: invalid choice: 'nothing'"),
-    (["study", "workspace", "--tip", "nolink", "--trials", "1", "--method", "kinematic"], "nolink"),
-    (["study", "workspace", "--urdf", "/no/such.urdf"], "no such file"),
-    (["study", "tradeoff", "--weights", "0.5,2", "--trials", "1", "--method", "kinematic"], "weights"),
-])
+@pytest.mark.parametrize(
+    "argv, field",
+    [
+        (["study", "workspace", "--trials", "0"], "trials"),
+        (["study", "workspace", "--beta", "-1"], "beta"),
+        (["study", "workspace", "--method", "magic"], "method"),
+        (["study", "nothing"], "STUDY: invalid choice: 'nothing'"),
+        (["study", "workspace", "--tip", "nolink", "--trials", "1", "--method", "kinematic"], "nolink"),
+        (["study", "workspace", "--urdf", "/no/such.urdf"], "no such file"),
+        (["study", "tradeoff", "--weights", "0.5,2", "--trials", "1", "--method", "kinematic"], "weights"),
+    ],
+)
 def test_cli_bad_input_is_one_line(argv, field, capsys, tmp_path):
     assert main(argv + ["--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip()

@@ -8,14 +8,12 @@ import math
 
 import numpy as np
 import pytest
-
+from natmotion import pose_error
 from natmotion.cli import main
 from natmotion.report import write_report
 from natmotion.studies import StudyConfig, run_tradeoff, run_uncertainty, run_workspace
 from natmotion.studies.optimize import typical_trial
-from natmotion import pose_error
-from natmotion.studies.self_motion import sweep
-from natmotion.studies.self_motion import wrap_angle
+from natmotion.studies.self_motion import sweep, wrap_angle
 from natmotion.studies.tradeoff import loop_minima, paper_change_pct
 
 STATS = {"mean", "std", "median", "min", "max"}
@@ -29,14 +27,21 @@ def threads():
 
 @pytest.fixture(scope="module")
 def workspace(threads):
-    return run_workspace(StudyConfig(trials=4, seed=5, method="kinematic", respect_joint_limits=False, beta=0.01),
-                         threads, progress=False)
+    return run_workspace(
+        StudyConfig(trials=4, seed=5, method="kinematic", respect_joint_limits=False, beta=0.01),
+        threads,
+        progress=False,
+    )
 
 
 def test_workspace_readings_follow_from_the_optima(workspace):
     s = workspace.summary
-    for key in ("friction_reduction_pct", "friction_measure_reduction_pct", "mass_reduction_pct",
-                "mass_sqrt_reduction_pct"):
+    for key in (
+        "friction_reduction_pct",
+        "friction_measure_reduction_pct",
+        "mass_reduction_pct",
+        "mass_sqrt_reduction_pct",
+    ):
         assert set(s[key]) >= STATS and s[key]["count"] == 4
     for r in workspace.rows:
         # c_f read straight from the optima's measure values [N^2] ...
@@ -54,8 +59,28 @@ def test_workspace_readings_follow_from_the_optima(workspace):
 
 def test_cli_writes_both_friction_readings(tmp_path):
     out = tmp_path / "ws"
-    assert main(["study", "workspace", "--method", "kinematic", "--joint-limits", "ignore", "--beta", "0.01",
-                 "--trials", "3", "--workers", "1", "--no-plots", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "study",
+                "workspace",
+                "--method",
+                "kinematic",
+                "--joint-limits",
+                "ignore",
+                "--beta",
+                "0.01",
+                "--trials",
+                "3",
+                "--workers",
+                "1",
+                "--no-plots",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     summary = json.loads((out / "summary.json").read_text())
     assert set(summary["friction_reduction_pct"]) >= STATS and set(summary["friction_measure_reduction_pct"]) >= STATS
     header = (out / "trials.csv").read_text().splitlines()[0].split(",")
@@ -115,8 +140,7 @@ def test_self_motion_loop_closes_on_the_pose(lwr):
 
 
 def test_tradeoff_sweep_and_fig4_rows(threads):
-    result = run_tradeoff(StudyConfig(trials=4, seed=2, method="kinematic"), threads, progress=False,
-                          sweep_samples=121)
+    result = run_tradeoff(StudyConfig(trials=4, seed=2, method="kinematic"), threads, progress=False, sweep_samples=121)
     s = result.summary
     for r in result.rows:
         pm, w = r["mass100_friction0_largest_mass"], r["mass50_friction50_largest_mass"]
@@ -156,24 +180,50 @@ def test_report_readings_realtime_and_carry_over(tmp_path, workspace):
     results = tmp_path / "results"
     workspace.write(str(results / "workspace_ignore_limits_beta_small"), plots=False)
     bench = tmp_path / "latest.json"
-    bench.write_text(json.dumps({
-        "machine": {"cpu_model": "Test CPU", "nproc": 2, "date": "2026-12-01T10:00:00+00:00", "kernel": "6.1",
-                    "load_average": [0.1, 0.2, 0.3]},
-        "step_active_zoh": {"p50_us": 55.5, "p99_us": 91.25, "p999_us": 140.0, "max_us": 950.0, "calls": 100000,
-                            "source": "cpp"},
-        "step_dynamics_only": {"p50_us": 30.0, "p99_us": 44.0, "p999_us": 60.0, "calls": 100000, "source": "cpp"},
-    }))
+    bench.write_text(
+        json.dumps(
+            {
+                "machine": {
+                    "cpu_model": "Test CPU",
+                    "nproc": 2,
+                    "date": "2026-12-01T10:00:00+00:00",
+                    "kernel": "6.1",
+                    "load_average": [0.1, 0.2, 0.3],
+                },
+                "step_active_zoh": {
+                    "p50_us": 55.5,
+                    "p99_us": 91.25,
+                    "p999_us": 140.0,
+                    "max_us": 950.0,
+                    "calls": 100000,
+                    "source": "cpp",
+                },
+                "step_dynamics_only": {
+                    "p50_us": 30.0,
+                    "p99_us": 44.0,
+                    "p999_us": 60.0,
+                    "calls": 100000,
+                    "source": "cpp",
+                },
+            }
+        )
+    )
     out = tmp_path / "docs" / "results.md"
     out.parent.mkdir()
-    out.write_text("# Results\n\n## Simulated hands-on trials (Figs. 9-10, Table I)\n\n`natmotion trials run`\n\n"
-                   "KEEP THIS LINE\n")
+    out.write_text(
+        "# Results\n\n## Simulated hands-on trials (Figs. 9-10, Table I)\n\n`natmotion trials run`\n\nKEEP THIS LINE\n"
+    )
     write_report(str(results), str(out), str(bench))
     body = out.read_text()
     s = workspace.summary
     assert "## Readings of the paper's workspace numbers" in body
     row = next(line for line in body.splitlines() if line.startswith("| kinematic, limits ignored, beta 0.01 s/rad |"))
-    for key in ("mass_reduction_pct", "mass_sqrt_reduction_pct", "friction_reduction_pct",
-                "friction_measure_reduction_pct"):
+    for key in (
+        "mass_reduction_pct",
+        "mass_sqrt_reduction_pct",
+        "friction_reduction_pct",
+        "friction_measure_reduction_pct",
+    ):
         assert f"{s[key]['mean']:.2f} ({s[key]['std']:.2f})" in row
     assert "were not changed to match" in body
     assert "Test CPU" in body and "55.5" in body and "950.0" in body and "over the paper's 800 us" in body

@@ -7,9 +7,8 @@ How much the threads gain in wall time is measured by bench/bench_threads.py, no
 
 import threading
 
-import numpy as np
-
 import natmotion
+import numpy as np
 from natmotion import PostureOptimizationMethod, PostureOptimizationOptions, optimize_posture
 
 THREADS = 4
@@ -32,8 +31,16 @@ def evaluations(robot, measure, q):
     """Every GIL-releasing evaluation on the robot at q, as a flat list of arrays."""
     os = robot.operational_space(q)
     value, gradient = measure.value_and_gradient(q)
-    return [os.lambda_v_inv, os.lambda_w_inv, os.nullspace, os.jacobian, os.mass_matrix, np.array([value]), gradient,
-            robot.mass_matrix_derivatives(q)]
+    return [
+        os.lambda_v_inv,
+        os.lambda_w_inv,
+        os.nullspace,
+        os.jacobian,
+        os.mass_matrix,
+        np.array([value]),
+        gradient,
+        robot.mass_matrix_derivatives(q),
+    ]
 
 
 def optimum(robot, measure, q, options):

@@ -11,9 +11,6 @@ import numpy as np
 import pandas as pd
 import pytest
 from helpers import assert_close
-
-import natmotion
-
 from natmotion.trials import (
     TRIAL_COLUMNS,
     analyze,
@@ -40,14 +37,19 @@ def quaternion_product(a, b):
     """Hamilton product a * b of (w, x, y, z) quaternions."""
     w1, x1, y1, z1 = a
     w2, x2, y2, z2 = b
-    return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-                     w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-                     w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-                     w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
+    return np.array(
+        [
+            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+        ]
+    )
 
 
-def make_trial(time, position, quaternion=None, force=None, torque=None, subject="s1",
-               controller="active", path=0, repetition=0):
+def make_trial(
+    time, position, quaternion=None, force=None, torque=None, subject="s1", controller="active", path=0, repetition=0
+):
     """A trial DataFrame in the file format; identity orientation and zero wrench by default."""
     time = np.asarray(time, dtype=float)
     n = time.size
@@ -82,8 +84,7 @@ def test_constant_force_along_a_line_does_work_force_times_length():
     assert_close(metrics["path_length"], 0.6, what="path_length")
     assert_close(metrics["normalized_work"], 5.0, what="normalized_work")
     assert_close(metrics["duration"], 2.0, what="duration")
-    assert (metrics["subject"], metrics["controller"], metrics["path"], metrics["repetition"]) == \
-        ("s1", "active", 0, 0)
+    assert (metrics["subject"], metrics["controller"], metrics["path"], metrics["repetition"]) == ("s1", "active", 0, 0)
 
 
 def test_force_orthogonal_to_the_motion_does_no_work():
@@ -116,8 +117,9 @@ def test_rotation_increments_are_taken_in_the_base_frame():
     angle, samples = 1.0, 21
     time, position = straight_line([1.0, 0.0, 0.0], 0.2, samples)
     start = quaternion_about([1, 0, 0], math.pi / 2)
-    quaternion = np.array([quaternion_product(quaternion_about([0, 0, 1], a), start)
-                           for a in np.linspace(0.0, angle, samples)])
+    quaternion = np.array(
+        [quaternion_product(quaternion_about([0, 0, 1], a), start) for a in np.linspace(0.0, angle, samples)]
+    )
     about_base_z = trial_metrics(make_trial(time, position, quaternion, torque=[0.0, 0.0, 2.0]))
     about_tool_z = trial_metrics(make_trial(time, position, quaternion, torque=[0.0, -2.0, 0.0]))
     assert_close(about_base_z["work_torque"], 2.0 * angle, what="torque about base z")
@@ -160,31 +162,44 @@ def test_a_trial_without_motion_is_rejected():
 
 # --- eq. (24) ---------------------------------------------------------------------------------
 
+
 def test_per_subject_normalisation_by_hand():
-    table = pd.DataFrame({
-        "subject": ["A", "A", "A", "A", "B", "B", "B", "B"],
-        "controller": ["active", "active", "damped", "damped", "active", "elbow_up", "elbow_up", "damped"],
-        "normalized_work": [1.0, 3.0, 4.0, 6.0, 2.0, 8.0, 10.0, 3.0],
-        "orthogonal_torque": [0.5, 0.7, 0.3, 0.3, 1.0, 2.0, 2.0, 4.0],
-    })
+    table = pd.DataFrame(
+        {
+            "subject": ["A", "A", "A", "A", "B", "B", "B", "B"],
+            "controller": ["active", "active", "damped", "damped", "active", "elbow_up", "elbow_up", "damped"],
+            "normalized_work": [1.0, 3.0, 4.0, 6.0, 2.0, 8.0, 10.0, 3.0],
+            "orthogonal_torque": [0.5, 0.7, 0.3, 0.3, 1.0, 2.0, 2.0, 4.0],
+        }
+    )
     result = normalize_per_subject(table)
     # A: work means active 2, damped 5 -> 5; torque means active 0.6, damped 0.3 -> 0.6.
     # B: work means active 2, elbow_up 9, damped 3 -> 9; torque means 1, 2, 4 -> 4.
     assert_close(result["relative_work"], [0.2, 0.6, 0.8, 1.2, 2 / 9, 8 / 9, 10 / 9, 3 / 9], what="relative work")
-    assert_close(result["relative_orthogonal_torque"], [0.5 / 0.6, 0.7 / 0.6, 0.5, 0.5, 0.25, 0.5, 0.5, 1.0],
-                 what="relative orthogonal torque")
+    assert_close(
+        result["relative_orthogonal_torque"],
+        [0.5 / 0.6, 0.7 / 0.6, 0.5, 0.5, 0.25, 0.5, 0.5, 1.0],
+        what="relative orthogonal torque",
+    )
     assert "relative_work" not in table.columns, "the input table is left unchanged"
 
 
 def test_normalisation_of_a_subject_without_torque_is_undefined():
-    table = pd.DataFrame({"subject": ["A", "A"], "controller": ["active", "damped"],
-                          "normalized_work": [1.0, 2.0], "orthogonal_torque": [0.0, 0.0]})
+    table = pd.DataFrame(
+        {
+            "subject": ["A", "A"],
+            "controller": ["active", "damped"],
+            "normalized_work": [1.0, 2.0],
+            "orthogonal_torque": [0.0, 0.0],
+        }
+    )
     result = normalize_per_subject(table)
     assert result["relative_orthogonal_torque"].isna().all()
     assert_close(result["relative_work"], [0.5, 1.0], what="relative work")
 
 
 # --- statistics ---------------------------------------------------------------------------------
+
 
 def test_kruskal_wallis_and_dunn_sidak_match_the_formulas():
     groups = {"damped": [5.1, 6.3, 7.2, 8.4], "active": [1.0, 2.2, 3.1, 4.5, 5.5], "zeta": [2.7, 4.8, 9.3]}
@@ -201,8 +216,7 @@ def test_kruskal_wallis_and_dunn_sidak_match_the_formulas():
 
     # Dunn: z = |mean rank difference| / sqrt(N (N + 1) / 12 (1/n_a + 1/n_b)); Sidak over m = 3 pairs.
     mean_rank = {c: sum(r) / len(r) for c, r in ranks.items()}
-    z = abs(mean_rank["active"] - mean_rank["damped"]) / math.sqrt(
-        n_total * (n_total + 1) / 12.0 * (1 / 5 + 1 / 4))
+    z = abs(mean_rank["active"] - mean_rank["damped"]) / math.sqrt(n_total * (n_total + 1) / 12.0 * (1 / 5 + 1 / 4))
     p = math.erfc(z / math.sqrt(2.0))
     dunn = report["dunn_sidak"]
     assert dunn["comparisons"] == 3
@@ -224,8 +238,14 @@ def test_table_one_separates_distant_groups_and_not_identical_ones():
     groups = {"active": low, "fixed_posture": low, "elbow_up": high, "damped": high}
     table = pd.DataFrame([{"controller": c, "w": v} for c, values in groups.items() for v in values])
     report = statistics(table, "w", alpha=0.01)
-    expected = {("active", "fixed_posture"): 0, ("elbow_up", "damped"): 0, ("active", "elbow_up"): 1,
-                ("active", "damped"): 1, ("fixed_posture", "elbow_up"): 1, ("fixed_posture", "damped"): 1}
+    expected = {
+        ("active", "fixed_posture"): 0,
+        ("elbow_up", "damped"): 0,
+        ("active", "elbow_up"): 1,
+        ("active", "damped"): 1,
+        ("fixed_posture", "elbow_up"): 1,
+        ("fixed_posture", "damped"): 1,
+    }
     significant = report["dunn_sidak"]["significant"]
     for (a, b), value in expected.items():
         assert significant[a][b] == value and significant[b][a] == value, (a, b)
@@ -241,6 +261,7 @@ def test_statistics_need_two_controllers_with_two_trials_each():
 
 
 # --- file format --------------------------------------------------------------------------------
+
 
 def write_example(path, samples=6, subject=3, controller="elbow_up", path_id=2, repetition=1, seed=0):
     """A valid trial file with random smooth data; returns the arrays written."""
@@ -263,8 +284,10 @@ def test_write_and_read_round_trip(tmp_path):
     frame = read_trials(tmp_path)
     assert list(frame.columns) == ["trial", *TRIAL_COLUMNS]
     assert list(pd.unique(frame["trial"])) == ["a_trial", "b_trial"]
-    for name, trial in (("a_trial.csv.gz", frame[frame["trial"] == "a_trial"]),
-                        ("b_trial.csv", frame[frame["trial"] == "b_trial"])):
+    for name, trial in (
+        ("a_trial.csv.gz", frame[frame["trial"] == "a_trial"]),
+        ("b_trial.csv", frame[frame["trial"] == "b_trial"]),
+    ):
         time, position, quaternion, force, torque = written[name]
         assert_close(trial["time"], time, rtol=1e-8, what="time")
         assert_close(trial[["px", "py", "pz"]], position, rtol=1e-8, what="position")
@@ -287,9 +310,11 @@ def good_frame(tmp_path):
 
 def set_value(column, row, value):
     """A change setting ``column`` at 1-based data row ``row`` to ``value``."""
+
     def change(frame):
         frame.loc[row - 1, column] = value
         return frame
+
     return change
 
 
@@ -304,8 +329,10 @@ MALFORMED = {
     "one sample": (lambda f: f.iloc[:1], r"1 sample\(s\); a trial needs at least 2"),
     "time not increasing": (set_value("time", 3, "10.001"), r"time not strictly increasing at row 3"),
     "quaternion not unit": (set_value("qw", 2, "5"), r"quaternion norm .* at row 2 is not within 0.001 of 1"),
-    "controller changes": (set_value("controller", 5, "damped"),
-                           r"metadata column 'controller' is not constant within the file"),
+    "controller changes": (
+        set_value("controller", 5, "damped"),
+        r"metadata column 'controller' is not constant within the file",
+    ),
     "fractional path": (set_value("path", 5, "2.5"), r"column 'path', row 5: 2.5 is not an integer"),
 }
 
@@ -363,13 +390,24 @@ def write_synthetic_directory(directory, torque_scale=1.0):
             for repetition in range(2):
                 force = effort * ([3.0, 0.5, 0.0] + rng.normal(0.0, 0.2, (time.size, 3)))
                 torque = torque_scale * effort * (0.2 + rng.normal(0.0, 0.02, (time.size, 3)))
-                write_trial(directory / f"{subject}_{controller}_{repetition}.csv", time, position,
-                            quaternion, force, torque, subject, controller, 0, repetition)
+                write_trial(
+                    directory / f"{subject}_{controller}_{repetition}.csv",
+                    time,
+                    position,
+                    quaternion,
+                    force,
+                    torque,
+                    subject,
+                    controller,
+                    0,
+                    repetition,
+                )
 
 
 def strict_json(text):
     def reject(constant):
         raise AssertionError(f"non-standard JSON constant {constant}")
+
     return json.loads(text, parse_constant=reject)
 
 
@@ -387,8 +425,10 @@ def test_analyze_writes_metrics_summary_and_figures(tmp_path):
     work = summary["statistics"]["relative_work"]
     assert work["kruskal_wallis"]["significant"]
     assert work["dunn_sidak"]["significant"]["active"]["damped"] == 1
-    assert summary["per_controller"]["damped"]["relative_work"]["median"] > \
-        summary["per_controller"]["active"]["relative_work"]["median"]
+    assert (
+        summary["per_controller"]["damped"]["relative_work"]["median"]
+        > summary["per_controller"]["active"]["relative_work"]["median"]
+    )
     figures = [Path(f) for f in summary["files"]["figures"]]
     assert sorted(f.name for f in figures) == ["boxplots.png", "cumulative_work.png"]
     for figure in figures:

@@ -1,9 +1,8 @@
 """The simulated hands-on set-up (issue 5): conservation without a hand, bad input, a small full run."""
 
+import natmotion
 import numpy as np
 import pytest
-
-import natmotion
 from natmotion.cli import main
 from natmotion.trials import simulate
 from natmotion.trials.format import read_trials
@@ -40,8 +39,9 @@ def test_active_self_motion_without_hand_barely_moves_the_tool(lwr, setup):
     measured bound, not zero."""
     q0 = np.asarray(setup.q_starts[0])
     step = natmotion.controllers.make_step(lwr, "active", q0)
-    sim = natmotion.HandsOnSimulation(lwr, step=step, hand_stiffness=0.0, hand_damping=0.0, hand_tilt_stiffness=0.0,
-                                      hand_tilt_damping=0.0)
+    sim = natmotion.HandsOnSimulation(
+        lwr, step=step, hand_stiffness=0.0, hand_damping=0.0, hand_tilt_stiffness=0.0, hand_tilt_damping=0.0
+    )
     sim.reset(q0)
     samples = sim.run(*_still_hand(q0, 1.0, lwr), simulate.TOOL_NORMAL)["samples"]
     moved = np.linalg.norm(np.asarray(sim.q) - q0)
@@ -101,8 +101,25 @@ def test_subsets_of_controllers_keep_the_subjects():
 
 def test_small_full_run(tmp_path, capsys):
     """1 subject, 1 order, 2 repetitions (statistics need two trials per controller)."""
-    assert main(["trials", "run", "--subjects", "1", "--orders", "1", "--repetitions", "2", "--workers", "2",
-                 "--out", str(tmp_path)]) == 0
+    assert (
+        main(
+            [
+                "trials",
+                "run",
+                "--subjects",
+                "1",
+                "--orders",
+                "1",
+                "--repetitions",
+                "2",
+                "--workers",
+                "2",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     out = capsys.readouterr().out
     assert "Kruskal-Wallis" in out and "real time" in out
     trials = read_trials(tmp_path / "trials")
@@ -125,10 +142,12 @@ def test_trials_are_paired_every_controller_follows_the_same_hand_reference():
     assert len({next(iter(v)) for v in by_key.values()}) == len(by_key)
     # the same seed gives the same reference: the differences between controllers are the controllers'
     spec = specs[0]
-    a = simulate.minimum_jerk_path(simulate.reference_points()[list(spec.order)], spec.subject,
-                                   np.random.default_rng(spec.seed))
-    b = simulate.minimum_jerk_path(simulate.reference_points()[list(spec.order)], spec.subject,
-                                   np.random.default_rng(spec.seed))
+    a = simulate.minimum_jerk_path(
+        simulate.reference_points()[list(spec.order)], spec.subject, np.random.default_rng(spec.seed)
+    )
+    b = simulate.minimum_jerk_path(
+        simulate.reference_points()[list(spec.order)], spec.subject, np.random.default_rng(spec.seed)
+    )
     assert np.array_equal(a[0], b[0])
 
 
@@ -160,9 +179,31 @@ def test_calibrated_descent_gains_have_their_time_constant(lwr, setup):
 
 
 def test_sensitivity_cli_writes_json_csv_png(tmp_path, capsys):
-    assert main(["trials", "sensitivity", "--speeds", "0.5", "--damping-ratios", "0.3", "--betas", "100",
-                 "--subjects", "1", "--orders", "1", "--repetitions", "2", "--workers", "2",
-                 "--out", str(tmp_path)]) == 0
+    assert (
+        main(
+            [
+                "trials",
+                "sensitivity",
+                "--speeds",
+                "0.5",
+                "--damping-ratios",
+                "0.3",
+                "--betas",
+                "100",
+                "--subjects",
+                "1",
+                "--orders",
+                "1",
+                "--repetitions",
+                "2",
+                "--workers",
+                "2",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     out = capsys.readouterr().out
     assert "active's paired work" in out
     import json

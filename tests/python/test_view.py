@@ -6,10 +6,9 @@ import sys
 import time
 import urllib.request
 
+import natmotion
 import numpy as np
 import pytest
-
-import natmotion
 from helpers import MIMIC_PROBE, assert_close, random_configurations
 from test_cli import script
 
@@ -18,7 +17,8 @@ viser = pytest.importorskip("viser", reason="the viewer extra is not installed (
 from natmotion.measures import standard_measures  # noqa: E402
 from natmotion.view import scene, server  # noqa: E402
 from natmotion.view.replay import ReplayViewer, resimulate_trial, study_postures  # noqa: E402
-from natmotion.view.screenshot import capture, find_chromium, wait_until as wait_for  # noqa: E402
+from natmotion.view.screenshot import capture, find_chromium  # noqa: E402
+from natmotion.view.screenshot import wait_until as wait_for
 
 
 def get(url):
@@ -35,17 +35,22 @@ def test_readout_matches_the_measures(lwr):
     for q in random_configurations(lwr, 5, seed=3):
         r = scene.readout(lwr, friction, natmotion.MeasureTerm.DEFAULT_LINEAR_SPEED, q)
         # friction magnitude^2 is c_f of (15); the largest mass is 1 / the smallest eigenvalue of Lambda_v^-1
-        assert_close(r.friction_magnitude ** 2, measures["c_friction_force"].value(q), rtol=1e-9, what="c_f")
+        assert_close(r.friction_magnitude**2, measures["c_friction_force"].value(q), rtol=1e-9, what="c_f")
         inverse = lwr.operational_space(q).lambda_v_inv
         assert_close(r.largest_mass, 1.0 / np.linalg.eigvalsh(inverse)[0], rtol=1e-9, what="largest mass")
         # the ellipsoid axes: a proper rotation diagonalising Lambda_v^-1 with 1 / masses
         assert_close(r.mass_axes.T @ r.mass_axes, np.eye(3), atol=1e-12, what="orthonormal axes")
         assert np.linalg.det(r.mass_axes) > 0
-        assert_close(r.mass_axes.T @ inverse @ r.mass_axes, np.diag(1.0 / r.masses), rtol=1e-9, atol=1e-12,
-                     what="principal axes")
+        assert_close(
+            r.mass_axes.T @ inverse @ r.mass_axes, np.diag(1.0 / r.masses), rtol=1e-9, atol=1e-12, what="principal axes"
+        )
         # the ellipsoid's orientation quaternion gives back the axes
-        assert_close(scene.wxyz_rotation(scene.rotation_wxyz(r.mass_axes)), r.mass_axes, atol=1e-12,
-                     what="quaternion of the axes")
+        assert_close(
+            scene.wxyz_rotation(scene.rotation_wxyz(r.mass_axes)),
+            r.mass_axes,
+            atol=1e-12,
+            what="quaternion of the axes",
+        )
 
 
 def test_quaternions_of_a_known_rotation():
@@ -130,8 +135,11 @@ def test_scripted_hand_moves_the_arm(viewer):
     goal = before["tool_pose"][:3, 3] + np.array([0.03, -0.02, 0.02])
     viewer.move_hand(goal, before["hand_wxyz"])
     # 0.041 m at 0.25 m/s takes 0.16 s of simulated time; then 0.2 s more for the self-motion
-    t_arrived = wait_for(lambda: (np.linalg.norm(viewer.snapshot()["hand_position"] - goal) == 0.0
-                                  and viewer.snapshot()["time_s"]), 10, "the hand target")
+    t_arrived = wait_for(
+        lambda: np.linalg.norm(viewer.snapshot()["hand_position"] - goal) == 0.0 and viewer.snapshot()["time_s"],
+        10,
+        "the hand target",
+    )
     wait_for(lambda: viewer.snapshot()["time_s"] > t_arrived + 0.2, 10, "0.2 s of steps")
     after = viewer.snapshot()
     tolerance = natmotion.StepOptions().projection_tolerance
@@ -186,7 +194,9 @@ def test_self_motion_bound_reaches_the_step_and_slows_it(viewer):
     peaks = {}
     for bound in (0.1, server.DEFAULT_SELF_MOTION_BOUND):  # the slow one first, farther from the optimum
         viewer.configure(goal="minimum of friction", self_motion_bound=bound)
-        wait_for(lambda bound=bound: viewer.snapshot()["step_self_motion_bound"] == bound, 5, "the step with the new bound")
+        wait_for(
+            lambda bound=bound: viewer.snapshot()["step_self_motion_bound"] == bound, 5, "the step with the new bound"
+        )
         t0 = viewer.snapshot()["time_s"]
         speeds = []
         while viewer.snapshot()["time_s"] < t0 + 0.4:
@@ -218,8 +228,12 @@ def test_self_motion_bound_is_the_steps_joint_speed_bound():
 
 def test_command_serves_a_page():
     port = server.free_port()
-    process = subprocess.Popen([script(), "view", "--no-browser", "--port", str(port), "--seconds", "60"],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(
+        [script(), "view", "--no-browser", "--port", str(port), "--seconds", "60"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         line = ""
         while "serving" not in line:
@@ -259,8 +273,18 @@ def test_replay_of_a_trial_resimulates_q(tmp_path, lwr):
     position = pose[:3, 3] + np.outer(time_s / 0.5, [0.02, 0.03, -0.01])
     _, wxyz = natmotion.pose_to_step_input(pose)
     quaternion = np.repeat(wxyz[None, :], time_s.size, axis=0)
-    path = write_trial(tmp_path / "t.csv", time_s, position, quaternion, np.zeros((time_s.size, 3)),
-                       np.zeros((time_s.size, 3)), subject=1, controller="active", path_id=0, repetition=0)
+    path = write_trial(
+        tmp_path / "t.csv",
+        time_s,
+        position,
+        quaternion,
+        np.zeros((time_s.size, 3)),
+        np.zeros((time_s.size, 3)),
+        subject=1,
+        controller="active",
+        path_id=0,
+        repetition=0,
+    )
     trial = resimulate_trial(lwr, read_trial(path))
     assert trial["rejected"] == 0 and trial["strategy"] == "active"
     tools = np.array([lwr.forward_kinematics(qk)[:3, 3] for qk in trial["q"]])
@@ -273,8 +297,9 @@ def test_replay_of_a_trial_resimulates_q(tmp_path, lwr):
 # --- the page in a browser ---------------------------------------------------------------------
 
 
-@pytest.mark.skipif(find_chromium() is None, reason="no Chromium on PATH (Debian: apt-get install chromium; "
-                                                    "make test installs it)")
+@pytest.mark.skipif(
+    find_chromium() is None, reason="no Chromium on PATH (Debian: apt-get install chromium; make test installs it)"
+)
 def test_screenshot_shows_the_arm(viewer, tmp_path):
     """The orange links are in the picture (the grid is grey, the GUI blue and white)."""
     from PIL import Image
@@ -285,7 +310,7 @@ def test_screenshot_shows_the_arm(viewer, tmp_path):
     viewer.show_ghost(True)
     image = np.asarray(Image.open(png).convert("RGB")).astype(int)
     assert image.shape == (600, 960, 3)
-    view = image[:, 40: int(0.68 * image.shape[1])]  # the 3-D view: no GUI panel, no notification strip
+    view = image[:, 40 : int(0.68 * image.shape[1])]  # the 3-D view: no GUI panel, no notification strip
     r, g, b = view[..., 0], view[..., 1], view[..., 2]
     arm = int(((r - b > 60) & (r > g) & (g > b)).sum())
     assert arm > 1500, f"only {arm} arm-coloured pixels"
@@ -295,11 +320,13 @@ def test_screenshot_shows_the_arm(viewer, tmp_path):
 
 
 def test_core_and_inspect_do_not_import_viser():
-    code = ("import sys, natmotion, natmotion.cli as cli; "
-            "status = cli.main(['inspect', '--robot', 'lwr4plus', '--q', '0,0.5,0,1,0,0.5,0']); "
-            "assert status == 0, status; "
-            "loaded = [m for m in sys.modules if m.split('.')[0] == 'viser' or m.startswith('natmotion.view.s')]; "
-            "assert not loaded, loaded")
+    code = (
+        "import sys, natmotion, natmotion.cli as cli; "
+        "status = cli.main(['inspect', '--robot', 'lwr4plus', '--q', '0,0.5,0,1,0,0.5,0']); "
+        "assert status == 0, status; "
+        "loaded = [m for m in sys.modules if m.split('.')[0] == 'viser' or m.startswith('natmotion.view.s')]; "
+        "assert not loaded, loaded"
+    )
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr
 
@@ -313,12 +340,15 @@ def test_view_without_the_extra_names_it(monkeypatch, capsys):
     assert len(err) == 1 and "pip install 'natmotion[view]'" in err[0]
 
 
-@pytest.mark.parametrize("args, named", [
-    (["--q", "0,-0.6,0.8,9,0,-1.1,0"], "q0[3]"),
-    (["--q", "0,0,0"], "7 entries"),
-    (["--port", "70000"], "--port"),
-    (["--replay", "no/such/file.csv"], "--replay"),
-])
+@pytest.mark.parametrize(
+    "args, named",
+    [
+        (["--q", "0,-0.6,0.8,9,0,-1.1,0"], "q0[3]"),
+        (["--q", "0,0,0"], "7 entries"),
+        (["--port", "70000"], "--port"),
+        (["--replay", "no/such/file.csv"], "--replay"),
+    ],
+)
 def test_view_bad_input_is_one_line(args, named, capsys):
     from natmotion import cli
 

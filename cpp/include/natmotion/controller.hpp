@@ -23,11 +23,11 @@ namespace natmotion {
 //! restricted to the null space of the tasks above it.
 struct TaskContext {
     const RobotModel& model;
-    const Data& dynamics;               //!< A, A^-1, tool J, b + g, dJ/dt qd at (q, qd)
+    const Data& dynamics;  //!< A, A^-1, tool J, b + g, dJ/dt qd at (q, qd)
     const Eigen::VectorXd& q;
     const Eigen::VectorXd& qd;
-    const Eigen::MatrixXd& jacobian;    //!< J_{k|prec(k)} (m x n)
-    const Eigen::MatrixXd& lambda;      //!< Lambda_{k|prec(k)} (m x m), damped at singularities
+    const Eigen::MatrixXd& jacobian;      //!< J_{k|prec(k)} (m x n)
+    const Eigen::MatrixXd& lambda;        //!< Lambda_{k|prec(k)} (m x m), damped at singularities
     const Eigen::MatrixXd& jacobian_bar;  //!< J_bar_{k|prec(k)} = A^-1 J^T Lambda (n x m)
 };
 
@@ -37,7 +37,8 @@ public:
     //! Rows of the task Jacobian.
     virtual int dimension() const = 0;
     //! Once per control period, before the integrator stages.
-    virtual void begin_step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+    virtual void begin_step(const Eigen::Ref<const Eigen::VectorXd>& q,
+                            const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
         (void)q;
         (void)qd;
     }
@@ -81,7 +82,8 @@ class PostureTask : public Task {
 public:
     PostureTask(int dof, std::shared_ptr<RedundancyStrategy> strategy);
     int dimension() const override { return dof_; }
-    void begin_step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept override;
+    void begin_step(const Eigen::Ref<const Eigen::VectorXd>& q,
+                    const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept override;
     void jacobian(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
                   Eigen::Ref<Eigen::MatrixXd> jacobian) noexcept override;
     bool needs_lambda() const override { return false; }
@@ -133,9 +135,9 @@ public:
 private:
     struct Level {
         Level(int m, int n, double threshold);
-        Eigen::MatrixXd task_jacobian;   // J_k
-        Eigen::MatrixXd jacobian;        // J_k N_prec
-        Eigen::MatrixXd minv_jt;         // A^-1 J^T
+        Eigen::MatrixXd task_jacobian;  // J_k
+        Eigen::MatrixXd jacobian;       // J_k N_prec
+        Eigen::MatrixXd minv_jt;        // A^-1 J^T
         Eigen::MatrixXd lambda_inv;
         DampedInverse lambda;
         Eigen::MatrixXd jacobian_bar;

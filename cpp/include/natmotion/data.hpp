@@ -37,26 +37,26 @@ struct Data {
     int n_chain;  //!< model->chain_dof(): the chain's joints (n unless mimic followers are coupled)
 
     // --- kinematics and dynamics (dynamics.hpp) -------------------------------------------------
-    Eigen::VectorXd q;                 //!< configuration the kinematic results belong to, in [rad]
-    Eigen::VectorXd mass_q;            //!< configuration the mass matrix (and composites) belong to
+    Eigen::VectorXd q;                       //!< configuration the kinematic results belong to, in [rad]
+    Eigen::VectorXd mass_q;                  //!< configuration the mass matrix (and composites) belong to
     const RobotModel* mass_model = nullptr;  //!< the model whose inertias the mass matrix was computed with
     bool has_kinematics = false;
     bool has_mass_matrix = false;
-    Eigen::VectorXd q_chain;           //!< chain: the chain's joint positions at q (coupling.hpp)
-    Eigen::VectorXd qd_chain;          //!< chain: scratch for the chain's joint speeds
-    KDL::Frame tool_pose;              //!< tool frame in the base frame
+    Eigen::VectorXd q_chain;              //!< chain: the chain's joint positions at q (coupling.hpp)
+    Eigen::VectorXd qd_chain;             //!< chain: scratch for the chain's joint speeds
+    KDL::Frame tool_pose;                 //!< tool frame in the base frame
     std::vector<KDL::Frame> body_frames;  //!< chain: frame of each body (segment tip) in the base frame
     std::vector<KDL::Twist> joint_axes;   //!< chain: unit twist S_i of each joint, base frame, at the base origin
-    Matrix6Xd jacobian;                //!< J = [Jv; Jw], tool point, base frame (6 x n)
-    Eigen::MatrixXd mass_matrix;       //!< A(q), in [kg m^2]
+    Matrix6Xd jacobian;                   //!< J = [Jv; Jw], tool point, base frame (6 x n)
+    Eigen::MatrixXd mass_matrix;          //!< A(q), in [kg m^2]
     Eigen::LLT<Eigen::MatrixXd> mass_llt;
     //! false when A(q) is not positive definite (or not finite); mass_inverse is then zero, so
     //! everything computed from it stays finite. Callers report it (Python: ValueError).
     bool mass_matrix_invertible = true;
-    Eigen::MatrixXd mass_inverse;      //!< A(q)^-1 (zero when !mass_matrix_invertible)
-    Eigen::VectorXd coriolis;          //!< b(q, qd) = C(q, qd) qd, in [Nm]
-    Eigen::VectorXd gravity_torque;    //!< g(q), in [Nm]
-    Eigen::VectorXd bias_torque;       //!< b(q, qd) + g(q) in one Newton-Euler pass, in [Nm]
+    Eigen::MatrixXd mass_inverse;           //!< A(q)^-1 (zero when !mass_matrix_invertible)
+    Eigen::VectorXd coriolis;               //!< b(q, qd) = C(q, qd) qd, in [Nm]
+    Eigen::VectorXd gravity_torque;         //!< g(q), in [Nm]
+    Eigen::VectorXd bias_torque;            //!< b(q, qd) + g(q) in one Newton-Euler pass, in [Nm]
     Eigen::Matrix<double, 6, 1> jdot_qdot;  //!< dJ/dt qd: tool acceleration at qdd = 0, [m/s^2; rad/s^2]
     //! chain: J and A of the chain's joints before the contraction to the coordinates (coupling.hpp);
     //! empty without coupled mimic followers, where the algorithms write the results directly.
@@ -64,7 +64,7 @@ struct Data {
     Eigen::MatrixXd chain_mass_matrix;
 
     // --- forward dynamics by the articulated-body algorithm (compute_forward_dynamics) -------------
-    Eigen::VectorXd qdd;               //!< A^-1 (tau - b - g), in [rad/s^2]
+    Eigen::VectorXd qdd;  //!< A^-1 (tau - b - g), in [rad/s^2]
     //! false when an articulated inertia along the chain is not positive (A(q) not positive definite)
     //! or a result is not finite; qdd is then zero.
     bool forward_dynamics_valid = true;
@@ -76,26 +76,27 @@ struct Data {
 
     // --- operational space (operational_space.hpp) ----------------------------------------------
     Eigen::Matrix<double, Eigen::Dynamic, 6> minv_jt;  //!< A^-1 J^T (n x 6)
-    Eigen::Matrix3d lambda_v_inv;      //!< Jv A^-1 Jv^T, in [1/kg]
-    Eigen::Matrix3d lambda_w_inv;      //!< Jw A^-1 Jw^T, in [1/(kg m^2)]
-    Matrix6d lambda_inv;               //!< J A^-1 J^T
-    SpectralInverse<3> lambda_v;       //!< Lambda_v, in [kg] (singularity-damped, see spectral_inverse.hpp)
-    SpectralInverse<3> lambda_w;       //!< Lambda_w, in [kg m^2]
-    SpectralInverse<6> lambda;         //!< full 6 x 6 Lambda
+    Eigen::Matrix3d lambda_v_inv;                      //!< Jv A^-1 Jv^T, in [1/kg]
+    Eigen::Matrix3d lambda_w_inv;                      //!< Jw A^-1 Jw^T, in [1/(kg m^2)]
+    Matrix6d lambda_inv;                               //!< J A^-1 J^T
+    SpectralInverse<3> lambda_v;  //!< Lambda_v, in [kg] (singularity-damped, see spectral_inverse.hpp)
+    SpectralInverse<3> lambda_w;  //!< Lambda_w, in [kg m^2]
+    SpectralInverse<6> lambda;    //!< full 6 x 6 Lambda
     Eigen::Matrix<double, Eigen::Dynamic, 3> jv_bar;  //!< A^-1 Jv^T Lambda_v (n x 3)
     Eigen::Matrix<double, Eigen::Dynamic, 3> jw_bar;  //!< A^-1 Jw^T Lambda_w (n x 3)
     Eigen::Matrix<double, Eigen::Dynamic, 6> j_bar;   //!< A^-1 J^T Lambda (n x 6)
-    Eigen::MatrixXd nullspace;         //!< N = I - J_bar J (n x n)
+    Eigen::MatrixXd nullspace;                        //!< N = I - J_bar J (n x n)
 
     // --- derivatives with respect to q (derivatives.hpp) ----------------------------------------
-    std::vector<KDL::RigidBodyInertia> composite;       //!< chain: C_k, inertia of bodies k.., base frame (compute_mass_matrix)
-    std::vector<KDL::Wrench> composite_axis;            //!< chain: C_m S_j for m >= j, at m * n_chain + j (compute_mass_matrix)
-    std::vector<Eigen::MatrixXd> dmass_dq;              //!< dA/dq_k (n of n x n)
-    std::vector<Matrix6Xd> djacobian_dq;                //!< dJ/dq_k (n of 6 x n)
-    std::vector<Eigen::MatrixXd> chain_dmass_dq;        //!< chain: dA_chain/dq_chain_s (empty unless coupled)
-    std::vector<Matrix6Xd> chain_djacobian_dq;          //!< chain: dJ_chain/dq_chain_s (empty unless coupled)
-    std::vector<Eigen::Matrix3d> dlambda_v_inv_dq;      //!< d Lambda_v^-1 / dq_k
-    std::vector<Eigen::Matrix3d> dlambda_w_inv_dq;      //!< d Lambda_w^-1 / dq_k
+    std::vector<KDL::RigidBodyInertia>
+        composite;                            //!< chain: C_k, inertia of bodies k.., base frame (compute_mass_matrix)
+    std::vector<KDL::Wrench> composite_axis;  //!< chain: C_m S_j for m >= j, at m * n_chain + j (compute_mass_matrix)
+    std::vector<Eigen::MatrixXd> dmass_dq;    //!< dA/dq_k (n of n x n)
+    std::vector<Matrix6Xd> djacobian_dq;      //!< dJ/dq_k (n of 6 x n)
+    std::vector<Eigen::MatrixXd> chain_dmass_dq;    //!< chain: dA_chain/dq_chain_s (empty unless coupled)
+    std::vector<Matrix6Xd> chain_djacobian_dq;      //!< chain: dJ_chain/dq_chain_s (empty unless coupled)
+    std::vector<Eigen::Matrix3d> dlambda_v_inv_dq;  //!< d Lambda_v^-1 / dq_k
+    std::vector<Eigen::Matrix3d> dlambda_w_inv_dq;  //!< d Lambda_w^-1 / dq_k
     std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> djv_bar_dq;  //!< d Jv_bar / dq_k (n of n x 3)
     std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> djw_bar_dq;  //!< d Jw_bar / dq_k
 

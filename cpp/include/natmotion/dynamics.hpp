@@ -43,6 +43,7 @@ void compute_forward_dynamics(const RobotModel& model, Data& data, const Eigen::
 
 //! dJ/dt qd of the tool point (base frame, linear rows first) -> data.jdot_qdot: the tool's
 //! acceleration at qdd = 0, from a = sum_i (v_{i-1} x S_i) qd_i. Needs compute_kinematics at the same q.
-void compute_jacobian_dot_qdot(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
+void compute_jacobian_dot_qdot(const RobotModel& model, Data& data,
+                               const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
 
 }  // namespace natmotion

@@ -25,10 +25,10 @@
 namespace natmotion {
 
 struct HandImpedance {
-    double stiffness = 300.0;       //!< translational, in [N/m]
-    double damping = 15.0;          //!< translational, in [N s/m]
-    double tilt_stiffness = 2.0;    //!< about axes orthogonal to the tool axis, in [Nm/rad]
-    double tilt_damping = 0.1;      //!< in [Nm s/rad]
+    double stiffness = 300.0;     //!< translational, in [N/m]
+    double damping = 15.0;        //!< translational, in [N s/m]
+    double tilt_stiffness = 2.0;  //!< about axes orthogonal to the tool axis, in [Nm/rad]
+    double tilt_damping = 0.1;    //!< in [Nm s/rad]
 };
 
 //! The hand's wrench on the tool point (base frame, [N; Nm]) from the tool's position [m], unit axis and
@@ -40,23 +40,24 @@ void hand_wrench(const HandImpedance& hand, const Eigen::Vector3d& tool_position
                  Eigen::Matrix<double, 6, 1>& wrench, Eigen::Matrix<double, 6, 6>& twist_damping) noexcept;
 
 struct HandsOnOptions {
-    double dt = 1e-3;          //!< robot control period, in [s]
-    int substeps = 2;          //!< plant integration steps per period
-    int record_every = 10;     //!< record every k-th period (and the last)
+    double dt = 1e-3;                                      //!< robot control period, in [s]
+    int substeps = 2;                                      //!< plant integration steps per period
+    int record_every = 10;                                 //!< record every k-th period (and the last)
     Eigen::Vector3d tool_axis = Eigen::Vector3d::UnitZ();  //!< tool axis in the tool frame (unit)
     //! What the robot's torque law adds for the step's commanded self-motion (robot_torque.hpp); its
     //! friction model is the plant's (a perfectly identified robot).
     TorqueCompensation robot_compensation;
-    //! Throws std::invalid_argument naming the field, its value and the bound (HandsOnSimulation's constructor calls it).
+    //! Throws std::invalid_argument naming the field, its value and the bound (HandsOnSimulation's constructor calls
+    //! it).
     void validate() const;
 };
 
 struct HandsOnRecord {
     //! One row per recorded period: t [s], p (3) [m], quaternion w x y z, force (3) [N], torque (3) [Nm].
     Eigen::MatrixXd samples;
-    int rejected_steps = 0;       //!< RealtimeStep statuses other than ok
-    int limited_steps = 0;        //!< steps whose self-motion was dropped at a joint limit
-    double max_tool_speed = 0.0;  //!< in [m/s]
+    int rejected_steps = 0;         //!< RealtimeStep statuses other than ok
+    int limited_steps = 0;          //!< steps whose self-motion was dropped at a joint limit
+    double max_tool_speed = 0.0;    //!< in [m/s]
     double mean_joint_speed = 0.0;  //!< mean of |qd| over the periods, in [rad/s]
     //! The arm's self-motion qd_s = N qd (N the dynamically consistent null-space projector of the tool):
     double mean_self_motion_speed = 0.0;  //!< mean of |qd_s| over the periods, in [rad/s]

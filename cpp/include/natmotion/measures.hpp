@@ -84,11 +84,11 @@ struct MeasureTerm {
 enum class MeasureBlock { none, linear, angular };
 //! How a term's value is formed from its block.
 enum class MeasureForm {
-    determinant,          //!< -det(Lambda^-1) of the block, (8)
-    directional,          //!< (u^T Lambda^-1 u)^e, (10)-(12)
-    friction,             //!< friction felt at the tool for potential speeds s e_i, (15)-(16)
-    directional_friction, //!< the same for one direction u, (13)-(14)
-    joint_limits,         //!< the barrier of the joint limits (no block)
+    determinant,           //!< -det(Lambda^-1) of the block, (8)
+    directional,           //!< (u^T Lambda^-1 u)^e, (10)-(12)
+    friction,              //!< friction felt at the tool for potential speeds s e_i, (15)-(16)
+    directional_friction,  //!< the same for one direction u, (13)-(14)
+    joint_limits,          //!< the barrier of the joint limits (no block)
 };
 
 //! Bounds of one parameter of a kind: lower < value <= upper, in unit (used: the kind reads it).
@@ -110,11 +110,13 @@ struct MeasureKindTraits {
     const char* value_unit;  //!< unit of the raw term value
     MeasureForm form;
     MeasureBlock block;
-    bool direction;          //!< reads a unit direction u (|u| = 1 within kUnitDirectionTolerance), [1]
-    bool exponent;           //!< reads an exponent e in {+1, -1}
-    MeasureParameter speed;  //!< potential speed s of the friction forms
-    MeasureParameter margin; //!< joint_limits: the barrier's width as a fraction of each joint's range
-    constexpr bool uses_friction() const { return form == MeasureForm::friction || form == MeasureForm::directional_friction; }
+    bool direction;           //!< reads a unit direction u (|u| = 1 within kUnitDirectionTolerance), [1]
+    bool exponent;            //!< reads an exponent e in {+1, -1}
+    MeasureParameter speed;   //!< potential speed s of the friction forms
+    MeasureParameter margin;  //!< joint_limits: the barrier's width as a fraction of each joint's range
+    constexpr bool uses_friction() const {
+        return form == MeasureForm::friction || form == MeasureForm::directional_friction;
+    }
 };
 
 //! How far |u| of a directional term may be from 1.
@@ -159,8 +161,8 @@ inline constexpr MeasureKindTraits kMeasureKinds[] = {
      "joint-limit barrier, sum_i ((m_i - d_i)/m_i)^3 over the joints whose distance d_i to a limit is below "
      "m_i = margin * (upper_i - lower_i), zero elsewhere (twice continuously differentiable; joints without "
      "finite limits skipped)",
-     "", "1", MeasureForm::joint_limits, MeasureBlock::none, false, false,
-     measure_kinds_detail::none, measure_kinds_detail::margin},
+     "", "1", MeasureForm::joint_limits, MeasureBlock::none, false, false, measure_kinds_detail::none,
+     measure_kinds_detail::margin},
 };
 inline constexpr int kMeasureKindCount = static_cast<int>(sizeof kMeasureKinds / sizeof kMeasureKinds[0]);
 

@@ -29,16 +29,16 @@ public:
 // Magnitude bounds checked at load (ModelError naming the element, field and value beyond them) and
 // by the Python API on its inputs. Far above any real arm, low enough that every product the
 // dynamics form stays finite in double precision.
-constexpr double kMaxLength = 1e3;           //!< origins, inertial offsets and the tool offset, [m]
-constexpr double kMaxMass = 1e5;             //!< one link's mass, [kg]
-constexpr double kMaxInertia = 1e5;          //!< one inertia entry, [kg m^2]
-constexpr double kMaxJointPosition = 1e4;    //!< joint limits, locked positions, mimic offsets, |q|, [rad] or [m]
-constexpr double kMaxSpeed = 1e4;            //!< |qd| and the measures' potential speeds, [rad/s] or [m/s]
-constexpr double kMaxJointDynamics = 1e6;    //!< URDF friction [Nm] and damping [Nm s/rad]
-constexpr double kMaxMimicFactor = 1e3;      //!< |mimic multiplier|
-constexpr double kMaxGravity = 1e3;          //!< |gravity|, [m/s^2]
-constexpr int kMaxChainJoints = 64;          //!< movable chain joints, coupled mimic joints included (the Data grows as n^3)
-constexpr int kMaxXmlDepth = 256;            //!< XML element nesting (TinyXML parses recursively)
+constexpr double kMaxLength = 1e3;         //!< origins, inertial offsets and the tool offset, [m]
+constexpr double kMaxMass = 1e5;           //!< one link's mass, [kg]
+constexpr double kMaxInertia = 1e5;        //!< one inertia entry, [kg m^2]
+constexpr double kMaxJointPosition = 1e4;  //!< joint limits, locked positions, mimic offsets, |q|, [rad] or [m]
+constexpr double kMaxSpeed = 1e4;          //!< |qd| and the measures' potential speeds, [rad/s] or [m/s]
+constexpr double kMaxJointDynamics = 1e6;  //!< URDF friction [Nm] and damping [Nm s/rad]
+constexpr double kMaxMimicFactor = 1e3;    //!< |mimic multiplier|
+constexpr double kMaxGravity = 1e3;        //!< |gravity|, [m/s^2]
+constexpr int kMaxChainJoints = 64;  //!< movable chain joints, coupled mimic joints included (the Data grows as n^3)
+constexpr int kMaxXmlDepth = 256;    //!< XML element nesting (TinyXML parses recursively)
 //! Tolerance of the inertia checks, for rounded entries: relative to the largest principal moment,
 //! plus an absolute floor in [kg m^2] (files carry 1e-20 noise on zero inertias).
 constexpr double kInertiaTolerance = 1e-6;
@@ -158,8 +158,9 @@ std::shared_ptr<const RobotModel> load_urdf_string(const std::string& xml, const
 //! Load a robot from a URDF file. Throws FileNotFoundError or ModelError.
 std::shared_ptr<const RobotModel> load_urdf_file(const std::string& path, const ModelOptions& options = {});
 
-//! Setup-time check of a configuration: dof() entries, all finite, |q| <= kMaxJointPosition, within the joint limits. Throws
-//! std::invalid_argument naming the entry, its value and the bounds ("<name>[i] = <q_i> is outside the joint limits
+//! Setup-time check of a configuration: dof() entries, all finite, |q| <= kMaxJointPosition, within the joint limits.
+//! Throws std::invalid_argument naming the entry, its value and the bounds ("<name>[i] = <q_i> is outside the joint
+//! limits
 //! [<lower>, <upper>]").
 void check_configuration(const RobotModel& model, const Eigen::VectorXd& q, const std::string& name);
 

@@ -57,10 +57,10 @@ const char* to_string(PoseProjectionStatus status) noexcept;
 
 struct PoseProjectionResult {
     PoseProjectionStatus status = PoseProjectionStatus::not_converged;
-    Eigen::VectorXd q;              //!< the projected configuration (the last iterate when not converged)
-    double position_error = 0.0;    //!< |p_target - p(q)| [m]
-    double rotation_error = 0.0;    //!< rotation angle left [rad] (tool_axis: angle between the tool z axes)
-    int iterations = 0;             //!< Newton steps taken
+    Eigen::VectorXd q;            //!< the projected configuration (the last iterate when not converged)
+    double position_error = 0.0;  //!< |p_target - p(q)| [m]
+    double rotation_error = 0.0;  //!< rotation angle left [rad] (tool_axis: angle between the tool z axes)
+    int iterations = 0;           //!< Newton steps taken
     bool converged() const noexcept { return status == PoseProjectionStatus::converged; }
 };
 

@@ -63,25 +63,25 @@ bool ended_at_rest(PostureOptimizationStatus status) noexcept;
 
 struct PostureOptimizationOptions {
     PostureOptimizationMethod method = PostureOptimizationMethod::simulation;
-    bool respect_joint_limits = true;     //!< stop at a joint limit (true) or ignore the limits after q0
-    double limit_margin = 1e-3;           //!< a joint this close to a limit counts as stopped at the limit, in [rad]
+    bool respect_joint_limits = true;  //!< stop at a joint limit (true) or ignore the limits after q0
+    double limit_margin = 1e-3;        //!< a joint this close to a limit counts as stopped at the limit, in [rad]
     // --- simulation method
-    SentisGains gains;                    //!< paper: kp 50, kd 10, w_max 10 rad/s
+    SentisGains gains;  //!< paper: kp 50, kd 10, w_max 10 rad/s
     GradientTiming timing = GradientTiming::zero_order_hold;
-    double dt = 1e-3;                     //!< control period, in [s]
-    double max_time = 30.0;               //!< give up after this much simulated time, in [s]
-    double speed_tolerance = 1e-6;        //!< at rest when |N qd| stays below this, in [rad/s] ...
-    double settle_time = 0.05;            //!< ... for this long, in [s]
+    double dt = 1e-3;               //!< control period, in [s]
+    double max_time = 30.0;         //!< give up after this much simulated time, in [s]
+    double speed_tolerance = 1e-6;  //!< at rest when |N qd| stays below this, in [rad/s] ...
+    double settle_time = 0.05;      //!< ... for this long, in [s]
     //! ... and converged when |N grad c| also stays below this meanwhile, in [units of c / rad]; the run
     //! goes on while it does not. In the overdamped end of the descent (20), kd N qd = -kp N grad c,
     //! so speed_tolerance * kd / kp is the matching value. Infinity: no gradient test (status stationary).
     double rest_gradient_tolerance = std::numeric_limits<double>::infinity();
     // --- kinematic method
-    double initial_step = 0.05;           //!< first step length along the projected gradient, in [rad]
-    double max_step = 0.2;                //!< longest step, in [rad]
-    double min_step = 1e-9;               //!< no decrease with a step this short: no_descent, in [rad]
-    double gradient_tolerance = 1e-9;     //!< converged when |N grad c| is below this, in [units of c / rad]
-    int max_iterations = 10000;           //!< accepted or rejected steps before giving up
+    double initial_step = 0.05;        //!< first step length along the projected gradient, in [rad]
+    double max_step = 0.2;             //!< longest step, in [rad]
+    double min_step = 1e-9;            //!< no decrease with a step this short: no_descent, in [rad]
+    double gradient_tolerance = 1e-9;  //!< converged when |N grad c| is below this, in [units of c / rad]
+    int max_iterations = 10000;        //!< accepted or rejected steps before giving up
 
     //! Throws std::invalid_argument naming the field, its value and the allowed bound (setup time).
     void validate() const;
@@ -90,16 +90,16 @@ struct PostureOptimizationOptions {
 struct PostureOptimizationResult {
     PostureOptimizationStatus status = PostureOptimizationStatus::time_limit;
     StepStatus step_status = StepStatus::ok;  //!< the rejected step's status when status == step_rejected
-    Eigen::VectorXd q;          //!< final configuration, in [rad]
-    double value = 0.0;         //!< measure at q
-    double initial_value = 0.0; //!< measure at the start
-    double time = 0.0;          //!< simulated time used, in [s] (simulation method; 0 for kinematic)
-    int iterations = 0;         //!< control steps (simulation) or descent steps tried (kinematic)
-    double gradient_norm = 0.0; //!< |N grad c| at q, in [units of c / rad]
-    bool converged = false;     //!< ended_at_rest(status), kept for compatibility
-    bool at_joint_limit = false;  //!< some joint ended within limit_margin of a limit
-    double tool_position_error = 0.0;  //!< final distance of the tool from the start pose, in [m]
-    double tool_rotation_error = 0.0;  //!< in [rad]
+    Eigen::VectorXd q;                        //!< final configuration, in [rad]
+    double value = 0.0;                       //!< measure at q
+    double initial_value = 0.0;               //!< measure at the start
+    double time = 0.0;                        //!< simulated time used, in [s] (simulation method; 0 for kinematic)
+    int iterations = 0;                       //!< control steps (simulation) or descent steps tried (kinematic)
+    double gradient_norm = 0.0;               //!< |N grad c| at q, in [units of c / rad]
+    bool converged = false;                   //!< ended_at_rest(status), kept for compatibility
+    bool at_joint_limit = false;              //!< some joint ended within limit_margin of a limit
+    double tool_position_error = 0.0;         //!< final distance of the tool from the start pose, in [m]
+    double tool_rotation_error = 0.0;         //!< in [rad]
 };
 
 //! Optimize from q0 keeping the tool pose of q0. Throws std::invalid_argument on bad q0 (wrong size,

@@ -50,8 +50,8 @@ struct TorqueCompensation {
 };
 
 struct NullSpaceImpedance {
-    double stiffness = 100.0;        //!< K, in [Nm/rad] (paper: 100)
-    double damping_ratio = 0.1;      //!< zeta (paper: 0.1)
+    double stiffness = 100.0;          //!< K, in [Nm/rad] (paper: 100)
+    double damping_ratio = 0.1;        //!< zeta (paper: 0.1)
     double damping_stiffness = 100.0;  //!< K_d of the damping law, in [Nm/rad] (= K unless K = 0)
 };
 
@@ -60,7 +60,8 @@ public:
     //! Throws std::invalid_argument for a null model or an impedance parameter that is not finite and >= 0.
     //! friction: the robot's own model of its joint friction, for TorqueCompensation (nullptr: none).
     RobotTorqueController(std::shared_ptr<const RobotModel> model, NullSpaceImpedance impedance,
-                          std::shared_ptr<const FrictionModel> friction = nullptr, TorqueCompensation compensation = {});
+                          std::shared_ptr<const FrictionModel> friction = nullptr,
+                          TorqueCompensation compensation = {});
 
     //! tau_cmd at the measured (q, qd) [rad, rad/s] towards q_desired [rad] -> torque() [Nm]. data (of
     //! the same model) holds the kinematics, A, N and b + g at (q, qd) on return; kinematics already

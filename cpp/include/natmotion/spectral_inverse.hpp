@@ -70,8 +70,7 @@ public:
             for (Eigen::Index j = 0; j < d.cols(); ++j) {
                 const double gap = eigenvalues_[i] - eigenvalues_[j];
                 const double scale = std::abs(eigenvalues_[i]) + std::abs(eigenvalues_[j]) + threshold_;
-                const double divided =
-                    std::abs(gap) > 1e-9 * scale ? (f_[i] - f_[j]) / gap : 0.5 * (df_[i] + df_[j]);
+                const double divided = std::abs(gap) > 1e-9 * scale ? (f_[i] - f_[j]) / gap : 0.5 * (df_[i] + df_[j]);
                 d(i, j) *= divided;
             }
         }

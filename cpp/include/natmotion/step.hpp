@@ -62,24 +62,26 @@ struct StepOptions {
     double limit_tolerance = 1e-6;        //!< measured q may exceed a joint limit by this much, in [rad]
     int projection_iterations = 4;        //!< Newton steps onto x_EE at most
     double projection_tolerance = 1e-10;  //!< stop when the pose error (m, rad) is below this
-    double resync_tolerance = 1e-3;       //!< a measured q whose tool pose is within this of x_EE may resync the simulation, in [m] and [rad]
-    bool enforce_joint_limits = true;     //!< keep q_D within the model's joint limits (off only for offline studies that ignore them)
-    SelfMotionLimits self_motion;         //!< bounds on the commanded self-motion
+    double resync_tolerance =
+        1e-3;  //!< a measured q whose tool pose is within this of x_EE may resync the simulation, in [m] and [rad]
+    bool enforce_joint_limits =
+        true;  //!< keep q_D within the model's joint limits (off only for offline studies that ignore them)
+    SelfMotionLimits self_motion;  //!< bounds on the commanded self-motion
     //! Throws std::invalid_argument naming the field, its value and the bound (RealtimeStep's constructor calls it).
     void validate() const;
 };
 
 enum class StepStatus {
     ok = 0,
-    not_initialized,          //!< no reset() yet and no usable measured q
-    invalid_pose,             //!< NaN or inf in the position or quaternion
-    non_unit_quaternion,      //!< quaternion norm off by more than quaternion_tolerance
-    pose_jump,                //!< the pose moved more than max_position_jump / max_rotation_jump since the last accepted one
-    invalid_configuration,    //!< NaN or inf in the measured q
+    not_initialized,      //!< no reset() yet and no usable measured q
+    invalid_pose,         //!< NaN or inf in the position or quaternion
+    non_unit_quaternion,  //!< quaternion norm off by more than quaternion_tolerance
+    pose_jump,  //!< the pose moved more than max_position_jump / max_rotation_jump since the last accepted one
+    invalid_configuration,        //!< NaN or inf in the measured q
     configuration_out_of_limits,  //!< measured q outside the joint limits
-    projection_failed,        //!< the simulated tool could not be brought onto x_EE (singular)
-    simulation_diverged,      //!< the simulation produced a non-finite state (it is rolled back)
-    joint_limit_reached,      //!< following x_EE would take a joint past its limit
+    projection_failed,            //!< the simulated tool could not be brought onto x_EE (singular)
+    simulation_diverged,          //!< the simulation produced a non-finite state (it is rolled back)
+    joint_limit_reached,          //!< following x_EE would take a joint past its limit
 };
 
 const char* to_string(StepStatus status) noexcept;
@@ -107,7 +109,8 @@ public:
     bool initialized() const { return initialized_; }
     //! True when the last step's self-motion was dropped at a joint limit.
     bool limited() const { return limited_; }
-    //! Self-motion velocity qd_s of the last accepted step, after the bounds, in [rad/s] (zero when every bound is off).
+    //! Self-motion velocity qd_s of the last accepted step, after the bounds, in [rad/s] (zero when every bound is
+    //! off).
     const Eigen::VectorXd& self_motion_velocity() const { return self_motion_; }
     //! Largest speed of a link frame origin due to qd_s in the last accepted step, in [m/s].
     double self_motion_link_speed() const { return self_motion_link_speed_; }
@@ -117,7 +120,8 @@ public:
     const StepOptions& options() const { return options_; }
 
 private:
-    bool pose_from_input(const Eigen::Vector3d& position, const Eigen::Vector4d& quaternion, StepStatus& status) noexcept;
+    bool pose_from_input(const Eigen::Vector3d& position, const Eigen::Vector4d& quaternion,
+                         StepStatus& status) noexcept;
     bool project(const KDL::Frame& pose) noexcept;
     //! J and J_bar = A^-1 J^T Lambda of the tool at q -> data.jacobian, j_bar_.
     void tool_task_space(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
@@ -143,8 +147,8 @@ private:
     std::vector<KDL::Twist> start_joint_axes_;       // joint twists S_j at the step's start
     DampedInverse lambda_;
     Eigen::MatrixXd j_bar_;
-    KDL::Frame pose_;         // input of this step
-    KDL::Frame last_pose_;    // last accepted input
+    KDL::Frame pose_;       // input of this step
+    KDL::Frame last_pose_;  // last accepted input
     Eigen::VectorXd q_desired_;
     Eigen::VectorXd saved_state_;
     Eigen::VectorXd measured_;

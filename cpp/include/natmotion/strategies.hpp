@@ -15,8 +15,8 @@ namespace natmotion {
 
 //! Sentis' velocity-saturated gradient descent, eq. (20), Petersen 2015 values.
 struct SentisGains {
-    double kp = 50.0;     //!< spring gain (multiplies the measure gradient)
-    double kd = 10.0;     //!< damping gain, in [Nm s/rad]
+    double kp = 50.0;  //!< spring gain (multiplies the measure gradient)
+    double kd = 10.0;  //!< damping gain, in [Nm s/rad]
     //! maximum desired joint speed |w_des|, in [rad/s]; inf: no saturation (the step's SelfMotionLimits
     //! then bound the self-motion itself: w_des is not projected, and its range-space part, which moves
     //! nothing, would only slow the descent down)
@@ -39,13 +39,15 @@ class RedundancyStrategy {
 public:
     virtual ~RedundancyStrategy() = default;
     //! Once per control period, before the integrator stages (real-time safe).
-    virtual void begin_step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+    virtual void begin_step(const Eigen::Ref<const Eigen::VectorXd>& q,
+                            const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
         (void)q;
         (void)qd;
     }
     //! Posture torque F_p in [Nm] at (q, qd); `dynamics` holds A(q) at the same q (real-time safe).
     virtual void posture_force(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
-                               const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> force) noexcept = 0;
+                               const Eigen::Ref<const Eigen::VectorXd>& qd,
+                               Eigen::Ref<Eigen::VectorXd> force) noexcept = 0;
     virtual std::string name() const = 0;
     //! Joints the strategy is sized for; -1 when it adapts to any robot.
     virtual int dof() const { return -1; }
@@ -56,9 +58,11 @@ class ActiveStrategy : public RedundancyStrategy {
 public:
     ActiveStrategy(std::shared_ptr<const RobotModel> model, Measure measure, SentisGains gains = {},
                    GradientTiming timing = GradientTiming::zero_order_hold);
-    void begin_step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept override;
+    void begin_step(const Eigen::Ref<const Eigen::VectorXd>& q,
+                    const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept override;
     void posture_force(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
-                       const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> force) noexcept override;
+                       const Eigen::Ref<const Eigen::VectorXd>& qd,
+                       Eigen::Ref<Eigen::VectorXd> force) noexcept override;
     std::string name() const override { return "active"; }
     int dof() const override { return model_->dof(); }
 
@@ -85,7 +89,8 @@ class FixedPostureStrategy : public RedundancyStrategy {
 public:
     FixedPostureStrategy(const Eigen::VectorXd& target, double stiffness = 100.0, double damping_ratio = 0.1);
     void posture_force(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
-                       const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> force) noexcept override;
+                       const Eigen::Ref<const Eigen::VectorXd>& qd,
+                       Eigen::Ref<Eigen::VectorXd> force) noexcept override;
     std::string name() const override { return "fixed_posture"; }
     int dof() const override { return static_cast<int>(target_.size()); }
     const Eigen::VectorXd& target() const { return target_; }
@@ -103,7 +108,8 @@ class ElbowUpStrategy : public RedundancyStrategy {
 public:
     ElbowUpStrategy(std::shared_ptr<const RobotModel> model, SentisGains gains = {}, int elbow_joint = -1);
     void posture_force(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
-                       const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> force) noexcept override;
+                       const Eigen::Ref<const Eigen::VectorXd>& qd,
+                       Eigen::Ref<Eigen::VectorXd> force) noexcept override;
     std::string name() const override { return "elbow_up"; }
     int dof() const override { return model_->dof(); }
     //! Height of the elbow above the base origin at the last evaluation, in [m].
@@ -115,10 +121,10 @@ private:
     SentisGains gains_;
     int elbow_joint_;
     int elbow_segment_;  // the chain joint of coordinate elbow_joint_ (RobotModel::coordinate_chain_joint)
-    KDL::Chain chain_;  // own copy: KDL joints cache poses in mutable members (model.hpp)
+    KDL::Chain chain_;   // own copy: KDL joints cache poses in mutable members (model.hpp)
     KDL::ChainJntToJacSolver jacobian_solver_;
-    KDL::JntArray kdl_q_;       // q_chain
-    KDL::Jacobian jacobian_;    // of the chain's joints
+    KDL::JntArray kdl_q_;     // q_chain
+    KDL::Jacobian jacobian_;  // of the chain's joints
     Eigen::VectorXd chain_gradient_;
     Eigen::VectorXd gradient_;
     double height_ = 0.0;
@@ -130,7 +136,8 @@ class DampedStrategy : public RedundancyStrategy {
 public:
     explicit DampedStrategy(double reference_stiffness = 100.0, double damping_ratio = 0.7);
     void posture_force(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
-                       const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> force) noexcept override;
+                       const Eigen::Ref<const Eigen::VectorXd>& qd,
+                       Eigen::Ref<Eigen::VectorXd> force) noexcept override;
     std::string name() const override { return "damped"; }
 
 private:

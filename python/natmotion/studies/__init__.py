@@ -12,5 +12,16 @@ from .workspace import run_workspace
 
 STUDIES = ("workspace", "tradeoff", "uncertainty")
 
-__all__ = ["METHODS", "STUDIES", "RobotSpec", "StudyConfig", "StudyResult", "executor_for", "perturb_inertials",
-           "run_jobs", "run_tradeoff", "run_uncertainty", "run_workspace"]
+__all__ = [
+    "METHODS",
+    "STUDIES",
+    "RobotSpec",
+    "StudyConfig",
+    "StudyResult",
+    "executor_for",
+    "perturb_inertials",
+    "run_jobs",
+    "run_tradeoff",
+    "run_uncertainty",
+    "run_workspace",
+]

@@ -17,28 +17,37 @@ STUDIES: Dict[str, Dict[str, Any]] = {
     "workspace": {
         "help": "Fig. 2: how much lower the mass and the friction are at the best posture than at the worst",
         "description": "From random start poses (uniform within the joint limits, not singular), holding the tool pose "
-                       "fixed, the arm is moved to the posture of lowest and of highest measure reachable from the "
-                       "start: mass measure (8) and friction measure (15). Reported per pose: the reduction from the "
-                       "worst to the best posture of the largest principal end-effector mass [kg] and of the friction "
-                       "force magnitude [N], in percent. Paper: 44.23 % (std 20.97) and 41.44 % (std 21.93).",
-        "trials": 1000, "trials_help": "random start poses", "method": "simulation"},
+        "fixed, the arm is moved to the posture of lowest and of highest measure reachable from the "
+        "start: mass measure (8) and friction measure (15). Reported per pose: the reduction from the "
+        "worst to the best posture of the largest principal end-effector mass [kg] and of the friction "
+        "force magnitude [N], in percent. Paper: 44.23 % (std 20.97) and 41.44 % (std 21.93).",
+        "trials": 1000,
+        "trials_help": "random start poses",
+        "method": "simulation",
+    },
     "tradeoff": {
         "help": "Figs. 3-5: weighted mass/friction optima against the pure mass and pure friction optima",
         "description": "Over random start poses, the optimum of w c_mass + (1 - w) c_friction, each normalised at the "
-                       "start pose, for the mass weights --weights and for the pure optima (w = 1, w = 0): how much "
-                       "more mass [%] than the pure mass optimum and how much more friction [%] than the pure "
-                       "friction optimum each weighting leaves (Fig. 4), the joint distance between the two pure "
-                       "optima (Fig. 5a) and both measures along the self-motion of one pose (Fig. 5b).",
-        "trials": 1000, "trials_help": "random start poses", "method": "simulation"},
+        "start pose, for the mass weights --weights and for the pure optima (w = 1, w = 0): how much "
+        "more mass [%] than the pure mass optimum and how much more friction [%] than the pure "
+        "friction optimum each weighting leaves (Fig. 4), the joint distance between the two pure "
+        "optima (Fig. 5a) and both measures along the self-motion of one pose (Fig. 5b).",
+        "trials": 1000,
+        "trials_help": "random start poses",
+        "method": "simulation",
+    },
     "uncertainty": {
         "help": "Fig. 6: how much worse the optimum is when optimizing with a wrong friction or inertia model",
         "description": "For --poses random poses, --trials estimates each: joint friction drawn from N(tau_max, "
-                       "(0.1 tau_max)^2) per joint, or every link's inertial parameters perturbed by 10 % std. The "
-                       "optimum found with the estimate is evaluated with the true model and compared with the true "
-                       "optimum: the increase in percent (0 = no loss). Paper (friction): worst +5.298 %, mean "
-                       "+0.0631 %, std 0.361 %.",
+        "(0.1 tau_max)^2) per joint, or every link's inertial parameters perturbed by 10 % std. The "
+        "optimum found with the estimate is evaluated with the true model and compared with the true "
+        "optimum: the increase in percent (0 = no loss). Paper (friction): worst +5.298 %, mean "
+        "+0.0631 %, std 0.361 %.",
         # 20,000 optimizations: by simulation about 3 h on 2 cores, so the kinematic path by default
-        "trials": 100, "trials_help": "estimates per pose", "method": "kinematic"},
+        "trials": 100,
+        "trials_help": "estimates per pose",
+        "method": "kinematic",
+    },
 }
 
 _FIELDS = StudyConfig.__dataclass_fields__
@@ -50,9 +59,11 @@ def _default(name: str) -> Any:
 
 
 def setup(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], int]:
-    parser.description = ("Run one of the paper's simulation studies; results (summary.json with the definitions "
-                          "of every reported quantity, trials.csv with one row per trial, PNG figures) go to --out. "
-                          "'natmotion study STUDY --help' lists a study's options.")
+    parser.description = (
+        "Run one of the paper's simulation studies; results (summary.json with the definitions "
+        "of every reported quantity, trials.csv with one row per trial, PNG figures) go to --out. "
+        "'natmotion study STUDY --help' lists a study's options."
+    )
     sub = parser.add_subparsers(dest="name", metavar="STUDY", parser_class=type(parser))
     for name, study in STUDIES.items():
         _configure_study(sub.add_parser(name, help=study["help"], description=study["description"]), name, study)
@@ -65,38 +76,72 @@ def _configure_study(parser: argparse.ArgumentParser, name: str, study: Dict[str
     g.add_argument("--trials", type=int, default=study["trials"], metavar="N", help=study["trials_help"])
     if name == "uncertainty":
         g.add_argument("--poses", type=int, default=100, metavar="N", help="random poses")
-        g.add_argument("--kinds", default="friction,inertia", metavar="K",
-                       help="model errors to study, comma-separated: friction, inertia")
+        g.add_argument(
+            "--kinds",
+            default="friction,inertia",
+            metavar="K",
+            help="model errors to study, comma-separated: friction, inertia",
+        )
     if name == "tradeoff":
-        g.add_argument("--weights", default="0.9,0.5,0.1", metavar="W",
-                       help="mass weights w of the mixed optimizations, each in (0, 1); friction weight 1 - w")
+        g.add_argument(
+            "--weights",
+            default="0.9,0.5,0.1",
+            metavar="W",
+            help="mass weights w of the mixed optimizations, each in (0, 1); friction weight 1 - w",
+        )
     g.add_argument("--seed", type=int, default=_default("seed"), help="random seed of the start poses (and estimates)")
-    g.add_argument("--method", choices=METHODS, default=study["method"],
-                   help="simulation: the paper's controller (22) in simulation until at rest; "
-                        "kinematic: projected gradient descent with pose correction (about 300 times faster)")
+    g.add_argument(
+        "--method",
+        choices=METHODS,
+        default=study["method"],
+        help="simulation: the paper's controller (22) in simulation until at rest; "
+        "kinematic: projected gradient descent with pose correction (about 300 times faster)",
+    )
     if name == "workspace":
-        g.add_argument("--compare-methods", action="store_true",
-                       help="also run the other method and report how often both reach the same optimum")
-    g.add_argument("--joint-limits", choices=("respect", "ignore"), default="respect",
-                   help="respect: an optimization stops at a joint limit; ignore: limits apply to the start pose only")
+        g.add_argument(
+            "--compare-methods",
+            action="store_true",
+            help="also run the other method and report how often both reach the same optimum",
+        )
+    g.add_argument(
+        "--joint-limits",
+        choices=("respect", "ignore"),
+        default="respect",
+        help="respect: an optimization stops at a joint limit; ignore: limits apply to the start pose only",
+    )
     m = parser.add_argument_group("model and controller (defaults: the paper's, or docs/method.md's choice)")
-    m.add_argument("--beta", type=float, default=_default("beta"), metavar="B",
-                   help="friction (23) slope in s/rad")
-    m.add_argument("--tau-max", type=float, default=_default("tau_max"), metavar="T",
-                   help="friction (23) sliding torque in Nm")
-    m.add_argument("--speed", type=float, default=_default("speed"), metavar="S",
-                   help="potential tool speed of the friction measure (15) in m/s")
-    m.add_argument("--kp", type=float, default=_default("kp"),
-                   help="descent (20) gain in Nm rad: kp times the gradient (per rad) of the normalised, "
-                        "dimensionless measure is a torque in Nm")
+    m.add_argument("--beta", type=float, default=_default("beta"), metavar="B", help="friction (23) slope in s/rad")
+    m.add_argument(
+        "--tau-max", type=float, default=_default("tau_max"), metavar="T", help="friction (23) sliding torque in Nm"
+    )
+    m.add_argument(
+        "--speed",
+        type=float,
+        default=_default("speed"),
+        metavar="S",
+        help="potential tool speed of the friction measure (15) in m/s",
+    )
+    m.add_argument(
+        "--kp",
+        type=float,
+        default=_default("kp"),
+        help="descent (20) gain in Nm rad: kp times the gradient (per rad) of the normalised, "
+        "dimensionless measure is a torque in Nm",
+    )
     m.add_argument("--kd", type=float, default=_default("kd"), help="descent (20) damping in Nm s/rad")
     m.add_argument("--w-max", type=float, default=_default("w_max"), help="descent (20) joint speed limit in rad/s")
-    m.add_argument("--max-time", type=float, default=_default("max_time"), metavar="S",
-                   help="simulation method: give up an optimization after this many simulated seconds")
+    m.add_argument(
+        "--max-time",
+        type=float,
+        default=_default("max_time"),
+        metavar="S",
+        help="simulation method: give up an optimization after this many simulated seconds",
+    )
     r = parser.add_argument_group("running and output")
     r.add_argument("--workers", type=int, help="worker processes (default: all cores)")
-    r.add_argument("--scheduler", metavar="ADDRESS",
-                   help="run on this Dask distributed scheduler instead (needs natmotion[dask])")
+    r.add_argument(
+        "--scheduler", metavar="ADDRESS", help="run on this Dask distributed scheduler instead (needs natmotion[dask])"
+    )
     r.add_argument("--out", metavar="DIR", help=f"results folder (default: results/{name})")
     r.add_argument("--no-plots", action="store_true", help="write no figures (then matplotlib is not needed)")
     r.add_argument("--json", action="store_true", help="print summary.json instead of the table")
@@ -105,15 +150,27 @@ def _configure_study(parser: argparse.ArgumentParser, name: str, study: Dict[str
 def config_from_args(args: argparse.Namespace) -> StudyConfig:
     if args.robot is None and args.urdf is None:
         args.robot = "lwr4plus"
-    robot = RobotSpec(name=args.robot, urdf=args.urdf, base=args.base, tip=args.tip) if args.urdf else \
-        RobotSpec(name=args.robot, base=args.base, tip=args.tip)
+    robot = (
+        RobotSpec(name=args.robot, urdf=args.urdf, base=args.base, tip=args.tip)
+        if args.urdf
+        else RobotSpec(name=args.robot, base=args.base, tip=args.tip)
+    )
     if args.urdf and not os.path.isfile(args.urdf):
         raise CliError(f"--urdf: no such file '{args.urdf}'")
     return StudyConfig(
-        robot=robot, trials=args.trials, seed=args.seed,
-        beta=args.beta, tau_max=args.tau_max, speed=args.speed, kp=args.kp, kd=args.kd, w_max=args.w_max,
-        method=args.method, respect_joint_limits=args.joint_limits == "respect",
-        max_time=args.max_time)
+        robot=robot,
+        trials=args.trials,
+        seed=args.seed,
+        beta=args.beta,
+        tau_max=args.tau_max,
+        speed=args.speed,
+        kp=args.kp,
+        kd=args.kd,
+        w_max=args.w_max,
+        method=args.method,
+        respect_joint_limits=args.joint_limits == "respect",
+        max_time=args.max_time,
+    )
 
 
 def run_study(args: argparse.Namespace, config: StudyConfig) -> StudyResult:
@@ -129,8 +186,13 @@ def run_study(args: argparse.Namespace, config: StudyConfig) -> StudyResult:
 
 
 #: The optimizations of the workspace study, in words.
-RUN_NAMES = {"mass_min": "mass minimum", "mass_max": "mass maximum", "friction_min": "friction minimum",
-             "friction_max": "friction maximum", "any": "any of the four"}
+RUN_NAMES = {
+    "mass_min": "mass minimum",
+    "mass_max": "mass maximum",
+    "friction_min": "friction minimum",
+    "friction_max": "friction maximum",
+    "any": "any of the four",
+}
 
 
 def _counts(counts: Dict[str, int]) -> str:
@@ -140,77 +202,97 @@ def _counts(counts: Dict[str, int]) -> str:
 def format_table(summary: Dict[str, Any], out: str = "") -> str:
     """A few lines a person can read; every quantity is defined in summary.json's "definitions"."""
     p = summary["parameters"]
-    head = (f"{summary['study']} study: {p['robot'].get('name') or p['robot'].get('urdf')}, method {p['method']}, "
-            f"joint limits {'respected' if p['respect_joint_limits'] else 'ignored'}, beta {p['beta']:g} s/rad, "
-            f"s {p['speed']:g} m/s, seed {p['seed']}")
+    head = (
+        f"{summary['study']} study: {p['robot'].get('name') or p['robot'].get('urdf')}, method {p['method']}, "
+        f"joint limits {'respected' if p['respect_joint_limits'] else 'ignored'}, beta {p['beta']:g} s/rad, "
+        f"s {p['speed']:g} m/s, seed {p['seed']}"
+    )
     lines = [head]
+
     def stat(s: Dict[str, Any]) -> str:
-        return (f"{s['count']:6d} {s['mean']:8.2f} {s['std']:8.2f} {s['median']:8.2f} {s['min']:8.2f} "
-                f"{s['max']:8.2f}")
+        return f"{s['count']:6d} {s['mean']:8.2f} {s['std']:8.2f} {s['median']:8.2f} {s['min']:8.2f} {s['max']:8.2f}"
 
     header = f"{'':44s} {'poses':>6s} {'mean':>8s} {'std':>8s} {'median':>8s} {'min':>8s} {'max':>8s}"
     if summary["study"] == "workspace":
         n = summary["trials"]
-        lines += [f"{n} start poses, tool pose held fixed; reduction [%] = 100 (worst - best) / worst between the "
-                  "postures", "of highest and lowest measure reachable from the start (0: the posture does not matter; "
-                  "higher is better)", header,
-                  f"{'largest principal mass [kg], reduction [%]':44s} " + stat(summary["mass_reduction_pct"]),
-                  f"{'  read as its square root, reduction [%]':44s} " + stat(summary["mass_sqrt_reduction_pct"]),
-                  f"{'friction force magnitude [N], reduction [%]':44s} " + stat(summary["friction_reduction_pct"]),
-                  f"{'  read as c_f (15) [N^2], reduction [%]':44s} "
-                  + stat(summary["friction_measure_reduction_pct"]),
-                  "poses where neither run of that measure stopped at a joint limit:",
-                  f"{'  largest principal mass, reduction [%]':44s} " + stat(summary["mass_reduction_pct_no_limit"]),
-                  f"{'  friction force magnitude, reduction [%]':44s} "
-                  + stat(summary["friction_reduction_pct_no_limit"])]
+        lines += [
+            f"{n} start poses, tool pose held fixed; reduction [%] = 100 (worst - best) / worst between the postures",
+            "of highest and lowest measure reachable from the start (0: the posture does not matter; higher is better)",
+            header,
+            f"{'largest principal mass [kg], reduction [%]':44s} " + stat(summary["mass_reduction_pct"]),
+            f"{'  read as its square root, reduction [%]':44s} " + stat(summary["mass_sqrt_reduction_pct"]),
+            f"{'friction force magnitude [N], reduction [%]':44s} " + stat(summary["friction_reduction_pct"]),
+            f"{'  read as c_f (15) [N^2], reduction [%]':44s} " + stat(summary["friction_measure_reduction_pct"]),
+            "poses where neither run of that measure stopped at a joint limit:",
+            f"{'  largest principal mass, reduction [%]':44s} " + stat(summary["mass_reduction_pct_no_limit"]),
+            f"{'  friction force magnitude, reduction [%]':44s} " + stat(summary["friction_reduction_pct_no_limit"]),
+        ]
         if summary["mass_reduction_pct"]["min"] < 0:
-            lines.append("negative mass reduction: the mass measure (8) weighs all three principal masses (minus the "
-                         "product of their inverses); at such a pose its best posture has a slightly larger largest "
-                         "principal mass than its worst")
+            lines.append(
+                "negative mass reduction: the mass measure (8) weighs all three principal masses (minus the "
+                "product of their inverses); at such a pose its best posture has a slightly larger largest "
+                "principal mass than its worst"
+            )
         if p["respect_joint_limits"]:
-            lines.append(f"runs that stopped at a joint limit (of {n} poses; the limit cut the self-motion short, "
-                         "which lowers the reduction; such a run is still a valid optimum under the limits): "
-                         + _counts(summary["at_joint_limit"]))
+            lines.append(
+                f"runs that stopped at a joint limit (of {n} poses; the limit cut the self-motion short, "
+                "which lowers the reduction; such a run is still a valid optimum under the limits): "
+                + _counts(summary["at_joint_limit"])
+            )
         else:
-            lines.append(f"runs that ended at or beyond a joint limit (of {n} poses; limits ignored): "
-                         + _counts(summary["at_joint_limit"]))
+            lines.append(
+                f"runs that ended at or beyond a joint limit (of {n} poses; limits ignored): "
+                + _counts(summary["at_joint_limit"])
+            )
         lines.append(f"runs that did not come to rest (of {n} poses): " + _counts(summary["not_converged"]))
         for method, counts in summary["status"].items():
             lines.append(f"how the runs ended ({method}): " + describe_status(counts, RUN_NAMES))
         if "method_agreement" in summary:
             a = summary["method_agreement"]
-            lines.append(f"same optimum with the {a['methods'][1]} method (|dq| < {a['same_optimum_tolerance_rad']:g} "
-                         "rad): " + ", ".join(f"{RUN_NAMES.get(k, k)} {100 * v:.1f} %"
-                                              for k, v in a["same_optimum_fraction"].items()))
+            lines.append(
+                f"same optimum with the {a['methods'][1]} method (|dq| < {a['same_optimum_tolerance_rad']:g} "
+                "rad): "
+                + ", ".join(f"{RUN_NAMES.get(k, k)} {100 * v:.1f} %" for k, v in a["same_optimum_fraction"].items())
+            )
     elif summary["study"] == "tradeoff":
-        lines += [f"{summary['trials']} start poses; how much more than the pure optimum each weighting leaves "
-                  "(0 = as good as the pure optimum, lower is better), mean / median [%]",
-                  f"{'weighting (mass / friction)':28s} {'poses':>6s} {'mass over mass optimum':>24s} "
-                  f"{'friction over friction optimum':>31s}"]
+        lines += [
+            f"{summary['trials']} start poses; how much more than the pure optimum each weighting leaves "
+            "(0 = as good as the pure optimum, lower is better), mean / median [%]",
+            f"{'weighting (mass / friction)':28s} {'poses':>6s} {'mass over mass optimum':>24s} "
+            f"{'friction over friction optimum':>31s}",
+        ]
         for w in summary["weightings"].values():
             label = f"{100 * w['mass_weight']:.0f} % / {100 * w['friction_weight']:.0f} %"
             mass, friction = w["mass_increase_pct"], w["friction_increase_pct"]
-            lines.append(f"{label:28s} {mass['count']:6d} {mass['mean']:13.2f} / {mass['median']:8.2f} "
-                         f"{friction['mean']:20.2f} / {friction['median']:8.2f}")
+            lines.append(
+                f"{label:28s} {mass['count']:6d} {mass['mean']:13.2f} / {mass['median']:8.2f} "
+                f"{friction['mean']:20.2f} / {friction['median']:8.2f}"
+            )
         d = summary["mass_friction_joint_distance_rad"]
-        lines.append(f"joint distance between the pure mass and pure friction optima: mean {d['mean']:.3f} rad, "
-                     f"median {d['median']:.3f} rad")
+        lines.append(
+            f"joint distance between the pure mass and pure friction optima: mean {d['mean']:.3f} rad, "
+            f"median {d['median']:.3f} rad"
+        )
     else:
-        lines += [f"{summary['poses']} poses x {summary['trials']} estimates, {100 * summary['relative_std']:g} % "
-                  "std; how much worse the true quantity is at the estimate's optimum than at the true optimum [%] "
-                  "(0 = no loss, lower is better)",
-                  f"{'model error':22s} {'pairs':>6s} {'worst':>9s} {'mean':>9s} {'std':>9s} {'median':>9s}"]
+        lines += [
+            f"{summary['poses']} poses x {summary['trials']} estimates, {100 * summary['relative_std']:g} % "
+            "std; how much worse the true quantity is at the estimate's optimum than at the true optimum [%] "
+            "(0 = no loss, lower is better)",
+            f"{'model error':22s} {'pairs':>6s} {'worst':>9s} {'mean':>9s} {'std':>9s} {'median':>9s}",
+        ]
         for kind in ("friction", "inertia"):
             if f"{kind}_increase_pct" in summary:
                 s = summary[f"{kind}_increase_pct"]
                 quantity = "friction force [N]" if kind == "friction" else "largest mass [kg]"
-                lines.append(f"{kind + ', ' + quantity:22s} {s['count']:6d} {s['worst']:9.4f} {s['mean']:9.4f} "
-                             f"{s['std']:9.4f} {s['median']:9.4f}")
+                lines.append(
+                    f"{kind + ', ' + quantity:22s} {s['count']:6d} {s['worst']:9.4f} {s['mean']:9.4f} "
+                    f"{s['std']:9.4f} {s['median']:9.4f}"
+                )
     t = summary.get("timing", {})
     if t:
         lines.append(describe_timing(t))
     where = os.path.join(out, "summary.json") if out else "summary.json"
-    lines.append(f"definitions of every quantity: \"definitions\" in {where}")
+    lines.append(f'definitions of every quantity: "definitions" in {where}')
     return "\n".join(lines)
 
 
@@ -220,8 +302,10 @@ def _list_studies() -> str:
 
 def _run(args: argparse.Namespace) -> int:
     if args.name is None:
-        raise CliError(f"study: name a study: {_list_studies()}. Example: 'natmotion study workspace --trials 100'; "
-                       "'natmotion study workspace --help' lists its options")
+        raise CliError(
+            f"study: name a study: {_list_studies()}. Example: 'natmotion study workspace --trials 100'; "
+            "'natmotion study workspace --help' lists its options"
+        )
     command = f"study {args.name}"
     if not args.no_plots:
         require_extras(command, "plots")

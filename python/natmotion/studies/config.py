@@ -106,8 +106,18 @@ class StudyConfig:
             raise ValueError(f"trials: must be >= 1, got {self.trials}")
         if self.seed < 0:
             raise ValueError(f"seed: must be >= 0, got {self.seed}")
-        for name in ("beta", "tau_max", "speed", "kp", "kd", "w_max", "dt", "max_time", "speed_tolerance",
-                     "singular_threshold"):
+        for name in (
+            "beta",
+            "tau_max",
+            "speed",
+            "kp",
+            "kd",
+            "w_max",
+            "dt",
+            "max_time",
+            "speed_tolerance",
+            "singular_threshold",
+        ):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise TypeError(f"{name}: expected a number, got {type(value).__name__}")

@@ -112,7 +112,11 @@ def run_job(job: Dict[str, Any]) -> Dict[str, Any]:
     q0 = np.asarray(job["q0"], dtype=float)
     truth = cached_robot(config.robot)
     measures = true_measures(config, truth)
-    out: Dict[str, Any] = {"index": job.get("index", 0), "q0": q0.tolist(), "start": evaluate(config, truth, q0, measures)}
+    out: Dict[str, Any] = {
+        "index": job.get("index", 0),
+        "q0": q0.tolist(),
+        "start": evaluate(config, truth, q0, measures),
+    }
     start_pose = truth.forward_kinematics(q0)
     referenced = {o.basin_reference for o in job["objectives"]}
     for method in job.get("methods") or [config.method]:
@@ -143,14 +147,19 @@ def run_job(job: Dict[str, Any]) -> Dict[str, Any]:
                 tool_rotation_error=float(np.linalg.norm(drift[3:])),
                 within_limits=bool(np.all(q >= truth.lower_limits - 1e-9) and np.all(q <= truth.upper_limits + 1e-9)),
             )
-            key = objective.label if method == (job.get("methods") or [config.method])[0] else f"{objective.label}@{method}"
+            key = (
+                objective.label
+                if method == (job.get("methods") or [config.method])[0]
+                else f"{objective.label}@{method}"
+            )
             if objective.label in referenced:
                 references[objective.label] = (robot, weighted, q)
             if objective.basin_reference is not None:
                 reference_robot, reference_measure, reference_q = references[objective.basin_reference]
                 record["basin_q"] = np.asarray(optimize_posture(robot, weighted, reference_q, options).q).tolist()
                 record["reference_basin_q"] = np.asarray(
-                    optimize_posture(reference_robot, reference_measure, q, options).q).tolist()
+                    optimize_posture(reference_robot, reference_measure, q, options).q
+                ).tolist()
             out[key] = record
     return out
 
@@ -160,8 +169,10 @@ def same_basin(record: Dict[str, Any], reference: Dict[str, Any]) -> bool:
     optimum: each measure, started at the other's optimum, descends to its own (within
     SAME_OPTIMUM_TOLERANCE). An estimate that only shifts the optimum passes; one whose descent ends at
     another local optimum, or whose model loses or gains the optimum, does not."""
-    return bool(np.linalg.norm(np.subtract(record["basin_q"], record["q"])) < SAME_OPTIMUM_TOLERANCE and
-                np.linalg.norm(np.subtract(record["reference_basin_q"], reference["q"])) < SAME_OPTIMUM_TOLERANCE)
+    return bool(
+        np.linalg.norm(np.subtract(record["basin_q"], record["q"])) < SAME_OPTIMUM_TOLERANCE
+        and np.linalg.norm(np.subtract(record["reference_basin_q"], reference["q"])) < SAME_OPTIMUM_TOLERANCE
+    )
 
 
 def sample_start_configurations(config: StudyConfig, count: int, rng: np.random.Generator) -> List[np.ndarray]:
@@ -196,8 +207,14 @@ def summarize(values: Sequence[float]) -> Dict[str, float]:
     """mean, std (sample, ddof=1), median, min, max, count of the finite values."""
     a = np.asarray([v for v in values if np.isfinite(v)], dtype=float)
     if a.size == 0:
-        return {"mean": float("nan"), "std": float("nan"), "median": float("nan"), "min": float("nan"),
-                "max": float("nan"), "count": 0}
+        return {
+            "mean": float("nan"),
+            "std": float("nan"),
+            "median": float("nan"),
+            "min": float("nan"),
+            "max": float("nan"),
+            "count": 0,
+        }
     return {
         "mean": float(a.mean()),
         "std": float(a.std(ddof=1)) if a.size > 1 else 0.0,

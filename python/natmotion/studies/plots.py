@@ -35,21 +35,39 @@ def bulk_range(values: Sequence[float], share: float = 0.98, pad: float = 0.08) 
     return low - pad * span, high + pad * span
 
 
-def draw_sorted_curves(ax, curves: Sequence[tuple], ylabel: str, title: str, xlabel: str = "trial (sorted)",
-                       ylim: Optional[tuple] = None, digits: int = 1) -> None:
+def draw_sorted_curves(
+    ax,
+    curves: Sequence[tuple],
+    ylabel: str,
+    title: str,
+    xlabel: str = "trial (sorted)",
+    ylim: Optional[tuple] = None,
+    digits: int = 1,
+) -> None:
     """One sorted curve per (label, values) on ``ax``; with ylim, values outside are clipped and counted on the plot."""
     clipped = total = 0
     for label, values in curves:
         v = np.sort(np.asarray([x for x in values if np.isfinite(x)], dtype=float))
-        ax.plot(np.arange(1, v.size + 1), v, label=f"{label} (mean {v.mean():.{digits}f}, median {np.median(v):.{digits}f})"
-                if v.size else label)
+        ax.plot(
+            np.arange(1, v.size + 1),
+            v,
+            label=f"{label} (mean {v.mean():.{digits}f}, median {np.median(v):.{digits}f})" if v.size else label,
+        )
         if ylim is not None:
             clipped += int(np.sum((v < ylim[0]) | (v > ylim[1])))
             total += v.size
     if ylim is not None:
         ax.set_ylim(*ylim)
-        ax.text(0.99, 0.02, f"{clipped} of {total} values (poses x curves) outside the range shown", ha="right",
-                transform=ax.transAxes, va="bottom", fontsize=7, color="0.3")
+        ax.text(
+            0.99,
+            0.02,
+            f"{clipped} of {total} values (poses x curves) outside the range shown",
+            ha="right",
+            transform=ax.transAxes,
+            va="bottom",
+            fontsize=7,
+            color="0.3",
+        )
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel, fontsize=8)
     ax.set_title(title, fontsize=9)
@@ -57,8 +75,15 @@ def draw_sorted_curves(ax, curves: Sequence[tuple], ylabel: str, title: str, xla
     ax.legend(fontsize=7)
 
 
-def plot_sorted_curves(curves: Sequence[tuple], ylabel: str, title: str, out_png: PathLike,
-                       xlabel: str = "trial (sorted)", ylim: Optional[tuple] = None, digits: int = 1) -> Path:
+def plot_sorted_curves(
+    curves: Sequence[tuple],
+    ylabel: str,
+    title: str,
+    out_png: PathLike,
+    xlabel: str = "trial (sorted)",
+    ylim: Optional[tuple] = None,
+    digits: int = 1,
+) -> Path:
     """draw_sorted_curves() alone in a figure."""
     fig, ax = subplots(6.4, 4.2)
     draw_sorted_curves(ax, curves, ylabel, title, xlabel, ylim, digits)
@@ -75,8 +100,16 @@ def plot_postures(robot, postures: Sequence[tuple], title: str, out_png: PathLik
     half = 0.55 * max(np.ptp(allp, axis=0).max(), 0.2)
     for ax, (i, j), view in zip(axes, ((0, 2), (0, 1)), ("front view (x-z)", "top view (x-y)")):
         for k, (label, p, colour) in enumerate(points):
-            ax.plot(p[:, i], p[:, j], "-", color=colour, linewidth=7 - 1.5 * min(k, 2), alpha=0.85,
-                    solid_capstyle="round", label=label)
+            ax.plot(
+                p[:, i],
+                p[:, j],
+                "-",
+                color=colour,
+                linewidth=7 - 1.5 * min(k, 2),
+                alpha=0.85,
+                solid_capstyle="round",
+                label=label,
+            )
             ax.plot(p[1:-1, i], p[1:-1, j], "o", color="k", markersize=3)
         tool = points[0][1][-1]
         ax.plot([tool[i]], [tool[j]], "*", color="k", markersize=12, label="tool point (fixed)")
@@ -111,19 +144,35 @@ def plot_sweep(sweep, info, joint_name: str, config, out_png: PathLike) -> Path:
     fig, (top, bottom) = subplots(6.4, 6.0, 2, 1, sharex=True)
     angles = np.asarray([wrap_angle(a) for a in sweep["joint_value"]])
     low, high = info["joint_range_rad"]
-    panels = ((top, "det_lambda_v", "mass_minima", "tab:blue", "mass measure det(Lambda_v) [kg^3]"),
-              (bottom, "c_friction", "friction_minima", "tab:red",
-               f"friction measure c_f (15) [N^2]\n(s = {100 * config.speed:g} cm/s, beta = {config.beta:g} s/rad)"))
+    panels = (
+        (top, "det_lambda_v", "mass_minima", "tab:blue", "mass measure det(Lambda_v) [kg^3]"),
+        (
+            bottom,
+            "c_friction",
+            "friction_minima",
+            "tab:red",
+            f"friction measure c_f (15) [N^2]\n(s = {100 * config.speed:g} cm/s, beta = {config.beta:g} s/rad)",
+        ),
+    )
     for ax, key, minima, colour, label in panels:
         x, y = _loop_line(angles, np.asarray(sweep[key]))
         ax.plot(x, y, "-", color=colour, linewidth=1.2)
         for m in info[minima]:
-            ax.plot(m["angle_rad"], m["value"], "*" if m["global"] else "v", color="k",
-                    markersize=10 if m["global"] else 5)
+            ax.plot(
+                m["angle_rad"], m["value"], "*" if m["global"] else "v", color="k", markersize=10 if m["global"] else 5
+            )
         for name, marker, c in (("mass_optimum", "o", "tab:blue"), ("friction_optimum", "s", "tab:red")):
             d = info["descents"][name]
-            ax.plot(d["angle_rad"], d[key], marker, markerfacecolor="none", markeredgecolor=c, markersize=10,
-                    markeredgewidth=2, label=f"{name.replace('_', ' ')} of the study's descent")
+            ax.plot(
+                d["angle_rad"],
+                d[key],
+                marker,
+                markerfacecolor="none",
+                markeredgecolor=c,
+                markersize=10,
+                markeredgewidth=2,
+                label=f"{name.replace('_', ' ')} of the study's descent",
+            )
         for side in ((-np.pi, low), (high, np.pi)):
             ax.axvspan(*side, color="0.85", zorder=0)
         ax.axvline(info["start_angle_rad"], color="0.4", linestyle=":", linewidth=1)
@@ -139,8 +188,11 @@ def plot_sweep(sweep, info, joint_name: str, config, out_png: PathLike) -> Path:
     top.legend(handles=handles, fontsize=6, loc="best")
     bottom.set_xlim(-np.pi, np.pi)
     bottom.set_xlabel(f"angle of joint {info['joint'] + 1} ({joint_name}) [rad], wrapped to (-pi, pi]")
-    top.set_title(f"Measures along the self-motion loop of trial {info['pose_trial']} (Fig. 5b), beta {config.beta:g} "
-                  f"s/rad\ndescents: {run_label(config)}; the loop ignores the limits", fontsize=9)
+    top.set_title(
+        f"Measures along the self-motion loop of trial {info['pose_trial']} (Fig. 5b), beta {config.beta:g} "
+        f"s/rad\ndescents: {run_label(config)}; the loop ignores the limits",
+        fontsize=9,
+    )
     return save(fig, out_png)
 
 
@@ -152,15 +204,29 @@ def plot_uncertainty(kind: str, rows, summary, config, out_png: PathLike) -> Pat
     fig, (left, right) = subplots(9.0, 4.2, 1, 2)
     what = "true friction magnitude F [N]" if kind == "friction" else "true largest principal mass [kg]"
     ylabel = f"increase of the {what}\nat the estimate's optimum over the true-model optimum [%]"
-    draw_sorted_curves(left, [("all estimates", values)], ylabel, f"all {len(values)} estimates\n",
-                       xlabel="estimate (sorted)", digits=3)
+    draw_sorted_curves(
+        left,
+        [("all estimates", values)],
+        ylabel,
+        f"all {len(values)} estimates\n",
+        xlabel="estimate (sorted)",
+        digits=3,
+    )
     other = 100.0 * summary[f"{kind}_other_basin_fraction"]
-    draw_sorted_curves(right, [("same basin", same)], ylabel,
-                       f"{len(same)} estimates in the true optimum's basin\n({other:.1f} % ended in another basin)",
-                       xlabel="estimate (sorted)", digits=3)
+    draw_sorted_curves(
+        right,
+        [("same basin", same)],
+        ylabel,
+        f"{len(same)} estimates in the true optimum's basin\n({other:.1f} % ended in another basin)",
+        xlabel="estimate (sorted)",
+        digits=3,
+    )
     paper = "(Fig. 6)" if kind == "friction" else "(no figure in the paper; its earlier work reports small effects)"
-    fig.suptitle(f"Optimizing with an estimated {kind} model, {100 * summary['relative_std']:g} % std {paper}\n"
-                 f"{summary['poses']} pose(s) x {summary['trials']} estimates, {run_label(config)}", fontsize=9)
+    fig.suptitle(
+        f"Optimizing with an estimated {kind} model, {100 * summary['relative_std']:g} % std {paper}\n"
+        f"{summary['poses']} pose(s) x {summary['trials']} estimates, {run_label(config)}",
+        fontsize=9,
+    )
     return save(fig, out_png)
 
 
@@ -171,48 +237,92 @@ def study_figures(result, out_dir: PathLike) -> List[str]:
     config = result.config
     written: List[Path] = []
     if name == "workspace":
-        written.append(plot_sorted_curves(
-            [("largest principal EE mass", [r["mass_reduction_pct"] for r in rows]),
-             ("friction force magnitude F", [r["friction_reduction_pct"] for r in rows])],
-            "reduction from local max to local min posture [%]",
-            f"Workspace study, {len(rows)} poses (Fig. 2)\n{run_label(config)}", out / "workspace_reductions.png"))
+        written.append(
+            plot_sorted_curves(
+                [
+                    ("largest principal EE mass", [r["mass_reduction_pct"] for r in rows]),
+                    ("friction force magnitude F", [r["friction_reduction_pct"] for r in rows]),
+                ],
+                "reduction from local max to local min posture [%]",
+                f"Workspace study, {len(rows)} poses (Fig. 2)\n{run_label(config)}",
+                out / "workspace_reductions.png",
+            )
+        )
         robot = config.robot.load()
         pose = s["figure_pose"]["trial"]
         r = rows[pose]
-        written.append(plot_postures(
-            robot,
-            [("start", r["q0"], "0.6"), ("local minimum mass", r["mass_min_q"], "tab:green"),
-             ("local maximum mass", r["mass_max_q"], "tab:red")],
-            f"Trial {pose} (median mass reduction, {r['mass_reduction_pct']:.1f} %): largest principal mass "
-            f"{r['mass_min_largest_mass']:.2f} kg at the minimum, {r['mass_max_largest_mass']:.2f} kg at the maximum "
-            f"(Fig. 1)\n{run_label(config)}", out / "workspace_postures.png"))
+        written.append(
+            plot_postures(
+                robot,
+                [
+                    ("start", r["q0"], "0.6"),
+                    ("local minimum mass", r["mass_min_q"], "tab:green"),
+                    ("local maximum mass", r["mass_max_q"], "tab:red"),
+                ],
+                f"Trial {pose} (median mass reduction, {r['mass_reduction_pct']:.1f} %): largest principal mass "
+                f"{r['mass_min_largest_mass']:.2f} kg at the minimum, {r['mass_max_largest_mass']:.2f} kg at the maximum "
+                f"(Fig. 1)\n{run_label(config)}",
+                out / "workspace_postures.png",
+            )
+        )
     elif name == "tradeoff":
         labels = result.extra["objectives"]
         mixes = labels[1:-1]
-        for quantity, panel, x, what in (("mass", "4a", "m", "m: largest principal mass [kg]"),
-                                         ("friction", "4b", "F", "F: friction magnitude [N]")):
-            curves = [(label.replace("_", " / "), [r[f"{label}_{quantity}_change_pct"] for r in rows]) for label in mixes]
-            written.append(plot_sorted_curves(
-                curves,
-                f"change, weighted solution w vs pure {quantity} optimum\n100 ({x}_w - {x}_opt) / {x}_w [%], {what}",
-                f"Trade-off: {quantity} (Fig. {panel}), {len(rows)} poses\n{run_label(config)}",
-                out / f"tradeoff_{quantity}.png", ylim=bulk_range([v for _, values in curves for v in values])))
-        written.append(plot_sorted_curves(
-            [("|q_mass_opt - q_friction_opt|", [r["mass_friction_joint_distance"] for r in rows])],
-            "L2 joint distance [rad]", f"Distance between mass and friction optima (Fig. 5a)\n{run_label(config)}",
-            out / "tradeoff_distance.png", digits=3))
+        for quantity, panel, x, what in (
+            ("mass", "4a", "m", "m: largest principal mass [kg]"),
+            ("friction", "4b", "F", "F: friction magnitude [N]"),
+        ):
+            curves = [
+                (label.replace("_", " / "), [r[f"{label}_{quantity}_change_pct"] for r in rows]) for label in mixes
+            ]
+            written.append(
+                plot_sorted_curves(
+                    curves,
+                    f"change, weighted solution w vs pure {quantity} optimum\n100 ({x}_w - {x}_opt) / {x}_w [%], {what}",
+                    f"Trade-off: {quantity} (Fig. {panel}), {len(rows)} poses\n{run_label(config)}",
+                    out / f"tradeoff_{quantity}.png",
+                    ylim=bulk_range([v for _, values in curves for v in values]),
+                )
+            )
+        written.append(
+            plot_sorted_curves(
+                [("|q_mass_opt - q_friction_opt|", [r["mass_friction_joint_distance"] for r in rows])],
+                "L2 joint distance [rad]",
+                f"Distance between mass and friction optima (Fig. 5a)\n{run_label(config)}",
+                out / "tradeoff_distance.png",
+                digits=3,
+            )
+        )
         robot = config.robot.load()
-        written.append(plot_sweep(result.extra["sweep"], s["sweep"], robot.joint_names[s["sweep"]["joint"]], config,
-                                  out / "tradeoff_sweep.png"))
+        written.append(
+            plot_sweep(
+                result.extra["sweep"],
+                s["sweep"],
+                robot.joint_names[s["sweep"]["joint"]],
+                config,
+                out / "tradeoff_sweep.png",
+            )
+        )
         figure = s["postures_figure"]
         o = result.raw[figure["pose_trial"]]
-        written.append(plot_postures(
-            robot,
-            [("mass optimum", o[labels[0]]["q"], "tab:red"), ("friction optimum", o[labels[-1]]["q"], "tab:green"),
-             (figure["balanced_weighting"].replace("_", " / "), o[figure["balanced_weighting"]]["q"], "tab:blue")],
-            f"Trial {figure['pose_trial']} (median distance between the optima, "
-            f"{figure['mass_friction_joint_distance_rad']:.2f} rad): mass and friction optima and the trade-off "
-            f"(Fig. 3)\n{run_label(config)}", out / "tradeoff_postures.png"))
+        written.append(
+            plot_postures(
+                robot,
+                [
+                    ("mass optimum", o[labels[0]]["q"], "tab:red"),
+                    ("friction optimum", o[labels[-1]]["q"], "tab:green"),
+                    (
+                        figure["balanced_weighting"].replace("_", " / "),
+                        o[figure["balanced_weighting"]]["q"],
+                        "tab:blue",
+                    ),
+                ],
+                f"Trial {figure['pose_trial']} (median distance between the optima, "
+                f"{figure['mass_friction_joint_distance_rad']:.2f} rad): mass and friction optima and the trade-off "
+                f"(Fig. 3)\n{run_label(config)}",
+                out / "tradeoff_postures.png",
+            )
+        )
     elif name == "uncertainty":
         for kind in ("friction", "inertia"):
             if any(r["kind"] == kind for r in rows):

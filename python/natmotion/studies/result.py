@@ -22,15 +22,21 @@ def reduction_pct(at_max: float, at_min: float) -> float:
 def describe_status(counts: Dict[str, Dict[str, int]], names: Optional[Dict[str, str]] = None) -> str:
     """Per run, how many optimizations ended with each status: "mass_min converged 900, joint_limit 100; ..."."""
     names = names or {}
-    return "; ".join(f"{names.get(label, label)} " + ", ".join(f"{status} {k}" for status, k in by_status.items())
-                     for label, by_status in counts.items())
+    return "; ".join(
+        f"{names.get(label, label)} " + ", ".join(f"{status} {k}" for status, k in by_status.items())
+        for label, by_status in counts.items()
+    )
 
 
 def describe_timing(timing: Dict[str, Any]) -> str:
     """The optimizations, the wall time of the run and the CPU time per optimization from the jobs' own times."""
-    return (f"{timing['optimizations']} optimizations in {timing['wall_s']:.1f} s, {timing['cpu_per_optimization_ms']:.1f} "
-            "ms of CPU per optimization (the jobs' own times)" +
-            "".join(f"; {method} {m['cpu_per_optimization_ms']:.1f} ms" for method, m in timing.get("per_method", {}).items()))
+    return (
+        f"{timing['optimizations']} optimizations in {timing['wall_s']:.1f} s, {timing['cpu_per_optimization_ms']:.1f} "
+        "ms of CPU per optimization (the jobs' own times)"
+        + "".join(
+            f"; {method} {m['cpu_per_optimization_ms']:.1f} ms" for method, m in timing.get("per_method", {}).items()
+        )
+    )
 
 
 @dataclass
@@ -45,8 +51,10 @@ class StudyResult:
     def write(self, out_dir: str, plots: bool = True) -> List[str]:
         """summary.json, trials.csv and (with plots) the study's PNG figures; returns the paths written."""
         os.makedirs(out_dir, exist_ok=True)
-        written = [write_json(os.path.join(out_dir, "summary.json"), self.summary),
-                   write_rows(os.path.join(out_dir, "trials.csv"), self.rows)]
+        written = [
+            write_json(os.path.join(out_dir, "summary.json"), self.summary),
+            write_rows(os.path.join(out_dir, "trials.csv"), self.rows),
+        ]
         if plots:
             from .plots import study_figures
 
@@ -82,6 +90,12 @@ def write_rows(path: str, rows: List[Dict[str, Any]]) -> str:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         for row in rows:
-            writer.writerow({k: ";".join(f"{x:.12g}" for x in v) if isinstance(v, (list, tuple)) else
-                             (f"{v:.12g}" if isinstance(v, float) else v) for k, v in row.items()})
+            writer.writerow(
+                {
+                    k: ";".join(f"{x:.12g}" for x in v)
+                    if isinstance(v, (list, tuple))
+                    else (f"{v:.12g}" if isinstance(v, float) else v)
+                    for k, v in row.items()
+                }
+            )
     return path

@@ -35,8 +35,10 @@ class Progress:
             left = elapsed / self.done * (self.total - self.done) if self.done else 0.0
             width = 30
             filled = int(width * self.done / max(self.total, 1))
-            self.stream.write(f"\r{self.label} [{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total} "
-                              f"{100.0 * self.done / max(self.total, 1):5.1f}%  {elapsed:6.1f} s, ~{left:5.1f} s left")
+            self.stream.write(
+                f"\r{self.label} [{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total} "
+                f"{100.0 * self.done / max(self.total, 1):5.1f}%  {elapsed:6.1f} s, ~{left:5.1f} s left"
+            )
             if self.done == self.total:
                 self.stream.write("\n")
             self.stream.flush()
@@ -47,7 +49,9 @@ def default_workers() -> int:
 
 
 @contextlib.contextmanager
-def executor_for(workers: Optional[int] = None, scheduler: Optional[str] = None) -> Iterator[concurrent.futures.Executor]:
+def executor_for(
+    workers: Optional[int] = None, scheduler: Optional[str] = None
+) -> Iterator[concurrent.futures.Executor]:
     """A process pool of ``workers`` processes (default: all cores), or, with ``scheduler``, an executor
     on the Dask distributed cluster at that address (needs the ``natmotion[dask]`` extra)."""
     if scheduler is not None:
@@ -73,9 +77,13 @@ def timed(function: Callable[[Dict[str, Any]], Dict[str, Any]], job: Dict[str, A
     return result
 
 
-def run_jobs(function: Callable[[Dict[str, Any]], Dict[str, Any]], jobs: Sequence[Dict[str, Any]],
-             executor: Optional[concurrent.futures.Executor] = None, label: str = "study",
-             progress: Optional[bool] = None) -> List[Dict[str, Any]]:
+def run_jobs(
+    function: Callable[[Dict[str, Any]], Dict[str, Any]],
+    jobs: Sequence[Dict[str, Any]],
+    executor: Optional[concurrent.futures.Executor] = None,
+    label: str = "study",
+    progress: Optional[bool] = None,
+) -> List[Dict[str, Any]]:
     """function(job) for every job, results in job order, each with its "job_time" (see timed). Without an
     executor, a process pool over all cores is created for the call."""
     if executor is None:
@@ -97,6 +105,13 @@ def timing_summary(outputs: Sequence[Dict[str, Any]], wall_s: float, optimizatio
     job_wall = float(sum(o["job_time"]["wall_s"] for o in outputs))
     job_cpu = float(sum(o["job_time"]["cpu_s"] for o in outputs))
     per = 1e3 / max(optimizations, 1)
-    return {"wall_s": wall_s, "jobs": len(outputs), "optimizations": optimizations, "job_wall_s": job_wall,
-            "job_cpu_s": job_cpu, "wall_per_optimization_ms": per * job_wall, "cpu_per_optimization_ms": per * job_cpu,
-            "concurrency": job_wall / wall_s if wall_s > 0 else float("nan")}
+    return {
+        "wall_s": wall_s,
+        "jobs": len(outputs),
+        "optimizations": optimizations,
+        "job_wall_s": job_wall,
+        "job_cpu_s": job_cpu,
+        "wall_per_optimization_ms": per * job_wall,
+        "cpu_per_optimization_ms": per * job_cpu,
+        "concurrency": job_wall / wall_s if wall_s > 0 else float("nan"),
+    }

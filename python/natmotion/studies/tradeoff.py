@@ -17,8 +17,17 @@ from typing import Any, Dict, Optional
 import numpy as np
 
 from .config import StudyConfig
-from .optimize import (Objective, cached_robot, evaluate, run_job, sample_start_configurations, status_counts, summarize,
-                       true_measures, typical_trial)
+from .optimize import (
+    Objective,
+    cached_robot,
+    evaluate,
+    run_job,
+    sample_start_configurations,
+    status_counts,
+    summarize,
+    true_measures,
+    typical_trial,
+)
 from .result import StudyResult, reduction_pct
 from .runner import run_jobs, timing_summary
 from .self_motion import sweep, wrap_angle
@@ -56,8 +65,14 @@ def _balanced(chosen) -> Objective:
     return min(chosen[1:-1] or chosen, key=lambda o: abs(o.mass - 0.5))
 
 
-def run_tradeoff(config: StudyConfig, executor=None, progress: Optional[bool] = None, sweep_joint: int = 2,
-                 sweep_samples: int = 721, mass_weights=MASS_WEIGHTS) -> StudyResult:
+def run_tradeoff(
+    config: StudyConfig,
+    executor=None,
+    progress: Optional[bool] = None,
+    sweep_joint: int = 2,
+    sweep_samples: int = 721,
+    mass_weights=MASS_WEIGHTS,
+) -> StudyResult:
     chosen = objectives(mass_weights)
     robot = cached_robot(config.robot)
     if not (0 <= sweep_joint < robot.dof):
@@ -74,17 +89,25 @@ def run_tradeoff(config: StudyConfig, executor=None, progress: Optional[bool] = 
         row: Dict[str, Any] = {"trial": o["index"]}
         for objective in chosen:
             r = o[objective.label]
-            row[f"{objective.label}_mass_increase_pct"] = 100.0 * (r["largest_mass"] / o[pure_mass]["largest_mass"] - 1.0)
+            row[f"{objective.label}_mass_increase_pct"] = 100.0 * (
+                r["largest_mass"] / o[pure_mass]["largest_mass"] - 1.0
+            )
             row[f"{objective.label}_friction_increase_pct"] = 100.0 * (
-                r["friction_force"] / o[pure_friction]["friction_force"] - 1.0)
-            row[f"{objective.label}_mass_change_pct"] = paper_change_pct(r["largest_mass"], o[pure_mass]["largest_mass"])
+                r["friction_force"] / o[pure_friction]["friction_force"] - 1.0
+            )
+            row[f"{objective.label}_mass_change_pct"] = paper_change_pct(
+                r["largest_mass"], o[pure_mass]["largest_mass"]
+            )
             row[f"{objective.label}_friction_change_pct"] = paper_change_pct(
-                r["friction_force"], o[pure_friction]["friction_force"])
+                r["friction_force"], o[pure_friction]["friction_force"]
+            )
             row[f"{objective.label}_largest_mass"] = r["largest_mass"]
             row[f"{objective.label}_friction_force"] = r["friction_force"]
             row[f"{objective.label}_converged"] = r["converged"]
             row[f"{objective.label}_at_joint_limit"] = r["at_joint_limit"]
-        row["mass_friction_joint_distance"] = float(np.linalg.norm(np.subtract(o[pure_mass]["q"], o[pure_friction]["q"])))
+        row["mass_friction_joint_distance"] = float(
+            np.linalg.norm(np.subtract(o[pure_mass]["q"], o[pure_friction]["q"]))
+        )
         row["q0"] = o["q0"]
         rows.append(row)
     weighting = {}
@@ -100,13 +123,18 @@ def run_tradeoff(config: StudyConfig, executor=None, progress: Optional[bool] = 
             "not_converged": sum(not r[f"{objective.label}_converged"] for r in rows),
             "status": status_counts(outputs, [objective.label])[objective.label],
         }
-    sweep_trial, sweep_reason, sweep_data = _choose_sweep(config, robot, starts, _sweep_candidates(
-        outputs, pure_mass, pure_friction), sweep_joint, sweep_samples)
-    descents = {name: {"angle_rad": wrap_angle(outputs[sweep_trial][label]["q"][sweep_joint]),
-                       "det_lambda_v": -1.0 / outputs[sweep_trial][label]["c_mass"],
-                       "c_friction": outputs[sweep_trial][label]["c_friction"],
-                       "at_joint_limit": outputs[sweep_trial][label]["at_joint_limit"]}
-                for name, label in (("mass_optimum", pure_mass), ("friction_optimum", pure_friction))}
+    sweep_trial, sweep_reason, sweep_data = _choose_sweep(
+        config, robot, starts, _sweep_candidates(outputs, pure_mass, pure_friction), sweep_joint, sweep_samples
+    )
+    descents = {
+        name: {
+            "angle_rad": wrap_angle(outputs[sweep_trial][label]["q"][sweep_joint]),
+            "det_lambda_v": -1.0 / outputs[sweep_trial][label]["c_mass"],
+            "c_friction": outputs[sweep_trial][label]["c_friction"],
+            "at_joint_limit": outputs[sweep_trial][label]["at_joint_limit"],
+        }
+        for name, label in (("mass_optimum", pure_mass), ("friction_optimum", pure_friction))
+    }
     balanced = _balanced(chosen)
     posture_trial = typical_trial([r["mass_friction_joint_distance"] for r in rows])
     summary = {
@@ -114,22 +142,30 @@ def run_tradeoff(config: StudyConfig, executor=None, progress: Optional[bool] = 
         "trials": len(rows),
         "weightings": weighting,
         "mass_friction_joint_distance_rad": summarize([r["mass_friction_joint_distance"] for r in rows]),
-        "sweep": {"joint": sweep_joint, "joint_name": robot.joint_names[sweep_joint], "pose_trial": sweep_trial,
-                  "pose_choice": sweep_reason,
-                  "closed_loop": sweep_data["closed"],
-                  "samples": len(sweep_data["joint_value"]),
-                  "joint_range_rad": [float(robot.lower_limits[sweep_joint]), float(robot.upper_limits[sweep_joint])],
-                  "start_angle_rad": wrap_angle(sweep_data["start_joint_value"]),
-                  "descents": descents,
-                  "det_lambda_v_range": [float(np.min(sweep_data["det_lambda_v"])), float(np.max(sweep_data["det_lambda_v"]))],
-                  "c_friction_range": [float(np.min(sweep_data["c_friction"])), float(np.max(sweep_data["c_friction"]))],
-                  "mass_minima": loop_minima(sweep_data["joint_value"], sweep_data["det_lambda_v"], sweep_data["closed"]),
-                  "friction_minima": loop_minima(sweep_data["joint_value"], sweep_data["c_friction"],
-                                                 sweep_data["closed"])},
-        "postures_figure": {"pose_trial": posture_trial, "balanced_weighting": balanced.label,
-                            "mass_friction_joint_distance_rad": rows[posture_trial]["mass_friction_joint_distance"],
-                            "choice": "the trial whose joint distance between the mass and friction optima is "
-                                      "nearest the median"},
+        "sweep": {
+            "joint": sweep_joint,
+            "joint_name": robot.joint_names[sweep_joint],
+            "pose_trial": sweep_trial,
+            "pose_choice": sweep_reason,
+            "closed_loop": sweep_data["closed"],
+            "samples": len(sweep_data["joint_value"]),
+            "joint_range_rad": [float(robot.lower_limits[sweep_joint]), float(robot.upper_limits[sweep_joint])],
+            "start_angle_rad": wrap_angle(sweep_data["start_joint_value"]),
+            "descents": descents,
+            "det_lambda_v_range": [
+                float(np.min(sweep_data["det_lambda_v"])),
+                float(np.max(sweep_data["det_lambda_v"])),
+            ],
+            "c_friction_range": [float(np.min(sweep_data["c_friction"])), float(np.max(sweep_data["c_friction"]))],
+            "mass_minima": loop_minima(sweep_data["joint_value"], sweep_data["det_lambda_v"], sweep_data["closed"]),
+            "friction_minima": loop_minima(sweep_data["joint_value"], sweep_data["c_friction"], sweep_data["closed"]),
+        },
+        "postures_figure": {
+            "pose_trial": posture_trial,
+            "balanced_weighting": balanced.label,
+            "mass_friction_joint_distance_rad": rows[posture_trial]["mass_friction_joint_distance"],
+            "choice": "the trial whose joint distance between the mass and friction optima is nearest the median",
+        },
         "parameters": config.to_dict(),
         "definitions": {
             "mass_increase_pct": "100 (m_w / m_mass_opt - 1), m = largest eigenvalue of Lambda_v [kg] (Fig. 4a)",
@@ -138,13 +174,14 @@ def run_tradeoff(config: StudyConfig, executor=None, progress: Optional[bool] = 
             "friction_change_pct": "Fig. 4b's convention: 100 (F_w - F_friction_opt) / F_w",
             "mass_friction_joint_distance_rad": "|q_mass_opt - q_friction_opt|_2 (Fig. 5a)",
             "sweep": "both measures along the self-motion loop of one pose (Fig. 5b), joint limits not applied: "
-                     "the mass measure det(Lambda_v) = -1 / c_mass [kg^3] (the same optima as (8)) and c_f (15) "
-                     "[N^2]; *_minima are the strict local minima along the loop, angles wrapped to (-pi, pi]",
+            "the mass measure det(Lambda_v) = -1 / c_mass [kg^3] (the same optima as (8)) and c_f (15) "
+            "[N^2]; *_minima are the strict local minima along the loop, angles wrapped to (-pi, pi]",
         },
         "timing": timing_summary(outputs, wall, len(rows) * len(chosen)),
     }
-    return StudyResult("tradeoff", config, summary, rows, outputs,
-                       extra={"sweep": sweep_data, "objectives": [o.label for o in chosen]})
+    return StudyResult(
+        "tradeoff", config, summary, rows, outputs, extra={"sweep": sweep_data, "objectives": [o.label for o in chosen]}
+    )
 
 
 #: Fig. 5b: how many candidate poses may be traced to find one whose loop turns the joint a full circle.
@@ -162,8 +199,11 @@ def _sweep_candidates(outputs, pure_mass: str, pure_friction: str):
         better = o[pure_mass]["c_friction"] < o[pure_friction]["c_friction"]
         at_limit = o[pure_mass]["at_joint_limit"] or o[pure_friction]["at_joint_limit"]
         groups[0 if better and not at_limit else 1 if better else 2].append(o["index"])
-    reasons = (f"{what} and neither optimum is at a joint limit", f"{what} and an optimum is at a joint limit",
-               "the friction measure is not lower at the mass optimum")
+    reasons = (
+        f"{what} and neither optimum is at a joint limit",
+        f"{what} and an optimum is at a joint limit",
+        "the friction measure is not lower at the mass optimum",
+    )
     return [(trial, reason) for group, reason in zip(groups, reasons) for trial in group]
 
 
@@ -195,8 +235,11 @@ def loop_minima(angles, values, closed: bool):
         before = np.concatenate([[-np.inf], v[:-1]])
         after = np.concatenate([v[1:], [-np.inf]])
     lowest = int(np.argmin(v))
-    return [{"angle_rad": wrap_angle(angles[i]), "value": float(v[i]), "global": bool(i == lowest)}
-            for i in range(v.size) if v[i] < before[i] and v[i] < after[i]]
+    return [
+        {"angle_rad": wrap_angle(angles[i]), "value": float(v[i]), "global": bool(i == lowest)}
+        for i in range(v.size)
+        if v[i] < before[i] and v[i] < after[i]
+    ]
 
 
 def self_motion_sweep(config: StudyConfig, robot, q0, joint: int, samples: int) -> Dict[str, Any]:

@@ -26,8 +26,16 @@ from typing import Any, Dict, List, Optional
 import numpy as np
 
 from .config import StudyConfig
-from .optimize import (SAME_OPTIMUM_TOLERANCE, Objective, cached_robot, run_job, same_basin, sample_start_configurations,
-                       status_counts, summarize)
+from .optimize import (
+    SAME_OPTIMUM_TOLERANCE,
+    Objective,
+    cached_robot,
+    run_job,
+    same_basin,
+    sample_start_configurations,
+    status_counts,
+    summarize,
+)
 from .result import StudyResult
 from .runner import run_jobs, timing_summary
 
@@ -58,8 +66,9 @@ def perturb_inertials(urdf: str, rng: np.random.Generator, relative_std: float =
         inertia = inertial.find("inertia")
         if inertia is not None:
             g = {k: float(inertia.get(k, "0")) for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
-            tensor = np.array([[g["ixx"], g["ixy"], g["ixz"]], [g["ixy"], g["iyy"], g["iyz"]],
-                               [g["ixz"], g["iyz"], g["izz"]]])
+            tensor = np.array(
+                [[g["ixx"], g["ixy"], g["ixz"]], [g["ixy"], g["iyy"], g["iyz"]], [g["ixz"], g["iyz"], g["izz"]]]
+            )
             moments, axes = np.linalg.eigh(tensor)
             for _ in range(1000):
                 new = moments * (1.0 + relative_std * rng.standard_normal(3))
@@ -68,14 +77,26 @@ def perturb_inertials(urdf: str, rng: np.random.Generator, relative_std: float =
             else:
                 new = moments
             t = axes @ np.diag(new) @ axes.T
-            for key, (i, j) in {"ixx": (0, 0), "ixy": (0, 1), "ixz": (0, 2), "iyy": (1, 1), "iyz": (1, 2),
-                                "izz": (2, 2)}.items():
+            for key, (i, j) in {
+                "ixx": (0, 0),
+                "ixy": (0, 1),
+                "ixz": (0, 2),
+                "iyy": (1, 1),
+                "iyz": (1, 2),
+                "izz": (2, 2),
+            }.items():
                 inertia.set(key, repr(float(t[i, j])))
     return ET.tostring(root, encoding="unicode")
 
 
-def run_uncertainty(config: StudyConfig, poses: int = 100, executor=None, progress: Optional[bool] = None,
-                    kinds=KINDS, relative_std: float = 0.1) -> StudyResult:
+def run_uncertainty(
+    config: StudyConfig,
+    poses: int = 100,
+    executor=None,
+    progress: Optional[bool] = None,
+    kinds=KINDS,
+    relative_std: float = 0.1,
+) -> StudyResult:
     """config.trials estimates for each of ``poses`` random poses, for each kind in ``kinds``."""
     for kind in kinds:
         if kind not in KINDS:
@@ -95,13 +116,22 @@ def run_uncertainty(config: StudyConfig, poses: int = 100, executor=None, progre
             objectives.append(Objective("friction_true", friction=1.0))
             for t in range(config.trials):
                 tau = config.tau_max * (1.0 + relative_std * rng.standard_normal(dof))
-                objectives.append(Objective(f"friction_{t}", friction=1.0, tau_max=tuple(np.abs(tau)),
-                                            basin_reference="friction_true"))
+                objectives.append(
+                    Objective(
+                        f"friction_{t}", friction=1.0, tau_max=tuple(np.abs(tau)), basin_reference="friction_true"
+                    )
+                )
         if "inertia" in kinds:
             objectives.append(Objective("inertia_true", mass=1.0))
             for t in range(config.trials):
-                objectives.append(Objective(f"inertia_{t}", mass=1.0, urdf=perturb_inertials(robot_urdf, rng, relative_std),
-                                            basin_reference="inertia_true"))
+                objectives.append(
+                    Objective(
+                        f"inertia_{t}",
+                        mass=1.0,
+                        urdf=perturb_inertials(robot_urdf, rng, relative_std),
+                        basin_reference="inertia_true",
+                    )
+                )
         jobs.append({"config": config, "q0": q, "objectives": objectives, "index": i})
     t0 = time.perf_counter()
     outputs = run_jobs(run_job, jobs, executor, label=f"uncertainty ({config.method})", progress=progress)
@@ -113,17 +143,26 @@ def run_uncertainty(config: StudyConfig, poses: int = 100, executor=None, progre
             true = o[f"{kind}_true"]
             for t in range(config.trials):
                 r = o[f"{kind}_{t}"]
-                rows.append({
-                    "pose": o["index"], "kind": kind, "estimate": t,
-                    "increase_pct": 100.0 * (r[quantity] / true[quantity] - 1.0),
-                    "true_optimum": true[quantity], "estimate_optimum": r[quantity],
-                    "joint_distance": float(np.linalg.norm(np.subtract(r["q"], true["q"]))),
-                    "same_basin": same_basin(r, true),
-                    "converged": r["converged"] and true["converged"],
-                    "at_joint_limit": r["at_joint_limit"] or true["at_joint_limit"],
-                })
-    summary: Dict[str, Any] = {"study": "uncertainty", "poses": poses, "trials": config.trials,
-                               "relative_std": relative_std}
+                rows.append(
+                    {
+                        "pose": o["index"],
+                        "kind": kind,
+                        "estimate": t,
+                        "increase_pct": 100.0 * (r[quantity] / true[quantity] - 1.0),
+                        "true_optimum": true[quantity],
+                        "estimate_optimum": r[quantity],
+                        "joint_distance": float(np.linalg.norm(np.subtract(r["q"], true["q"]))),
+                        "same_basin": same_basin(r, true),
+                        "converged": r["converged"] and true["converged"],
+                        "at_joint_limit": r["at_joint_limit"] or true["at_joint_limit"],
+                    }
+                )
+    summary: Dict[str, Any] = {
+        "study": "uncertainty",
+        "poses": poses,
+        "trials": config.trials,
+        "relative_std": relative_std,
+    }
     for kind in kinds:
         values = [r["increase_pct"] for r in rows if r["kind"] == kind]
         s = summarize(values)
@@ -131,12 +170,14 @@ def run_uncertainty(config: StudyConfig, poses: int = 100, executor=None, progre
         summary[f"{kind}_increase_pct"] = s
         summary[f"{kind}_not_converged"] = sum(not r["converged"] for r in rows if r["kind"] == kind)
         labels = [f"{kind}_true"] + [f"{kind}_{t}" for t in range(config.trials)]
-        summary[f"{kind}_status"] = dict(sum((Counter(counts) for counts in status_counts(outputs, labels).values()),
-                                             Counter()))
+        summary[f"{kind}_status"] = dict(
+            sum((Counter(counts) for counts in status_counts(outputs, labels).values()), Counter())
+        )
         summary[f"{kind}_at_joint_limit"] = sum(r["at_joint_limit"] for r in rows if r["kind"] == kind)
         summary[f"{kind}_within_1pct_fraction"] = float(np.mean([abs(v) < 1.0 for v in values]))
-        summary[f"{kind}_moved_optimum_fraction"] = float(np.mean(
-            [r["joint_distance"] > SAME_OPTIMUM_TOLERANCE for r in rows if r["kind"] == kind]))
+        summary[f"{kind}_moved_optimum_fraction"] = float(
+            np.mean([r["joint_distance"] > SAME_OPTIMUM_TOLERANCE for r in rows if r["kind"] == kind])
+        )
         same = [r["same_basin"] for r in rows if r["kind"] == kind]
         summary[f"{kind}_other_basin_fraction"] = 1.0 - float(np.mean(same))
         summary[f"{kind}_increase_pct_same_basin"] = summarize([v for v, b in zip(values, same) if b])
@@ -146,10 +187,10 @@ def run_uncertainty(config: StudyConfig, poses: int = 100, executor=None, progre
         "friction_increase_pct": "100 (F(q_est) / F(q_true) - 1), F = sqrt(c_f) [N] of the true friction model",
         "inertia_increase_pct": "100 (m(q_est) / m(q_true) - 1), m = largest eigenvalue of the true Lambda_v [kg]",
         "moved_optimum_fraction": f"estimates whose optimum lies more than {SAME_OPTIMUM_TOLERANCE:g} rad (L2) from "
-                                  "the true-model optimum",
+        "the true-model optimum",
         "other_basin_fraction": "estimates whose optimum and the true-model optimum are not one local optimum: the "
-                                "estimate's measure started at the true optimum, or the true measure started at the "
-                                f"estimate's, descends more than {SAME_OPTIMUM_TOLERANCE:g} rad (L2) away from its start",
+        "estimate's measure started at the true optimum, or the true measure started at the "
+        f"estimate's, descends more than {SAME_OPTIMUM_TOLERANCE:g} rad (L2) away from its start",
         "increase_pct_same_basin": "the increase over the estimates that stayed in the true optimum's basin",
     }
     summary["timing"] = timing_summary(outputs, wall, sum(len(j["objectives"]) for j in jobs) + 2 * len(rows))

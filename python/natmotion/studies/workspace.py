@@ -19,8 +19,15 @@ from typing import Any, Dict, List, Optional
 import numpy as np
 
 from .config import METHODS, StudyConfig
-from .optimize import (SAME_OPTIMUM_TOLERANCE, Objective, run_job, sample_start_configurations, status_counts, summarize,
-                       typical_trial)
+from .optimize import (
+    SAME_OPTIMUM_TOLERANCE,
+    Objective,
+    run_job,
+    sample_start_configurations,
+    status_counts,
+    summarize,
+    typical_trial,
+)
 from .result import StudyResult, reduction_pct
 from .runner import run_jobs, timing_summary
 
@@ -32,15 +39,18 @@ OBJECTIVES = (
 )
 
 
-def run_workspace(config: StudyConfig, executor=None, progress: Optional[bool] = None,
-                  compare_methods: bool = False) -> StudyResult:
+def run_workspace(
+    config: StudyConfig, executor=None, progress: Optional[bool] = None, compare_methods: bool = False
+) -> StudyResult:
     """Run the study; with compare_methods, every optimization also runs with the other method and the
     summary says how often both reach the same optimum."""
     rng = np.random.default_rng(config.seed)
     starts = sample_start_configurations(config, config.trials, rng)
     methods = [config.method] + ([m for m in METHODS if m != config.method] if compare_methods else [])
-    jobs = [{"config": config, "q0": q, "objectives": OBJECTIVES, "methods": methods, "index": i}
-            for i, q in enumerate(starts)]
+    jobs = [
+        {"config": config, "q0": q, "objectives": OBJECTIVES, "methods": methods, "index": i}
+        for i, q in enumerate(starts)
+    ]
     t0 = time.perf_counter()
     outputs = run_jobs(run_job, jobs, executor, label=f"workspace ({config.method})", progress=progress)
     wall = time.perf_counter() - t0
@@ -52,16 +62,33 @@ def run_workspace(config: StudyConfig, executor=None, progress: Optional[bool] =
 def _row(o: Dict[str, Any]) -> Dict[str, Any]:
     row: Dict[str, Any] = {"trial": o["index"]}
     row["mass_reduction_pct"] = reduction_pct(o["mass_max"]["largest_mass"], o["mass_min"]["largest_mass"])
-    row["friction_reduction_pct"] = reduction_pct(o["friction_max"]["friction_force"], o["friction_min"]["friction_force"])
-    row["friction_measure_reduction_pct"] = reduction_pct(o["friction_max"]["c_friction"], o["friction_min"]["c_friction"])
-    row["mass_sqrt_reduction_pct"] = reduction_pct(np.sqrt(o["mass_max"]["largest_mass"]),
-                                                   np.sqrt(o["mass_min"]["largest_mass"]))
+    row["friction_reduction_pct"] = reduction_pct(
+        o["friction_max"]["friction_force"], o["friction_min"]["friction_force"]
+    )
+    row["friction_measure_reduction_pct"] = reduction_pct(
+        o["friction_max"]["c_friction"], o["friction_min"]["c_friction"]
+    )
+    row["mass_sqrt_reduction_pct"] = reduction_pct(
+        np.sqrt(o["mass_max"]["largest_mass"]), np.sqrt(o["mass_min"]["largest_mass"])
+    )
     row["start_largest_mass"] = o["start"]["largest_mass"]
     row["start_friction_force"] = o["start"]["friction_force"]
     for objective in OBJECTIVES:
         r = o[objective.label]
-        for key in ("largest_mass", "friction_force", "c_mass", "c_friction", "converged", "status", "at_joint_limit",
-                    "time", "iterations", "gradient_norm", "tool_position_error", "tool_rotation_error"):
+        for key in (
+            "largest_mass",
+            "friction_force",
+            "c_mass",
+            "c_friction",
+            "converged",
+            "status",
+            "at_joint_limit",
+            "time",
+            "iterations",
+            "gradient_norm",
+            "tool_position_error",
+            "tool_rotation_error",
+        ):
             row[f"{objective.label}_{key}"] = r[key]
     row["q0"] = o["q0"]
     for objective in OBJECTIVES:
@@ -73,10 +100,14 @@ def _summary(config: StudyConfig, outputs, rows, wall: float, methods: List[str]
     labels = [o.label for o in OBJECTIVES]
     mass = [r["mass_reduction_pct"] for r in rows]
     friction = [r["friction_reduction_pct"] for r in rows]
-    interior_mass = [r["mass_reduction_pct"] for r in rows
-                     if not (r["mass_min_at_joint_limit"] or r["mass_max_at_joint_limit"])]
-    interior_friction = [r["friction_reduction_pct"] for r in rows
-                         if not (r["friction_min_at_joint_limit"] or r["friction_max_at_joint_limit"])]
+    interior_mass = [
+        r["mass_reduction_pct"] for r in rows if not (r["mass_min_at_joint_limit"] or r["mass_max_at_joint_limit"])
+    ]
+    interior_friction = [
+        r["friction_reduction_pct"]
+        for r in rows
+        if not (r["friction_min_at_joint_limit"] or r["friction_max_at_joint_limit"])
+    ]
     optimizations = len(rows) * len(labels) * len(methods)
     summary: Dict[str, Any] = {
         "study": "workspace",
@@ -89,27 +120,29 @@ def _summary(config: StudyConfig, outputs, rows, wall: float, methods: List[str]
         "friction_reduction_pct_no_limit": summarize(interior_friction),
         "at_joint_limit": {label: sum(bool(o[label]["at_joint_limit"]) for o in outputs) for label in labels},
         "not_converged": {label: sum(not o[label]["converged"] for o in outputs) for label in labels},
-        "status": {method: status_counts(outputs, labels, "" if i == 0 else "@" + method)
-                   for i, method in enumerate(methods)},
+        "status": {
+            method: status_counts(outputs, labels, "" if i == 0 else "@" + method) for i, method in enumerate(methods)
+        },
         "invariant_violations": _invariant_violations(outputs),
         "worst_tool_position_error_m": max(o[label]["tool_position_error"] for o in outputs for label in labels),
         "worst_tool_rotation_error_rad": max(o[label]["tool_rotation_error"] for o in outputs for label in labels),
         "figure_pose": _figure_pose(rows),
         "all_within_joint_limits": all(o[label]["within_limits"] for o in outputs for label in labels)
-        if config.respect_joint_limits else None,
+        if config.respect_joint_limits
+        else None,
         "parameters": config.to_dict(),
         "definitions": {
             "mass_reduction_pct": "100 (m_max - m_min) / m_max, m = largest eigenvalue of Lambda_v [kg] at the "
-                                  "local maximum / minimum postures of c_mass = -det(Lambda_v^-1) (8)",
+            "local maximum / minimum postures of c_mass = -det(Lambda_v^-1) (8)",
             "friction_reduction_pct": "100 (F_max - F_min) / F_max, F = sqrt(c_f) [N] at the local maximum / "
-                                      "minimum postures of c_f (15)",
+            "minimum postures of c_f (15)",
             "friction_measure_reduction_pct": "100 (c_f,max - c_f,min) / c_f,max, the friction measure (15) itself [N^2] "
-                                              "at the same postures",
+            "at the same postures",
             "mass_sqrt_reduction_pct": "100 (sqrt(m_max) - sqrt(m_min)) / sqrt(m_max), m as above, at the same postures",
             "_no_limit": "the same over the poses where neither optimum of that measure stopped at a joint limit",
             "status": "per method and run, how many optimizations ended with each PostureOptimizationStatus",
             "timing": "cpu_per_optimization_ms: the jobs' own CPU time summed, per optimization; per_method: the "
-                      "optimizations' own CPU time by method",
+            "optimizations' own CPU time by method",
             "figure_pose": "the pose of the postures figure (Fig. 1): the trial whose mass reduction is nearest the median",
         },
         "timing": timing_summary(outputs, wall, optimizations),
@@ -119,17 +152,25 @@ def _summary(config: StudyConfig, outputs, rows, wall: float, methods: List[str]
     summary["timing"]["per_method"] = {}
     for i, method in enumerate(methods):
         cpu = [o[label if i == 0 else f"{label}@{method}"]["cpu_s"] for o in outputs for label in labels]
-        summary["timing"]["per_method"][method] = {"optimizations": len(cpu), "cpu_s": float(sum(cpu)),
-                                                   "cpu_per_optimization_ms": 1e3 * float(np.mean(cpu))}
+        summary["timing"]["per_method"][method] = {
+            "optimizations": len(cpu),
+            "cpu_s": float(sum(cpu)),
+            "cpu_per_optimization_ms": 1e3 * float(np.mean(cpu)),
+        }
     if len(methods) > 1:
         other = methods[1]
         agreement = {}
         for label in labels:
-            same = [np.linalg.norm(np.subtract(o[label]["q"], o[f"{label}@{other}"]["q"])) < SAME_OPTIMUM_TOLERANCE
-                    for o in outputs]
+            same = [
+                np.linalg.norm(np.subtract(o[label]["q"], o[f"{label}@{other}"]["q"])) < SAME_OPTIMUM_TOLERANCE
+                for o in outputs
+            ]
             agreement[label] = sum(same) / len(same)
-        rel = [abs(o[label]["value"] - o[f"{label}@{other}"]["value"]) / max(abs(o[label]["value"]), 1e-300)
-               for o in outputs for label in labels]
+        rel = [
+            abs(o[label]["value"] - o[f"{label}@{other}"]["value"]) / max(abs(o[label]["value"]), 1e-300)
+            for o in outputs
+            for label in labels
+        ]
         summary["method_agreement"] = {
             "methods": methods,
             "same_optimum_fraction": agreement,

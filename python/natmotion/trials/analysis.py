@@ -32,25 +32,52 @@ MOVING_SPEED = 1e-3
 #: The per-subject normalised columns (eq. 24) and the metric each one normalises.
 RELATIVE_COLUMNS = {"relative_work": "normalized_work", "relative_orthogonal_torque": "orthogonal_torque"}
 #: The metrics summarised per controller in analyze().
-SUMMARY_COLUMNS = ("duration", "path_length", "work", "work_force", "work_torque", "normalized_work",
-                   "orthogonal_torque", "relative_work", "relative_orthogonal_torque")
+SUMMARY_COLUMNS = (
+    "duration",
+    "path_length",
+    "work",
+    "work_force",
+    "work_torque",
+    "normalized_work",
+    "orthogonal_torque",
+    "relative_work",
+    "relative_orthogonal_torque",
+)
 
 #: Table I of Petersen et al. 2015 (Dunn-Sidak on the relative work, 1 = significant at 0.01), and
 #: the pairs its text reports for the orthogonal torque (damped and elbow-up differ from fixed and
 #: active; the other two pairs are not reported: None).
 PAPER_TABLE_I = {
-    "relative_work": {("damped", "elbow_up"): 0, ("damped", "fixed_posture"): 1, ("damped", "active"): 1,
-                      ("elbow_up", "fixed_posture"): 1, ("elbow_up", "active"): 1, ("fixed_posture", "active"): 0},
-    "relative_orthogonal_torque": {("damped", "elbow_up"): None, ("damped", "fixed_posture"): 1,
-                                   ("damped", "active"): 1, ("elbow_up", "fixed_posture"): 1,
-                                   ("elbow_up", "active"): 1, ("fixed_posture", "active"): None},
+    "relative_work": {
+        ("damped", "elbow_up"): 0,
+        ("damped", "fixed_posture"): 1,
+        ("damped", "active"): 1,
+        ("elbow_up", "fixed_posture"): 1,
+        ("elbow_up", "active"): 1,
+        ("fixed_posture", "active"): 0,
+    },
+    "relative_orthogonal_torque": {
+        ("damped", "elbow_up"): None,
+        ("damped", "fixed_posture"): 1,
+        ("damped", "active"): 1,
+        ("elbow_up", "fixed_posture"): 1,
+        ("elbow_up", "active"): 1,
+        ("fixed_posture", "active"): None,
+    },
 }
 #: the controllers the paper found to need less work, and those it compared them with
 PAPER_LOWER, PAPER_HIGHER = ("active", "fixed_posture"), ("damped", "elbow_up")
 #: the per-trial simulation figures summarised per controller when a simulation_metrics.csv is given
-SIMULATION_SUMMARY = ("tool_path_ratio", "max_hand_lag", "mean_joint_speed", "mean_self_motion_speed",
-                      "max_self_motion_speed", "mean_commanded_self_motion_speed", "friction_power",
-                      "self_motion_friction_power")
+SIMULATION_SUMMARY = (
+    "tool_path_ratio",
+    "max_hand_lag",
+    "mean_joint_speed",
+    "mean_self_motion_speed",
+    "max_self_motion_speed",
+    "mean_commanded_self_motion_speed",
+    "friction_power",
+    "self_motion_friction_power",
+)
 
 
 def trial_metrics(trial: pd.DataFrame, moving_speed: float = MOVING_SPEED) -> Dict[str, Any]:
@@ -80,8 +107,10 @@ def trial_metrics(trial: pd.DataFrame, moving_speed: float = MOVING_SPEED) -> Di
     distance = np.linalg.norm(displacement, axis=1)
     moving = distance / interval > moving_speed
     if not moving.any():
-        raise ValueError(f"{source}: the tool never moves faster than {moving_speed:g} m/s; "
-                         "its length-normalised work and orthogonal torque are undefined")
+        raise ValueError(
+            f"{source}: the tool never moves faster than {moving_speed:g} m/s; "
+            "its length-normalised work and orthogonal torque are undefined"
+        )
     torque = trial[["tx", "ty", "tz"]].to_numpy(dtype=float)
     torque_mid = (0.5 * (torque[1:] + torque[:-1]))[moving]
     direction = displacement[moving] / distance[moving, None]
@@ -93,20 +122,22 @@ def trial_metrics(trial: pd.DataFrame, moving_speed: float = MOVING_SPEED) -> Di
     metrics: Dict[str, Any] = {}
     if "trial" in trial.columns:
         metrics["trial"] = str(trial["trial"].iloc[0])
-    metrics.update({
-        "subject": str(trial["subject"].iloc[0]),
-        "controller": str(trial["controller"].iloc[0]),
-        "path": int(trial["path"].iloc[0]),
-        "repetition": int(trial["repetition"].iloc[0]),
-        "samples": int(len(trial)),
-        "duration": float(time[-1] - time[0]),
-        "path_length": path_length,
-        "work": work_force + work_torque,
-        "work_force": work_force,
-        "work_torque": work_torque,
-        "normalized_work": (work_force + work_torque) / path_length,
-        "orthogonal_torque": float(np.sum(orthogonal * interval[moving]) / np.sum(interval[moving])),
-    })
+    metrics.update(
+        {
+            "subject": str(trial["subject"].iloc[0]),
+            "controller": str(trial["controller"].iloc[0]),
+            "path": int(trial["path"].iloc[0]),
+            "repetition": int(trial["repetition"].iloc[0]),
+            "samples": int(len(trial)),
+            "duration": float(time[-1] - time[0]),
+            "path_length": path_length,
+            "work": work_force + work_torque,
+            "work_force": work_force,
+            "work_torque": work_torque,
+            "normalized_work": (work_force + work_torque) / path_length,
+            "orthogonal_torque": float(np.sum(orthogonal * interval[moving]) / np.sum(interval[moving])),
+        }
+    )
     return metrics
 
 
@@ -136,8 +167,7 @@ def normalize_per_subject(table: pd.DataFrame) -> pd.DataFrame:
         reference = normalized.groupby(["subject", "controller"])[column].mean().groupby(level="subject").max()
         denominator = normalized["subject"].map(reference).to_numpy(dtype=float)
         values = normalized[column].to_numpy(dtype=float)
-        normalized[relative] = np.divide(values, denominator, out=np.full_like(values, np.nan),
-                                         where=denominator > 0.0)
+        normalized[relative] = np.divide(values, denominator, out=np.full_like(values, np.nan), where=denominator > 0.0)
     return normalized
 
 
@@ -155,8 +185,7 @@ def describe(values: Iterable[float]) -> Dict[str, Any]:
     if finite.size == 0:
         return {"n": 0, "median": None, "q1": None, "q3": None, "iqr": None}
     q1, median, q3 = np.percentile(finite, [25.0, 50.0, 75.0])
-    return {"n": int(finite.size), "median": float(median), "q1": float(q1), "q3": float(q3),
-            "iqr": float(q3 - q1)}
+    return {"n": int(finite.size), "median": float(median), "q1": float(q1), "q3": float(q3), "iqr": float(q3 - q1)}
 
 
 def _check_groups(table: pd.DataFrame) -> List[str]:
@@ -166,8 +195,9 @@ def _check_groups(table: pd.DataFrame) -> List[str]:
     controllers = order_controllers(counts.index)
     shown = ", ".join(f"{c}: {int(counts[c])}" for c in controllers) or "none"
     if len(controllers) < 2 or any(counts[c] < 2 for c in controllers):
-        raise ValueError("the statistics need at least 2 controllers with at least 2 trials each; "
-                         f"trials per controller: {shown}")
+        raise ValueError(
+            f"the statistics need at least 2 controllers with at least 2 trials each; trials per controller: {shown}"
+        )
     return controllers
 
 
@@ -177,8 +207,11 @@ def _ks_normality(values: np.ndarray, alpha: float) -> Dict[str, Any]:
     if spread == 0.0:
         return {"statistic": None, "pvalue": None, "normal": False}
     result = scipy_stats.kstest((values - values.mean()) / spread, "norm")
-    return {"statistic": float(result.statistic), "pvalue": float(result.pvalue),
-            "normal": bool(result.pvalue >= alpha)}
+    return {
+        "statistic": float(result.statistic),
+        "pvalue": float(result.pvalue),
+        "normal": bool(result.pvalue >= alpha),
+    }
 
 
 def statistics(table: pd.DataFrame, column: str, alpha: float = 0.01) -> Dict[str, Any]:
@@ -204,8 +237,7 @@ def statistics(table: pd.DataFrame, column: str, alpha: float = 0.01) -> Dict[st
         raise ValueError(f"statistics: no column {column!r} in the table")
     values = table[column].to_numpy(dtype=float)
     if not np.isfinite(values).all():
-        raise ValueError(f"statistics: column {column!r} has {int(np.sum(~np.isfinite(values)))} "
-                         "non-finite value(s)")
+        raise ValueError(f"statistics: column {column!r} has {int(np.sum(~np.isfinite(values)))} non-finite value(s)")
     controllers = _check_groups(table)
     if np.ptp(values) == 0.0:
         raise ValueError(f"statistics: all values of {column!r} are identical; the rank tests are undefined")
@@ -231,8 +263,11 @@ def statistics(table: pd.DataFrame, column: str, alpha: float = 0.01) -> Dict[st
         "groups": {c: describe(groups[c]) for c in controllers},
         "normality": normality,
         "all_normal": all(n["normal"] for n in normality.values()),
-        "kruskal_wallis": {"H": float(kruskal.statistic), "pvalue": float(kruskal.pvalue),
-                           "significant": bool(kruskal.pvalue < alpha)},
+        "kruskal_wallis": {
+            "H": float(kruskal.statistic),
+            "pvalue": float(kruskal.pvalue),
+            "significant": bool(kruskal.pvalue < alpha),
+        },
         "dunn_sidak": {
             "comparisons": len(controllers) * (len(controllers) - 1) // 2,
             "p_unadjusted": nested(unadjusted, float),
@@ -257,8 +292,12 @@ def paper_agreement(result: Dict[str, Any], column: str) -> Dict[str, Any]:
     same = all(p["paper"] is None or p["ours"] == p["paper"] for p in pairs)
     medians = {c: result["groups"][c]["median"] for c in controllers}
     lower = max(medians[c] for c in PAPER_LOWER) < min(medians[c] for c in PAPER_HIGHER)
-    return {"pairs": pairs, "same_significance": bool(same), "lower_direction": bool(lower),
-            "pattern_holds": bool(same and lower)}
+    return {
+        "pairs": pairs,
+        "same_significance": bool(same),
+        "lower_direction": bool(lower),
+        "pattern_holds": bool(same and lower),
+    }
 
 
 def paired_ratios(table: pd.DataFrame, column: str = "path_length", reference: str = "fixed_posture") -> Dict[str, Any]:
@@ -283,12 +322,19 @@ def simulation_summary(path: Union[str, Path]) -> Dict[str, Any]:
     missing = [c for c in ("controller", *SIMULATION_SUMMARY) if c not in frame.columns]
     if missing:
         raise ValueError(f"{path}: missing columns: {', '.join(missing)}")
-    return {c: {m: describe(frame.loc[frame["controller"] == c, m]) for m in SIMULATION_SUMMARY}
-            for c in order_controllers(frame["controller"])}
+    return {
+        c: {m: describe(frame.loc[frame["controller"] == c, m]) for m in SIMULATION_SUMMARY}
+        for c in order_controllers(frame["controller"])
+    }
 
 
-def analyze(path: Union[str, Path], out_dir: Union[str, Path], alpha: float = 0.01,
-            make_plots: bool = True, simulation_metrics: Optional[Union[str, Path]] = None) -> Dict[str, Any]:
+def analyze(
+    path: Union[str, Path],
+    out_dir: Union[str, Path],
+    alpha: float = 0.01,
+    make_plots: bool = True,
+    simulation_metrics: Optional[Union[str, Path]] = None,
+) -> Dict[str, Any]:
     """Analyse the trials of ``path`` (a trial file or a directory of them) into ``out_dir``
     (created if needed):
 
@@ -317,14 +363,18 @@ def analyze(path: Union[str, Path], out_dir: Union[str, Path], alpha: float = 0.
             subjects = sorted(table.loc[~np.isfinite(table[column]), "subject"].astype(str).unique())
             statistics_by_column[column] = {
                 "unavailable": f"{metric} is 0 in every trial of subject(s) {', '.join(subjects)}, "
-                               "so eq. (24) is undefined for them"}
+                "so eq. (24) is undefined for them"
+            }
     out_dir.mkdir(parents=True, exist_ok=True)
     files = {"metrics": str(out_dir / "metrics.csv"), "analysis": str(out_dir / "analysis.json"), "figures": []}
     table.to_csv(files["metrics"], index=False, float_format="%.9g")
     if make_plots:
         from . import plots  # matplotlib only when figures are wanted
-        files["figures"] = [str(plots.plot_cumulative_work(trials, out_dir / "cumulative_work.png")),
-                            str(plots.plot_boxplots(table, out_dir / "boxplots.png"))]
+
+        files["figures"] = [
+            str(plots.plot_cumulative_work(trials, out_dir / "cumulative_work.png")),
+            str(plots.plot_boxplots(table, out_dir / "boxplots.png")),
+        ]
     summary = {
         "source": str(path),
         "controllers": controllers,
@@ -336,8 +386,7 @@ def analyze(path: Union[str, Path], out_dir: Union[str, Path], alpha: float = 0.
             "trials_per_controller": {c: int((table["controller"] == c).sum()) for c in controllers},
         },
         "per_controller": {
-            c: {m: describe(table.loc[table["controller"] == c, m]) for m in SUMMARY_COLUMNS}
-            for c in controllers
+            c: {m: describe(table.loc[table["controller"] == c, m]) for m in SUMMARY_COLUMNS} for c in controllers
         },
         "statistics": statistics_by_column,
         "paired_path_length": paired_ratios(table),
@@ -347,9 +396,9 @@ def analyze(path: Union[str, Path], out_dir: Union[str, Path], alpha: float = 0.
             "moving_speed": MOVING_SPEED,
             "work": WORK_DEFINITION,
             "normalization": "eq. (24): normalized_work / max over the subject's controllers of their "
-                             "mean normalized_work; orthogonal torque likewise",
+            "mean normalized_work; orthogonal torque likewise",
             "normality": "Kolmogorov-Smirnov of the standardised sample against N(0,1) (conservative: "
-                         "Lilliefors situation)",
+            "Lilliefors situation)",
             "omnibus": "Kruskal-Wallis (scipy.stats.kruskal)",
             "pairwise": "Dunn, Sidak-adjusted (scikit_posthocs.posthoc_dunn)",
         },
@@ -373,17 +422,21 @@ def format_table(summary: Dict[str, Any]) -> str:
         return f"{d['median']:.3f} [{d['q1']:.3f}, {d['q3']:.3f}]"
 
     width = max(len("controller"), *(len(c) for c in controllers))
-    lines = [f"{summary['counts']['trials']} trials, {summary['counts']['subjects']} subject(s); "
-             "median [25th, 75th percentile] per controller, n = trials of that controller",
-             "relative work (24): the work the hand puts into the tool per metre of path, divided by the mean of "
-             "the same subject's highest-work controller; 1 = that controller, lower is better (less effort). "
-             "Relative orthogonal torque likewise.",
-             f"{'controller':<{width}}  {'n':>4}  {'relative work':<24}  relative orthogonal torque"]
+    lines = [
+        f"{summary['counts']['trials']} trials, {summary['counts']['subjects']} subject(s); "
+        "median [25th, 75th percentile] per controller, n = trials of that controller",
+        "relative work (24): the work the hand puts into the tool per metre of path, divided by the mean of "
+        "the same subject's highest-work controller; 1 = that controller, lower is better (less effort). "
+        "Relative orthogonal torque likewise.",
+        f"{'controller':<{width}}  {'n':>4}  {'relative work':<24}  relative orthogonal torque",
+    ]
     for c in controllers:
         row = summary["per_controller"][c]
         count = summary["counts"]["trials_per_controller"][c]
-        lines.append(f"{c:<{width}}  {count:>4}  {quartiles(row['relative_work']):<24}  "
-                     f"{quartiles(row['relative_orthogonal_torque'])}")
+        lines.append(
+            f"{c:<{width}}  {count:>4}  {quartiles(row['relative_work']):<24}  "
+            f"{quartiles(row['relative_orthogonal_torque'])}"
+        )
     for column, result in summary["statistics"].items():
         label = column.replace("_", " ")
         lines.append("")
@@ -392,24 +445,34 @@ def format_table(summary: Dict[str, Any]) -> str:
             continue
         kw = result["kruskal_wallis"]
         ks = ", ".join(f"{c} {_p(result['normality'][c]['pvalue'])}" for c in controllers)
-        lines.append(f"{label}: Kolmogorov-Smirnov normality p: {ks} "
-                     f"({'all normal' if result['all_normal'] else 'not all normal'} at {alpha:g}); "
-                     f"Kruskal-Wallis H = {kw['H']:.3f}, p = {kw['pvalue']:.3g}")
+        lines.append(
+            f"{label}: Kolmogorov-Smirnov normality p: {ks} "
+            f"({'all normal' if result['all_normal'] else 'not all normal'} at {alpha:g}); "
+            f"Kruskal-Wallis H = {kw['H']:.3f}, p = {kw['pvalue']:.3g}"
+        )
         lines += _significance_matrix(result, column, controllers, width, alpha)
     paired = summary.get("paired_path_length") or {}
     if paired:
-        lines += ["", "tool path length / fixed_posture's on the same hand reference, median [q1, q3]: "
-                  + ", ".join(f"{c} {quartiles(d)}" for c, d in paired.items())]
+        lines += [
+            "",
+            "tool path length / fixed_posture's on the same hand reference, median [q1, q3]: "
+            + ", ".join(f"{c} {quartiles(d)}" for c, d in paired.items()),
+        ]
     simulation = summary.get("simulation")
     if simulation:
-        lines += ["", "simulation, median per trial: tool path / hand path, max hand-tool lag [mm], mean |qd| [rad/s], "
-                  "mean self-motion |N qd| [rad/s], friction power of the self-motion [W]"]
+        lines += [
+            "",
+            "simulation, median per trial: tool path / hand path, max hand-tool lag [mm], mean |qd| [rad/s], "
+            "mean self-motion |N qd| [rad/s], friction power of the self-motion [W]",
+        ]
         for c, row in simulation.items():
             m = {k: v["median"] for k, v in row.items()}
-            lines.append(f"{c:<{width}}  {format_number(m['tool_path_ratio'], 3)}  {format_number(m['max_hand_lag'], 1, 1000)}  "
-                         f"{format_number(m['mean_joint_speed'], 3)}  {format_number(m['mean_self_motion_speed'], 3)}  "
-                         f"{format_number(m['self_motion_friction_power'], 4)}")
-    lines.append("definitions (work, normalisation, tests): \"parameters\" in analysis.json")
+            lines.append(
+                f"{c:<{width}}  {format_number(m['tool_path_ratio'], 3)}  {format_number(m['max_hand_lag'], 1, 1000)}  "
+                f"{format_number(m['mean_joint_speed'], 3)}  {format_number(m['mean_self_motion_speed'], 3)}  "
+                f"{format_number(m['self_motion_friction_power'], 4)}"
+            )
+    lines.append('definitions (work, normalisation, tests): "parameters" in analysis.json')
     return "\n".join(lines)
 
 
@@ -422,15 +485,18 @@ def _p(value: Optional[float]) -> str:
     return "n/a" if value is None else f"{value:.3g}"
 
 
-def _significance_matrix(result: Dict[str, Any], column: str, controllers: List[str], width: int,
-                         alpha: float) -> List[str]:
+def _significance_matrix(
+    result: Dict[str, Any], column: str, controllers: List[str], width: int, alpha: float
+) -> List[str]:
     """The Dunn-Sidak 0/1 matrix of ``result``, each cell 'ours/paper' ('-' where the paper reports none)."""
     paper = {}
     for (a, b), v in PAPER_TABLE_I.get(column, {}).items():
         paper[(a, b)] = paper[(b, a)] = v
     cell_width = max(5, *(len(c) for c in controllers))
-    lines = [f"Dunn-Sidak, {column.replace('_', ' ')}: here/paper, 1 = significant at {alpha:g}",
-             " " * width + "".join(f"  {c:>{cell_width}}" for c in controllers)]
+    lines = [
+        f"Dunn-Sidak, {column.replace('_', ' ')}: here/paper, 1 = significant at {alpha:g}",
+        " " * width + "".join(f"  {c:>{cell_width}}" for c in controllers),
+    ]
     for r in controllers:
         cells = []
         for c in controllers:
@@ -442,7 +508,9 @@ def _significance_matrix(result: Dict[str, Any], column: str, controllers: List[
         lines.append(f"{r:<{width}}" + "".join(f"  {cell:>{cell_width}}" for cell in cells))
     agreement = result.get("paper") or {}
     if agreement.get("pattern_holds") is not None:
-        lines.append(f"same significance as the paper: {'yes' if agreement['same_significance'] else 'no'}; "
-                     f"active and fixed_posture lowest: {'yes' if agreement['lower_direction'] else 'no'}; "
-                     f"the paper's pattern {'holds' if agreement['pattern_holds'] else 'does not hold'}")
+        lines.append(
+            f"same significance as the paper: {'yes' if agreement['same_significance'] else 'no'}; "
+            f"active and fixed_posture lowest: {'yes' if agreement['lower_direction'] else 'no'}; "
+            f"the paper's pattern {'holds' if agreement['pattern_holds'] else 'does not hold'}"
+        )
     return lines

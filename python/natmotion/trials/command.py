@@ -28,37 +28,71 @@ recorded trial CSV files (format: python/natmotion/trials/format.py)."""
 def setup(parser: argparse.ArgumentParser):
     parser.description = "Simulated hands-on trials (run) and the analysis of simulated or recorded trials (analyze)."
     sub = parser.add_subparsers(dest="trials_command", metavar="ACTION", parser_class=type(parser))
-    run = sub.add_parser("run", help="simulate the hands-on protocol with the four controllers, then analyse it",
-                         description=RUN_DESCRIPTION)
+    run = sub.add_parser(
+        "run",
+        help="simulate the hands-on protocol with the four controllers, then analyse it",
+        description=RUN_DESCRIPTION,
+    )
     run.add_argument("--subjects", type=int, default=8, help="simulated subjects")
     run.add_argument("--orders", type=int, default=5, help="random orders of the six points")
     run.add_argument("--repetitions", type=int, default=3, help="repetitions per controller")
-    run.add_argument("--controllers", default="active,fixed_posture,elbow_up,damped",
-                     help="comma-separated subset of active,fixed_posture,elbow_up,damped")
+    run.add_argument(
+        "--controllers",
+        default="active,fixed_posture,elbow_up,damped",
+        help="comma-separated subset of active,fixed_posture,elbow_up,damped",
+    )
     run.add_argument("--seed", type=int, default=0, help="random seed")
     run.add_argument("--beta", type=float, default=100.0, help="joint friction (23) slope in s/rad")
     run.add_argument("--tau-max", type=float, default=1.5, help="joint friction (23) sliding torque in Nm")
-    run.add_argument("--null-stiffness", type=float, default=100.0,
-                     help="robot's null-space joint stiffness in Nm/rad (the paper's value)")
-    run.add_argument("--null-damping-ratio", type=float, default=0.1,
-                     help="robot's null-space damping ratio (the paper's value); damped uses 0.7 and no stiffness")
-    run.add_argument("--plant", choices=("native", "mujoco"), default="native",
-                     help="the simulated arm: native (natmotion's dynamics) or mujoco (MuJoCo, with rotor "
-                          "inertia and dry friction; needs natmotion[mujoco])")
-    run.add_argument("--armature-scale", type=float, default=1.0,
-                     help="mujoco plant: scale of the drives' reflected rotor inertia (1: identified; 0: none)")
-    run.add_argument("--mujoco-friction", choices=("frictionloss", "atan"), default="frictionloss",
-                     help="mujoco plant: joint friction as MuJoCo's dry-friction constraint or the atan law")
+    run.add_argument(
+        "--null-stiffness",
+        type=float,
+        default=100.0,
+        help="robot's null-space joint stiffness in Nm/rad (the paper's value)",
+    )
+    run.add_argument(
+        "--null-damping-ratio",
+        type=float,
+        default=0.1,
+        help="robot's null-space damping ratio (the paper's value); damped uses 0.7 and no stiffness",
+    )
+    run.add_argument(
+        "--plant",
+        choices=("native", "mujoco"),
+        default="native",
+        help="the simulated arm: native (natmotion's dynamics) or mujoco (MuJoCo, with rotor "
+        "inertia and dry friction; needs natmotion[mujoco])",
+    )
+    run.add_argument(
+        "--armature-scale",
+        type=float,
+        default=1.0,
+        help="mujoco plant: scale of the drives' reflected rotor inertia (1: identified; 0: none)",
+    )
+    run.add_argument(
+        "--mujoco-friction",
+        choices=("frictionloss", "atan"),
+        default="frictionloss",
+        help="mujoco plant: joint friction as MuJoCo's dry-friction constraint or the atan law",
+    )
     _self_motion_arguments(run)
     run.add_argument("--workers", type=int, help="worker processes (default: all cores)")
-    run.add_argument("--scheduler", metavar="ADDRESS",
-                     help="run on this Dask distributed scheduler instead (needs natmotion[dask])")
-    run.add_argument("--out", default=os.path.join("results", "trials"), metavar="DIR",
-                     help="results folder; trial files in DIR/trials")
+    run.add_argument(
+        "--scheduler", metavar="ADDRESS", help="run on this Dask distributed scheduler instead (needs natmotion[dask])"
+    )
+    run.add_argument(
+        "--out",
+        default=os.path.join("results", "trials"),
+        metavar="DIR",
+        help="results folder; trial files in DIR/trials",
+    )
     run.add_argument("--alpha", type=float, default=0.01, help="significance level")
     run.add_argument("--no-plots", action="store_true", help="write no figures (then matplotlib is not needed)")
-    sens = sub.add_parser("sensitivity", help="active's work against the others over self-motion speed bound x "
-                          "null-space damping ratio x beta (reduced protocol per cell)")
+    sens = sub.add_parser(
+        "sensitivity",
+        help="active's work against the others over self-motion speed bound x "
+        "null-space damping ratio x beta (reduced protocol per cell)",
+    )
     from .sensitivity import BETAS, CELL_PROTOCOL, DAMPING_RATIOS, SPEEDS
 
     def floats(text: str) -> list:
@@ -67,21 +101,24 @@ def setup(parser: argparse.ArgumentParser):
         except ValueError:
             raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got '{text}'") from None
 
-    sens.add_argument("--speeds", type=floats, default=list(SPEEDS), metavar="LIST",
-                      help="self-motion speed bounds in rad/s")
-    sens.add_argument("--damping-ratios", type=floats, default=list(DAMPING_RATIOS), metavar="LIST",
-                      help="null-space damping ratios")
-    sens.add_argument("--betas", type=floats, default=list(BETAS), metavar="LIST",
-                      help="friction slopes beta in s/rad")
+    sens.add_argument(
+        "--speeds", type=floats, default=list(SPEEDS), metavar="LIST", help="self-motion speed bounds in rad/s"
+    )
+    sens.add_argument(
+        "--damping-ratios", type=floats, default=list(DAMPING_RATIOS), metavar="LIST", help="null-space damping ratios"
+    )
+    sens.add_argument("--betas", type=floats, default=list(BETAS), metavar="LIST", help="friction slopes beta in s/rad")
     for name, value in CELL_PROTOCOL.items():
         sens.add_argument(f"--{name}", type=int, default=value, help="per cell")
     sens.add_argument("--seed", type=int, default=0, help="random seed")
     sens.add_argument("--alpha", type=float, default=0.01, help="significance level")
     sens.add_argument("--workers", type=int, help="worker processes (default: all cores)")
-    sens.add_argument("--out", default=os.path.join("results", "trials_sensitivity"), metavar="DIR",
-                      help="results folder")
-    analyze = sub.add_parser("analyze", help="work metric, statistics and figures of recorded trials",
-                             description=ANALYZE_DESCRIPTION)
+    sens.add_argument(
+        "--out", default=os.path.join("results", "trials_sensitivity"), metavar="DIR", help="results folder"
+    )
+    analyze = sub.add_parser(
+        "analyze", help="work metric, statistics and figures of recorded trials", description=ANALYZE_DESCRIPTION
+    )
     analyze.add_argument("path", help="a trial CSV file or a folder of them")
     analyze.add_argument("--out", metavar="DIR", help="results folder (default: PATH's folder, or PATH/..)")
     analyze.add_argument("--alpha", type=float, default=0.01, help="significance level")
@@ -95,19 +132,46 @@ def _self_motion_arguments(parser: argparse.ArgumentParser) -> None:
     from .._core import DescentTiming, SelfMotionLimits
 
     limits, timing = SelfMotionLimits(), DescentTiming()
-    parser.add_argument("--time-constant", type=float, default=timing.time_constant, metavar="S",
-                        help="descent time constant in s, sets kp (0: the paper's kp = 50)")
-    parser.add_argument("--self-motion-speed", type=float, default=limits.joint_speed, metavar="RAD_S",
-                        help="bound on |qd| of the self-motion in rad/s (inf: none)")
-    parser.add_argument("--link-speed", type=float, default=limits.link_speed, metavar="M_S",
-                        help="bound on every link origin's self-motion speed in m/s")
-    parser.add_argument("--self-motion-acceleration", type=float, default=limits.joint_acceleration, metavar="RAD_S2",
-                        help="bound on the self-motion's acceleration in rad/s^2")
-    parser.add_argument("--self-motion-friction", choices=("measured", "commanded", "off"),
-                        help="the robot supplies the friction of the arm's self-motion: the step's commanded one, "
-                             "the measured N qd, or not at all (default off, robot_torque.hpp says why)")
-    parser.add_argument("--tool-acceleration-compensation", type=_on_off, metavar="on|off",
-                        help="the robot adds J^T (-Lambda dJ/dt qd) (default off)")
+    parser.add_argument(
+        "--time-constant",
+        type=float,
+        default=timing.time_constant,
+        metavar="S",
+        help="descent time constant in s, sets kp (0: the paper's kp = 50)",
+    )
+    parser.add_argument(
+        "--self-motion-speed",
+        type=float,
+        default=limits.joint_speed,
+        metavar="RAD_S",
+        help="bound on |qd| of the self-motion in rad/s (inf: none)",
+    )
+    parser.add_argument(
+        "--link-speed",
+        type=float,
+        default=limits.link_speed,
+        metavar="M_S",
+        help="bound on every link origin's self-motion speed in m/s",
+    )
+    parser.add_argument(
+        "--self-motion-acceleration",
+        type=float,
+        default=limits.joint_acceleration,
+        metavar="RAD_S2",
+        help="bound on the self-motion's acceleration in rad/s^2",
+    )
+    parser.add_argument(
+        "--self-motion-friction",
+        choices=("measured", "commanded", "off"),
+        help="the robot supplies the friction of the arm's self-motion: the step's commanded one, "
+        "the measured N qd, or not at all (default off, robot_torque.hpp says why)",
+    )
+    parser.add_argument(
+        "--tool-acceleration-compensation",
+        type=_on_off,
+        metavar="on|off",
+        help="the robot adds J^T (-Lambda dJ/dt qd) (default off)",
+    )
 
 
 def _on_off(text: str) -> bool:
@@ -123,8 +187,11 @@ def self_motion_setup(args: argparse.Namespace) -> dict:
     if not (args.time_constant >= 0):
         raise CliError(f"--time-constant: must be >= 0, got {args.time_constant}")
     try:
-        limits = SelfMotionLimits(joint_speed=args.self_motion_speed, link_speed=args.link_speed,
-                                  joint_acceleration=args.self_motion_acceleration)
+        limits = SelfMotionLimits(
+            joint_speed=args.self_motion_speed,
+            link_speed=args.link_speed,
+            joint_acceleration=args.self_motion_acceleration,
+        )
     except ValueError as error:
         raise CliError(f"self-motion bounds: {error}") from None
     return {"time_constant": args.time_constant or None, "self_motion": limits}
@@ -132,8 +199,10 @@ def self_motion_setup(args: argparse.Namespace) -> dict:
 
 def compensation_setup(args: argparse.Namespace) -> dict:
     """TrialSetup fields of --self-motion-friction and --tool-acceleration-compensation (None: plant default)."""
-    return {"self_motion_friction": args.self_motion_friction,
-            "tool_acceleration_compensation": args.tool_acceleration_compensation}
+    return {
+        "self_motion_friction": args.self_motion_friction,
+        "tool_acceleration_compensation": args.tool_acceleration_compensation,
+    }
 
 
 def _analyze(path: str, out: str, alpha: float, plots: bool, as_json: bool) -> int:
@@ -143,8 +212,9 @@ def _analyze(path: str, out: str, alpha: float, plots: bool, as_json: bool) -> i
     if not (0 < alpha < 1):
         raise CliError(f"--alpha: must be in (0, 1), got {alpha}")
     simulation = os.path.join(out, SIMULATION_METRICS)
-    summary = analyze(path, out, alpha=alpha, make_plots=plots,
-                      simulation_metrics=simulation if os.path.isfile(simulation) else None)
+    summary = analyze(
+        path, out, alpha=alpha, make_plots=plots, simulation_metrics=simulation if os.path.isfile(simulation) else None
+    )
     print(json.dumps(summary, indent=2) if as_json else format_table(summary))
     print(f"results: {out}/")
     return 0
@@ -156,8 +226,19 @@ def _sensitivity(args: argparse.Namespace) -> int:
 
     try:
         with executor_for(args.workers, None) as executor:
-            result = run_sensitivity(args.out, args.speeds, args.damping_ratios, args.betas, args.subjects, args.orders,
-                                     args.repetitions, args.seed, args.alpha, executor, progress=True)
+            result = run_sensitivity(
+                args.out,
+                args.speeds,
+                args.damping_ratios,
+                args.betas,
+                args.subjects,
+                args.orders,
+                args.repetitions,
+                args.seed,
+                args.alpha,
+                executor,
+                progress=True,
+            )
     except ValueError as error:
         raise CliError(str(error)) from None
     print(format_sensitivity(result))
@@ -175,15 +256,20 @@ def _plant_setup(args: argparse.Namespace) -> dict:
         raise CliError(MISSING_MUJOCO)
     if not (math.isfinite(args.armature_scale) and args.armature_scale >= 0):
         raise CliError(f"--armature-scale: must be finite and >= 0, got {args.armature_scale}")
-    return {"plant": "mujoco", "substeps": SUBSTEPS,
-            "plant_options": {"armature_scale": args.armature_scale, "friction_law": args.mujoco_friction}}
+    return {
+        "plant": "mujoco",
+        "substeps": SUBSTEPS,
+        "plant_options": {"armature_scale": args.armature_scale, "friction_law": args.mujoco_friction},
+    }
 
 
 def _run(args: argparse.Namespace) -> int:
     if args.trials_command is None:
-        raise CliError("trials: choose an action: run (simulate the protocol, then analyse it), sensitivity "
-                       "(active against the others over the self-motion bound, damping ratio and beta) or analyze PATH "
-                       "(recorded trials); 'natmotion trials ACTION --help' lists its options")
+        raise CliError(
+            "trials: choose an action: run (simulate the protocol, then analyse it), sensitivity "
+            "(active against the others over the self-motion bound, damping ratio and beta) or analyze PATH "
+            "(recorded trials); 'natmotion trials ACTION --help' lists its options"
+        )
     if not getattr(args, "no_plots", False):
         require_extras(f"trials {args.trials_command}", "plots")
     if getattr(args, "scheduler", None) is not None:
@@ -200,16 +286,23 @@ def _run(args: argparse.Namespace) -> int:
 
     controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
     plant = _plant_setup(args)
-    setup = prepare(beta=args.beta, tau_max=args.tau_max, null_stiffness=args.null_stiffness,
-                    null_damping_ratio=args.null_damping_ratio, **self_motion_setup(args))
+    setup = prepare(
+        beta=args.beta,
+        tau_max=args.tau_max,
+        null_stiffness=args.null_stiffness,
+        null_damping_ratio=args.null_damping_ratio,
+        **self_motion_setup(args),
+    )
     setup = dataclasses.replace(setup, **plant, **compensation_setup(args))
     with executor_for(args.workers, args.scheduler) as executor:
-        summary = run_trials(args.out, args.subjects, args.orders, args.repetitions, args.seed, controllers,
-                             executor, setup=setup)
-    print(f"{summary['trials']} trials on the {setup.plant} plant, {summary['simulated_s']:.0f} s simulated in {summary['wall_s']:.1f} s "
-          f"({summary['real_time_factor_per_core']:.1f}x real time per core; "
-          + ", ".join(f"{c} {f:.1f}x" for c, f in summary["real_time_factor_per_controller"].items())
-          + "); rejected steps "
-          f"{summary['rejected_steps']}, max hand-tool lag {1000 * summary['max_hand_lag_m']:.1f} mm")
+        summary = run_trials(
+            args.out, args.subjects, args.orders, args.repetitions, args.seed, controllers, executor, setup=setup
+        )
+    print(
+        f"{summary['trials']} trials on the {setup.plant} plant, {summary['simulated_s']:.0f} s simulated in {summary['wall_s']:.1f} s "
+        f"({summary['real_time_factor_per_core']:.1f}x real time per core; "
+        + ", ".join(f"{c} {f:.1f}x" for c, f in summary["real_time_factor_per_controller"].items())
+        + "); rejected steps "
+        f"{summary['rejected_steps']}, max hand-tool lag {1000 * summary['max_hand_lag_m']:.1f} mm"
+    )
     return _analyze(os.path.join(args.out, "trials"), args.out, args.alpha, not args.no_plots, False)
-

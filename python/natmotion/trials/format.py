@@ -47,11 +47,23 @@ import pandas as pd
 #: The columns of a trial file, in the order write_trial() writes them.
 TRIAL_COLUMNS = (
     "time",
-    "px", "py", "pz",
-    "qw", "qx", "qy", "qz",
-    "fx", "fy", "fz",
-    "tx", "ty", "tz",
-    "subject", "controller", "path", "repetition",
+    "px",
+    "py",
+    "pz",
+    "qw",
+    "qx",
+    "qy",
+    "qz",
+    "fx",
+    "fy",
+    "fz",
+    "tx",
+    "ty",
+    "tz",
+    "subject",
+    "controller",
+    "path",
+    "repetition",
 )
 #: The per-trial constant columns.
 METADATA_COLUMNS = ("subject", "controller", "path", "repetition")
@@ -102,8 +114,10 @@ def validate_trial(frame: pd.DataFrame, source: str = "trial") -> None:
         beyond = np.flatnonzero(np.abs(values) > bound)
         if beyond.size:
             row = int(beyond[0])
-            raise ValueError(f"{source}: column '{column}', row {row + 1}: value {values[row]:g} is beyond "
-                             f"the bound |{column}| <= {bound:g}{' ' + unit if unit else ''}")
+            raise ValueError(
+                f"{source}: column '{column}', row {row + 1}: value {values[row]:g} is beyond "
+                f"the bound |{column}| <= {bound:g}{' ' + unit if unit else ''}"
+            )
     for column in ("path", "repetition"):
         values = _finite_numbers(frame[column], column, source)
         fractional = np.flatnonzero(values != np.round(values))
@@ -123,19 +137,24 @@ def validate_trial(frame: pd.DataFrame, source: str = "trial") -> None:
     not_increasing = np.flatnonzero(np.diff(time) <= 0.0)
     if not_increasing.size:
         row = int(not_increasing[0]) + 1
-        raise ValueError(f"{source}: time not strictly increasing at row {row + 1} "
-                         f"(time {time[row]!r} after {time[row - 1]!r})")
+        raise ValueError(
+            f"{source}: time not strictly increasing at row {row + 1} (time {time[row]!r} after {time[row - 1]!r})"
+        )
     too_close = np.flatnonzero(np.diff(time) < MIN_TIME_STEP)
     if too_close.size:
         row = int(too_close[0]) + 1
-        raise ValueError(f"{source}: samples closer than {MIN_TIME_STEP:g} s at row {row + 1} "
-                         f"(time {time[row]!r} after {time[row - 1]!r})")
+        raise ValueError(
+            f"{source}: samples closer than {MIN_TIME_STEP:g} s at row {row + 1} "
+            f"(time {time[row]!r} after {time[row - 1]!r})"
+        )
     norm = np.linalg.norm(frame[["qw", "qx", "qy", "qz"]].to_numpy(dtype=float), axis=1)
     off = np.flatnonzero(np.abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE)
     if off.size:
         row = int(off[0])
-        raise ValueError(f"{source}: quaternion norm {norm[row]:.6g} at row {row + 1} "
-                         f"is not within {QUATERNION_NORM_TOLERANCE:g} of 1")
+        raise ValueError(
+            f"{source}: quaternion norm {norm[row]:.6g} at row {row + 1} "
+            f"is not within {QUATERNION_NORM_TOLERANCE:g} of 1"
+        )
 
 
 def write_trial(
@@ -162,8 +181,12 @@ def write_trial(
     if time.ndim != 1:
         raise ValueError(f"{path}: time must be one-dimensional, got shape {time.shape}")
     blocks = {}
-    for name, values, width in (("position", position, 3), ("quaternion", quaternion, 4),
-                                ("force", force, 3), ("torque", torque, 3)):
+    for name, values, width in (
+        ("position", position, 3),
+        ("quaternion", quaternion, 4),
+        ("force", force, 3),
+        ("torque", torque, 3),
+    ):
         values = np.asarray(values, dtype=float)
         if values.shape != (time.size, width):
             raise ValueError(f"{path}: {name} must have shape ({time.size}, {width}), got {values.shape}")
@@ -202,9 +225,7 @@ def read_trial(path: PathLike) -> pd.DataFrame:
     _check_header(header, str(path))
     body = raw.iloc[1:].fillna("").reset_index(drop=True)
     body.columns = header
-    frame = pd.DataFrame({
-        column: _finite_numbers(body[column], column, str(path)) for column in SAMPLE_COLUMNS
-    })
+    frame = pd.DataFrame({column: _finite_numbers(body[column], column, str(path)) for column in SAMPLE_COLUMNS})
     frame["subject"] = body["subject"].str.strip()
     frame["controller"] = body["controller"].str.strip()
     for column in ("path", "repetition"):
@@ -265,6 +286,7 @@ def _finite_numbers(values: pd.Series, column: str, source: str) -> np.ndarray:
     bad = np.flatnonzero(~np.isfinite(numbers))
     if bad.size:
         row = int(bad[0])
-        raise ValueError(f"{source}: column '{column}', row {row + 1}: "
-                         f"value {values.iloc[row]!r} is not a finite number")
+        raise ValueError(
+            f"{source}: column '{column}', row {row + 1}: value {values.iloc[row]!r} is not a finite number"
+        )
     return numbers

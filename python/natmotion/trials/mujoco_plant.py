@@ -114,7 +114,7 @@ def mujoco_urdf(urdf_text: str) -> str:
     match = re.search(r"<robot\b[^>]*>", urdf_text)
     if match is None:
         raise ValueError("urdf: no <robot> element")
-    return urdf_text[: match.end()] + _COMPILER + urdf_text[match.end():]
+    return urdf_text[: match.end()] + _COMPILER + urdf_text[match.end() :]
 
 
 def _quaternion_wxyz(rotation: np.ndarray) -> np.ndarray:
@@ -124,8 +124,15 @@ def _quaternion_wxyz(rotation: np.ndarray) -> np.ndarray:
     return quaternion
 
 
-def build_model(robot, urdf_text: str, armature: Optional[Sequence[float]] = None, frictionloss=0.0,
-                timestep: float = 1e-3 / SUBSTEPS, integrator: str = "implicitfast", joint_limits: bool = True):
+def build_model(
+    robot,
+    urdf_text: str,
+    armature: Optional[Sequence[float]] = None,
+    frictionloss=0.0,
+    timestep: float = 1e-3 / SUBSTEPS,
+    integrator: str = "implicitfast",
+    joint_limits: bool = True,
+):
     """MuJoCo model of ``robot`` (a natmotion Robot loaded from ``urdf_text``, its base link at the
     URDF's root) with a site at its tool point; returns (model, tool site id).
 
@@ -154,14 +161,20 @@ def build_model(robot, urdf_text: str, armature: Optional[Sequence[float]] = Non
     spec.option.integrator = getattr(mujoco.mjtIntegrator, "mjINT_" + integrator.upper())
     model = spec.compile()
     if model.nv != robot.dof:
-        raise ValueError(f"urdf: MuJoCo sees {model.nv} degrees of freedom, the robot's chain has {robot.dof}; "
-                         "the MuJoCo plant needs a URDF whose movable joints are the chain's")
+        raise ValueError(
+            f"urdf: MuJoCo sees {model.nv} degrees of freedom, the robot's chain has {robot.dof}; "
+            "the MuJoCo plant needs a URDF whose movable joints are the chain's"
+        )
     dofs = np.array([model.jnt_dofadr[model.joint(name).id] for name in robot.joint_names])
     qpos = np.array([model.jnt_qposadr[model.joint(name).id] for name in robot.joint_names])
     if not (np.array_equal(dofs, np.arange(robot.dof)) and np.array_equal(qpos, np.arange(robot.dof))):
         raise ValueError("urdf: MuJoCo orders the joints differently from the robot's chain")
     base = model.body(robot.base_link).id  # natmotion's base frame must be MuJoCo's world frame
-    if model.body_parentid[base] != 0 or np.any(model.body_pos[base] != 0) or np.any(model.body_quat[base] != (1, 0, 0, 0)):
+    if (
+        model.body_parentid[base] != 0
+        or np.any(model.body_pos[base] != 0)
+        or np.any(model.body_quat[base] != (1, 0, 0, 0))
+    ):
         raise ValueError(f"urdf: the robot's base link '{robot.base_link}' must be the URDF's root")
     model.dof_damping[:] = 0.0  # a URDF <dynamics damping> is not part of this plant (nor of the native one)
     return model, model.site(TOOL_SITE).id
@@ -185,14 +198,31 @@ class MujocoHandsOnSimulation:
     joint; default LWR4PLUS_ARMATURE), armature_scale and friction_law (FRICTION_LAWS). friction: an
     AtanFriction whose tau_max (and beta, for the atan law) the plant uses, or None for none."""
 
-    def __init__(self, robot, *, friction=None, step=None, fixed_target=None, null_stiffness: float = 100.0,
-                 null_damping_ratio: float = 0.1, null_damping_stiffness: float = 100.0,
-                 hand_stiffness: float = 300.0, hand_damping: float = 15.0, hand_tilt_stiffness: float = 2.0,
-                 hand_tilt_damping: float = 0.1, dt: float = 1e-3, substeps: int = SUBSTEPS, record_every: int = 10,
-                 tool_axis: Sequence[float] = (0.0, 0.0, 1.0), urdf: Optional[str] = None,
-                 armature: Optional[Sequence[float]] = None, armature_scale: float = 1.0,
-                 friction_law: str = "frictionloss", self_motion_friction: Optional[str] = None,
-                 tool_acceleration_compensation: Optional[bool] = None):
+    def __init__(
+        self,
+        robot,
+        *,
+        friction=None,
+        step=None,
+        fixed_target=None,
+        null_stiffness: float = 100.0,
+        null_damping_ratio: float = 0.1,
+        null_damping_stiffness: float = 100.0,
+        hand_stiffness: float = 300.0,
+        hand_damping: float = 15.0,
+        hand_tilt_stiffness: float = 2.0,
+        hand_tilt_damping: float = 0.1,
+        dt: float = 1e-3,
+        substeps: int = SUBSTEPS,
+        record_every: int = 10,
+        tool_axis: Sequence[float] = (0.0, 0.0, 1.0),
+        urdf: Optional[str] = None,
+        armature: Optional[Sequence[float]] = None,
+        armature_scale: float = 1.0,
+        friction_law: str = "frictionloss",
+        self_motion_friction: Optional[str] = None,
+        tool_acceleration_compensation: Optional[bool] = None,
+    ):
         from .. import models
         from .._core import HandImpedance, RobotTorqueController
 
@@ -222,20 +252,33 @@ class MujocoHandsOnSimulation:
         self.tau_max = np.asarray(friction.tau_max, dtype=float) if friction is not None else np.zeros(robot.dof)
         self.beta = np.asarray(friction.beta, dtype=float) if friction is not None else np.zeros(robot.dof)
         self.model, self.site = build_model(
-            robot, urdf, armature, self.tau_max if self.friction_law == "frictionloss" else 0.0, dt / substeps)
+            robot, urdf, armature, self.tau_max if self.friction_law == "frictionloss" else 0.0, dt / substeps
+        )
         self.data = mujoco.MjData(self.model)
         self.robot = robot
         self.step = step
         self.fixed_target = None if fixed_target is None else np.array(fixed_target, dtype=float)
-        if self.fixed_target is not None and (self.fixed_target.shape != (robot.dof,)
-                                              or not np.all(np.isfinite(self.fixed_target))):
+        if self.fixed_target is not None and (
+            self.fixed_target.shape != (robot.dof,) or not np.all(np.isfinite(self.fixed_target))
+        ):
             raise ValueError(f"fixed_target: must have {robot.dof} finite entries")
         # the robot's own friction model (the plant's law as identified) for the self-motion feed-forward
-        compensation = {k: v for k, v in (("self_motion_friction", self_motion_friction),
-                                          ("tool_acceleration", tool_acceleration_compensation)) if v is not None}
-        self.controller = RobotTorqueController(robot, stiffness=null_stiffness, damping_ratio=null_damping_ratio,
-                                                damping_stiffness=null_damping_stiffness, friction=friction,
-                                                **compensation)
+        compensation = {
+            k: v
+            for k, v in (
+                ("self_motion_friction", self_motion_friction),
+                ("tool_acceleration", tool_acceleration_compensation),
+            )
+            if v is not None
+        }
+        self.controller = RobotTorqueController(
+            robot,
+            stiffness=null_stiffness,
+            damping_ratio=null_damping_ratio,
+            damping_stiffness=null_damping_stiffness,
+            friction=friction,
+            **compensation,
+        )
         self.hand = HandImpedance(hand_stiffness, hand_damping, hand_tilt_stiffness, hand_tilt_damping)
         self.dt, self.substeps, self.record_every = dt, substeps, record_every
         self._jacobian = np.zeros((6, self.model.nv))
@@ -271,7 +314,14 @@ class MujocoHandsOnSimulation:
             raise ValueError("normal must be a unit vector")
         # The loop runs in Python, one period per iteration: everything it touches is bound to a local,
         # and every array it writes is preallocated (views of MjData or of self._jacobian).
-        model, data, site, hand, controller, step = self.model, self.data, self.site, self.hand, self.controller, self.step
+        model, data, site, hand, controller, step = (
+            self.model,
+            self.data,
+            self.site,
+            self.hand,
+            self.controller,
+            self.step,
+        )
         step1, step2, step_n = mujoco.mj_step1, mujoco.mj_step2, mujoco.mj_step
         jac_site, wrench_of = mujoco.mj_jacSite, hand.wrench
         jac = self._jacobian
@@ -329,8 +379,13 @@ class MujocoHandsOnSimulation:
                 step1(model, data)  # the kinematics of the next period's state
         if step is not None:
             self._q_desired = np.asarray(step.q_desired)
-        return {"samples": samples, "rejected_steps": int(rejected), "limited_steps": int(limited),
-                "max_tool_speed": max_tool_speed, "mean_joint_speed": joint_speed_sum / periods}
+        return {
+            "samples": samples,
+            "rejected_steps": int(rejected),
+            "limited_steps": int(limited),
+            "max_tool_speed": max_tool_speed,
+            "mean_joint_speed": joint_speed_sum / periods,
+        }
 
     @property
     def q(self) -> np.ndarray:

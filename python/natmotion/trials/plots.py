@@ -16,8 +16,13 @@ from ..plots import PathLike, new_figure, save
 from .work import cumulative_work, order_controllers
 
 
-def plot_cumulative_work(trials: pd.DataFrame, out_png: PathLike, subject: Optional[Any] = None,
-                         path: Optional[int] = None, repetition: Optional[int] = None) -> Path:
+def plot_cumulative_work(
+    trials: pd.DataFrame,
+    out_png: PathLike,
+    subject: Optional[Any] = None,
+    path: Optional[int] = None,
+    repetition: Optional[int] = None,
+) -> Path:
     """Fig. 9: cumulative absolute work [J] of the hand on the tool over the time since the trial's
     first sample [s], one line per trial of the chosen subject, path and repetition (one per
     controller). ``trials`` as read_trials returns. Unset choices take the smallest value present
@@ -32,8 +37,9 @@ def plot_cumulative_work(trials: pd.DataFrame, out_png: PathLike, subject: Optio
         chosen[column] = keys.min() if value is None else (str(value) if column == "subject" else int(value))
         selected = selected[keys == chosen[column]]
         if selected.empty:
-            raise ValueError("plot_cumulative_work: no trial with "
-                             + ", ".join(f"{k}={v!r}" for k, v in chosen.items()))
+            raise ValueError(
+                "plot_cumulative_work: no trial with " + ", ".join(f"{k}={v!r}" for k, v in chosen.items())
+            )
     figure = new_figure(12.0, 4.5)
     axes = figure.add_subplot(1, 2, 1)
     top = figure.add_subplot(1, 2, 2)
@@ -46,8 +52,11 @@ def plot_cumulative_work(trials: pd.DataFrame, out_png: PathLike, subject: Optio
         top.plot(1000 * trial["px"].to_numpy(), 1000 * trial["py"].to_numpy(), label=label, linewidth=1.0)
     axes.set_xlabel("time since the start of the trial [s]")
     axes.set_ylabel("cumulative absolute work of the hand on the tool [J]")
-    axes.set_title(f"(a) Cumulative work per controller: subject {chosen['subject']}, path {chosen['path']}, "
-                   f"repetition {chosen['repetition']}", fontsize=10)
+    axes.set_title(
+        f"(a) Cumulative work per controller: subject {chosen['subject']}, path {chosen['path']}, "
+        f"repetition {chosen['repetition']}",
+        fontsize=10,
+    )
     axes.grid(True, alpha=0.3)
     axes.legend(title="controller")
     top.set_xlabel("tool x [mm]")
@@ -68,10 +77,16 @@ def plot_boxplots(table: pd.DataFrame, out_png: PathLike) -> Path:
         raise ValueError(f"plot_boxplots: missing columns {', '.join(missing)} (use normalize_per_subject)")
     controllers = order_controllers(table["controller"])
     panels = (
-        ("relative_work", "(a) length-normalised work / subject's\nhighest controller mean (eq. 24)",
-         "relative work [-]"),
-        ("relative_orthogonal_torque", "(b) mean torque orthogonal to the motion /\nsubject's highest "
-         "controller mean", "relative orthogonal torque [-]"),
+        (
+            "relative_work",
+            "(a) length-normalised work / subject's\nhighest controller mean (eq. 24)",
+            "relative work [-]",
+        ),
+        (
+            "relative_orthogonal_torque",
+            "(b) mean torque orthogonal to the motion /\nsubject's highest controller mean",
+            "relative orthogonal torque [-]",
+        ),
     )
     figure = new_figure(10.0, 4.8)
     for index, (column, title, label) in enumerate(panels):
@@ -84,16 +99,17 @@ def plot_boxplots(table: pd.DataFrame, out_png: PathLike) -> Path:
         if any(s.size for s in samples):
             axes.boxplot(samples, positions=positions, widths=0.5)
         else:
-            axes.text(0.5, 0.5, "undefined (zero in every trial)", ha="center", va="center",
-                      transform=axes.transAxes)
+            axes.text(0.5, 0.5, "undefined (zero in every trial)", ha="center", va="center", transform=axes.transAxes)
         axes.set_xticks(positions, [f"{c}\n(n={s.size})" for c, s in zip(controllers, samples)])
         axes.set_xlim(0.5, len(controllers) + 0.5)
         axes.set_title(title, fontsize=10)
         axes.set_ylabel(label)
         axes.grid(True, axis="y", alpha=0.3)
-    figure.suptitle("Per-subject relative work and orthogonal torque of every trial, by controller; "
-                    "box: median and IQR, whiskers: 1.5 IQR, circles: outliers",
-                    fontsize=10)
+    figure.suptitle(
+        "Per-subject relative work and orthogonal torque of every trial, by controller; "
+        "box: median and IQR, whiskers: 1.5 IQR, circles: outliers",
+        fontsize=10,
+    )
     return save(figure, out_png)
 
 
@@ -135,6 +151,9 @@ def plot_sensitivity(result: Dict[str, Any], out_png: PathLike) -> Path:
     if image is not None:
         figure.colorbar(image, ax=figure.axes, shrink=0.8, label="paired work ratio (active / other)")
     p = result["protocol_per_cell"]
-    figure.suptitle(f"Work of active against the others per cell ({p['trials']} paired trials each); "
-                    "* = the paper's Table I pattern holds", fontsize=10)
+    figure.suptitle(
+        f"Work of active against the others per cell ({p['trials']} paired trials each); "
+        "* = the paper's Table I pattern holds",
+        fontsize=10,
+    )
     return save(figure, out_png, tight_layout=False)  # subplots_adjust above leaves room for the colour bar

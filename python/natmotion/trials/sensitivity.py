@@ -43,11 +43,20 @@ def paired_work_ratio(table, other: str, reference: str = "active") -> Optional[
     return None if value is None else float(value)
 
 
-def run_sensitivity(out_dir: str, speeds: Sequence[float] = SPEEDS, damping_ratios: Sequence[float] = DAMPING_RATIOS,
-                    betas: Sequence[float] = BETAS, subjects: int = CELL_PROTOCOL["subjects"],
-                    orders: int = CELL_PROTOCOL["orders"], repetitions: int = CELL_PROTOCOL["repetitions"],
-                    seed: int = 0, alpha: float = 0.01, executor=None, progress: Optional[bool] = None,
-                    make_plot: bool = True) -> Dict[str, Any]:
+def run_sensitivity(
+    out_dir: str,
+    speeds: Sequence[float] = SPEEDS,
+    damping_ratios: Sequence[float] = DAMPING_RATIOS,
+    betas: Sequence[float] = BETAS,
+    subjects: int = CELL_PROTOCOL["subjects"],
+    orders: int = CELL_PROTOCOL["orders"],
+    repetitions: int = CELL_PROTOCOL["repetitions"],
+    seed: int = 0,
+    alpha: float = 0.01,
+    executor=None,
+    progress: Optional[bool] = None,
+    make_plot: bool = True,
+) -> Dict[str, Any]:
     """Every cell of speeds x damping_ratios x betas: the trials in out_dir/<cell>/, then the summary
     (returned, and written to sensitivity.json / .csv, the heatmap to sensitivity.png)."""
     import pandas as pd
@@ -68,44 +77,77 @@ def run_sensitivity(out_dir: str, speeds: Sequence[float] = SPEEDS, damping_rati
         folder = os.path.join(out_dir, name)
         limits = SelfMotionLimits(joint_speed=speed)
         setup = prepare(beta=beta, null_damping_ratio=zeta, self_motion=limits)
-        protocol = run_trials(folder, subjects, orders, repetitions, seed, executor=executor, progress=False,
-                              setup=setup)
-        summary = analyze(os.path.join(folder, "trials"), folder, alpha=alpha, make_plots=False,
-                          simulation_metrics=os.path.join(folder, "simulation_metrics.csv"))
+        protocol = run_trials(
+            folder, subjects, orders, repetitions, seed, executor=executor, progress=False, setup=setup
+        )
+        summary = analyze(
+            os.path.join(folder, "trials"),
+            folder,
+            alpha=alpha,
+            make_plots=False,
+            simulation_metrics=os.path.join(folder, "simulation_metrics.csv"),
+        )
         table = pd.read_csv(os.path.join(folder, "metrics.csv"))
         work = summary["statistics"]["relative_work"]
         agreement = work.get("paper", {})
-        cell = {"cell": name, "self_motion_speed": speed, "null_damping_ratio": zeta, "beta": beta,
-                "trials": protocol["trials"],
-                "active_over": {other: paired_work_ratio(table, other) for other in OTHERS},
-                "median_relative_work": {c: g["median"] for c, g in work.get("groups", {}).items()},
-                "kruskal_wallis_p": work.get("kruskal_wallis", {}).get("pvalue"),
-                "significant": work.get("dunn_sidak", {}).get("significant"),
-                "pattern_holds": agreement.get("pattern_holds"),
-                "same_significance": agreement.get("same_significance"),
-                "active_mean_self_motion_speed": (summary["simulation"] or {}).get("active", {})
-                .get("mean_self_motion_speed", {}).get("median"),
-                "active_tool_path_over_fixed": summary["paired_path_length"].get("active", {}).get("median")}
+        cell = {
+            "cell": name,
+            "self_motion_speed": speed,
+            "null_damping_ratio": zeta,
+            "beta": beta,
+            "trials": protocol["trials"],
+            "active_over": {other: paired_work_ratio(table, other) for other in OTHERS},
+            "median_relative_work": {c: g["median"] for c, g in work.get("groups", {}).items()},
+            "kruskal_wallis_p": work.get("kruskal_wallis", {}).get("pvalue"),
+            "significant": work.get("dunn_sidak", {}).get("significant"),
+            "pattern_holds": agreement.get("pattern_holds"),
+            "same_significance": agreement.get("same_significance"),
+            "active_mean_self_motion_speed": (summary["simulation"] or {})
+            .get("active", {})
+            .get("mean_self_motion_speed", {})
+            .get("median"),
+            "active_tool_path_over_fixed": summary["paired_path_length"].get("active", {}).get("median"),
+        }
         cells.append(cell)
         if show:
             elapsed = time.perf_counter() - started
             ratios = ", ".join(f"{o} {v:.3f}" for o, v in cell["active_over"].items() if v is not None)
-            print(f"[{index + 1}/{len(grid)}] {name}: active / {ratios}; pattern "
-                  f"{'holds' if cell['pattern_holds'] else 'does not hold'} ({elapsed:.0f} s)", file=sys.stderr)
-    result = {"grid": {"self_motion_speed": list(speeds), "null_damping_ratio": list(damping_ratios),
-                       "beta": list(betas)},
-              "protocol_per_cell": {"subjects": subjects, "orders": orders, "repetitions": repetitions,
-                                    "controllers": 4, "trials": subjects * orders * repetitions * 4, "seed": seed},
-              "alpha": alpha, "cells": cells, "wall_s": time.perf_counter() - started,
-              "definition": "active_over[X]: median over paired trials of active's normalized work / X's; "
-                            "pattern_holds: the paper's Table I significance and active, fixed_posture lowest"}
+            print(
+                f"[{index + 1}/{len(grid)}] {name}: active / {ratios}; pattern "
+                f"{'holds' if cell['pattern_holds'] else 'does not hold'} ({elapsed:.0f} s)",
+                file=sys.stderr,
+            )
+    result = {
+        "grid": {"self_motion_speed": list(speeds), "null_damping_ratio": list(damping_ratios), "beta": list(betas)},
+        "protocol_per_cell": {
+            "subjects": subjects,
+            "orders": orders,
+            "repetitions": repetitions,
+            "controllers": 4,
+            "trials": subjects * orders * repetitions * 4,
+            "seed": seed,
+        },
+        "alpha": alpha,
+        "cells": cells,
+        "wall_s": time.perf_counter() - started,
+        "definition": "active_over[X]: median over paired trials of active's normalized work / X's; "
+        "pattern_holds: the paper's Table I significance and active, fixed_posture lowest",
+    }
     os.makedirs(out_dir, exist_ok=True)
     with open(os.path.join(out_dir, "sensitivity.json"), "w") as f:
         json.dump(result, f, indent=2, allow_nan=False, default=_json_default)
-    rows = [{"self_motion_speed": c["self_motion_speed"], "null_damping_ratio": c["null_damping_ratio"],
-             "beta": c["beta"], **{f"active_over_{o}": c["active_over"][o] for o in OTHERS},
-             "pattern_holds": c["pattern_holds"], "active_mean_self_motion_speed": c["active_mean_self_motion_speed"],
-             "active_tool_path_over_fixed": c["active_tool_path_over_fixed"]} for c in cells]
+    rows = [
+        {
+            "self_motion_speed": c["self_motion_speed"],
+            "null_damping_ratio": c["null_damping_ratio"],
+            "beta": c["beta"],
+            **{f"active_over_{o}": c["active_over"][o] for o in OTHERS},
+            "pattern_holds": c["pattern_holds"],
+            "active_mean_self_motion_speed": c["active_mean_self_motion_speed"],
+            "active_tool_path_over_fixed": c["active_tool_path_over_fixed"],
+        }
+        for c in cells
+    ]
     pd.DataFrame(rows).to_csv(os.path.join(out_dir, "sensitivity.csv"), index=False, float_format="%.6g")
     if make_plot:
         from .plots import plot_sensitivity
@@ -124,12 +166,17 @@ def _json_default(value: Any) -> Any:
 
 def format_sensitivity(result: Dict[str, Any]) -> str:
     """A short table: one line per cell, active's paired work ratio against the others and the pattern."""
-    lines = [f"{len(result['cells'])} cells, {result['protocol_per_cell']['trials']} trials each; active's paired "
-             "work / the other's (median), * = the paper's Table I pattern holds",
-             f"{'speed':>6} {'zeta':>5} {'beta':>6}  " + "  ".join(f"{o:>13}" for o in OTHERS)]
+    lines = [
+        f"{len(result['cells'])} cells, {result['protocol_per_cell']['trials']} trials each; active's paired "
+        "work / the other's (median), * = the paper's Table I pattern holds",
+        f"{'speed':>6} {'zeta':>5} {'beta':>6}  " + "  ".join(f"{o:>13}" for o in OTHERS),
+    ]
     for c in result["cells"]:
-        values = "  ".join(f"{c['active_over'][o]:>13.3f}" if c["active_over"][o] is not None else f"{'n/a':>13}"
-                           for o in OTHERS)
-        lines.append(f"{c['self_motion_speed']:>6g} {c['null_damping_ratio']:>5g} {c['beta']:>6g}  {values}"
-                     + ("  *" if c["pattern_holds"] else ""))
+        values = "  ".join(
+            f"{c['active_over'][o]:>13.3f}" if c["active_over"][o] is not None else f"{'n/a':>13}" for o in OTHERS
+        )
+        lines.append(
+            f"{c['self_motion_speed']:>6g} {c['null_damping_ratio']:>5g} {c['beta']:>6g}  {values}"
+            + ("  *" if c["pattern_holds"] else "")
+        )
     return "\n".join(lines)

@@ -58,12 +58,31 @@ TOOL_NORMAL = np.array([0.0, 0.0, -1.0])  #: the tool axis is kept along this (p
 NOMINAL_POSTURE = np.array([0.0, -0.6, 0.0, 1.4, 0.0, -1.1, 0.0])
 DT = 1e-3
 #: per-trial figures of the arm's self-motion from HandsOnSimulation.run (units in its documentation)
-SELF_MOTION_RECORD = ("mean_self_motion_speed", "max_self_motion_speed", "mean_commanded_self_motion_speed",
-                      "max_commanded_self_motion_speed", "friction_power", "self_motion_friction_power")
+SELF_MOTION_RECORD = (
+    "mean_self_motion_speed",
+    "max_self_motion_speed",
+    "mean_commanded_self_motion_speed",
+    "max_commanded_self_motion_speed",
+    "friction_power",
+    "self_motion_friction_power",
+)
 #: the per-trial simulation figures written to simulation_metrics.csv
-SIMULATION_COLUMNS = ("subject", "controller", "path", "repetition", "simulated_s", "wall_s", "rejected_steps",
-                      "limited_steps", "max_tool_speed", "mean_joint_speed", "hand_path_length", "tool_path_length",
-                      "tool_path_ratio", "max_hand_lag") + SELF_MOTION_RECORD
+SIMULATION_COLUMNS = (
+    "subject",
+    "controller",
+    "path",
+    "repetition",
+    "simulated_s",
+    "wall_s",
+    "rejected_steps",
+    "limited_steps",
+    "max_tool_speed",
+    "mean_joint_speed",
+    "hand_path_length",
+    "tool_path_length",
+    "tool_path_ratio",
+    "max_hand_lag",
+) + SELF_MOTION_RECORD
 DWELL = 0.3
 PRE_ROLL = 1.0
 
@@ -87,8 +106,15 @@ class Subject:
 
     @staticmethod
     def draw(index: int, rng: np.random.Generator) -> "Subject":
-        return Subject(index, float(rng.uniform(200, 600)), float(rng.uniform(8, 20)), float(rng.uniform(1, 4)),
-                       float(rng.uniform(0.05, 0.2)), float(rng.uniform(0.03, 0.08)), float(rng.uniform(0.08, 0.15)))
+        return Subject(
+            index,
+            float(rng.uniform(200, 600)),
+            float(rng.uniform(8, 20)),
+            float(rng.uniform(1, 4)),
+            float(rng.uniform(0.05, 0.2)),
+            float(rng.uniform(0.03, 0.08)),
+            float(rng.uniform(0.08, 0.15)),
+        )
 
 
 def minimum_jerk_path(points: np.ndarray, subject: Subject, rng: np.random.Generator, dt: float = DT):
@@ -131,20 +157,28 @@ def tool_pose_target(position: np.ndarray) -> np.ndarray:
     return pose
 
 
-def inverse_kinematics(robot, pose: np.ndarray, q_seed: np.ndarray, iterations: int = 200,
-                       tool_axis_only: bool = False) -> np.ndarray:
+def inverse_kinematics(
+    robot, pose: np.ndarray, q_seed: np.ndarray, iterations: int = 200, tool_axis_only: bool = False
+) -> np.ndarray:
     """Damped least-squares Newton from q_seed onto pose (position and full orientation; with
     tool_axis_only, position and the tool z axis, the rotation about it free), every iterate clamped
     into the joint limits (project_to_pose: damping 1e-8, to 1e-12, or 1e-8 after ``iterations`` steps)."""
     from .._core import JointLimitHandling, PoseConstraint, PoseProjectionOptions, project_to_pose
 
-    options = PoseProjectionOptions(constraint=PoseConstraint.tool_axis if tool_axis_only else PoseConstraint.full_pose,
-                                    damping=1e-8, joint_limits=JointLimitHandling.clamp, tolerance=1e-12,
-                                    acceptance=1e-8, max_iterations=iterations)
+    options = PoseProjectionOptions(
+        constraint=PoseConstraint.tool_axis if tool_axis_only else PoseConstraint.full_pose,
+        damping=1e-8,
+        joint_limits=JointLimitHandling.clamp,
+        tolerance=1e-12,
+        acceptance=1e-8,
+        max_iterations=iterations,
+    )
     result = project_to_pose(robot, pose, q_seed, options)
     if not result.converged:
-        raise ValueError(f"inverse kinematics did not reach the target pose ({result.status.name}: "
-                         f"{result.position_error:.3g} m, {result.rotation_error:.3g} rad left)")
+        raise ValueError(
+            f"inverse kinematics did not reach the target pose ({result.status.name}: "
+            f"{result.position_error:.3g} m, {result.rotation_error:.3g} rad left)"
+        )
     return np.asarray(result.q)
 
 
@@ -152,11 +186,15 @@ def _moved(robot, q: np.ndarray, start: np.ndarray, end: np.ndarray, steps: int 
     """q carried along the straight tool path from start to end with the tool axis kept along
     TOOL_NORMAL and the rotation about it free (as for the hand): minimum-norm Newton steps on the
     five constraints (project_to_pose, tool_axis), so the posture stays on q's branch."""
-    from .._core import (JointLimitHandling, PoseConstraint, PoseProjectionOptions, PoseProjectionStatus,
-                         project_to_pose)
+    from .._core import JointLimitHandling, PoseConstraint, PoseProjectionOptions, PoseProjectionStatus, project_to_pose
 
-    options = PoseProjectionOptions(constraint=PoseConstraint.tool_axis, joint_limits=JointLimitHandling.reject,
-                                    tolerance=1e-12, acceptance=1e-9, max_iterations=50)
+    options = PoseProjectionOptions(
+        constraint=PoseConstraint.tool_axis,
+        joint_limits=JointLimitHandling.reject,
+        tolerance=1e-12,
+        acceptance=1e-9,
+        max_iterations=50,
+    )
     q = np.array(q, dtype=float)
     for s in np.linspace(0.0, 1.0, steps + 1)[1:]:
         result = project_to_pose(robot, tool_pose_target(start + s * (end - start)), q, options)
@@ -209,9 +247,15 @@ class TrialSetup:
     plant_options: Dict[str, Any] = dataclasses.field(default_factory=dict)
 
 
-def prepare(beta: float = 100.0, tau_max: float = 1.5, friction: bool = True, null_stiffness: float = 100.0,
-            null_damping_ratio: float = 0.1, time_constant: Optional[float] = DEFAULT_TIME_CONSTANT,
-            self_motion=None) -> TrialSetup:
+def prepare(
+    beta: float = 100.0,
+    tau_max: float = 1.5,
+    friction: bool = True,
+    null_stiffness: float = 100.0,
+    null_damping_ratio: float = 0.1,
+    time_constant: Optional[float] = DEFAULT_TIME_CONSTANT,
+    self_motion=None,
+) -> TrialSetup:
     """A start configuration for every reference point (the centre posture carried there) and q*, the
     optimum of the active measure at the target centre (from NOMINAL_POSTURE moved there); the descent
     gains of active and elbow_up at every start posture (time_constant in [s]; None: the paper's
@@ -238,14 +282,26 @@ def prepare(beta: float = 100.0, tau_max: float = 1.5, friction: bool = True, nu
             if time_constant is None:
                 g = SentisGains()
             else:
-                cost = default_active_measure(robot, q, beta=beta, tau_max=tau_max) if controller == "active" else controller
+                cost = (
+                    default_active_measure(robot, q, beta=beta, tau_max=tau_max)
+                    if controller == "active"
+                    else controller
+                )
                 g = descent_gains(robot, cost, q, time_constant)
             per_start.append((g.kp, g.kd, g.w_max))
         gains[controller] = tuple(per_start)
-    return TrialSetup(q_starts, tuple(q_fixed), beta, tau_max, friction, null_stiffness, null_damping_ratio,
-                      time_constant=time_constant,
-                      self_motion=(limits.joint_speed, limits.link_speed, limits.joint_acceleration),
-                      descent_gains=tuple(sorted(gains.items())))
+    return TrialSetup(
+        q_starts,
+        tuple(q_fixed),
+        beta,
+        tau_max,
+        friction,
+        null_stiffness,
+        null_damping_ratio,
+        time_constant=time_constant,
+        self_motion=(limits.joint_speed, limits.link_speed, limits.joint_acceleration),
+        descent_gains=tuple(sorted(gains.items())),
+    )
 
 
 PLANTS = ("native", "mujoco")
@@ -269,10 +325,19 @@ def _simulation(robot, setup: TrialSetup, spec: TrialSpec, q_start: np.ndarray):
     plant = _plant(setup)
     friction = AtanFriction(robot.dof, tau_max=setup.tau_max, beta=setup.beta) if setup.friction else None
     s = spec.subject
-    hand = dict(hand_stiffness=s.hand_stiffness, hand_damping=s.hand_damping, hand_tilt_stiffness=s.tilt_stiffness,
-                hand_tilt_damping=s.tilt_damping, substeps=setup.substeps, record_every=setup.record_every)
-    impedance = dict(null_stiffness=setup.null_stiffness, null_damping_ratio=setup.null_damping_ratio,
-                     null_damping_stiffness=setup.null_stiffness)
+    hand = dict(
+        hand_stiffness=s.hand_stiffness,
+        hand_damping=s.hand_damping,
+        hand_tilt_stiffness=s.tilt_stiffness,
+        hand_tilt_damping=s.tilt_damping,
+        substeps=setup.substeps,
+        record_every=setup.record_every,
+    )
+    impedance = dict(
+        null_stiffness=setup.null_stiffness,
+        null_damping_ratio=setup.null_damping_ratio,
+        null_damping_stiffness=setup.null_stiffness,
+    )
     for name in ("self_motion_friction", "tool_acceleration_compensation"):
         if getattr(setup, name) is not None:
             hand[name] = getattr(setup, name)
@@ -281,16 +346,31 @@ def _simulation(robot, setup: TrialSetup, spec: TrialSpec, q_start: np.ndarray):
 
         kp, kd, w_max = dict(setup.descent_gains)[spec.controller][spec.order[0]]
         joint_speed, link_speed, joint_acceleration = setup.self_motion
-        step = make_step(robot, spec.controller, q_start, beta=setup.beta, tau_max=setup.tau_max,
-                         gains=SentisGains(kp=kp, kd=kd, w_max=w_max), time_constant=None,
-                         self_motion=SelfMotionLimits(joint_speed=joint_speed, link_speed=link_speed,
-                                                      joint_acceleration=joint_acceleration))
+        step = make_step(
+            robot,
+            spec.controller,
+            q_start,
+            beta=setup.beta,
+            tau_max=setup.tau_max,
+            gains=SentisGains(kp=kp, kd=kd, w_max=w_max),
+            time_constant=None,
+            self_motion=SelfMotionLimits(
+                joint_speed=joint_speed, link_speed=link_speed, joint_acceleration=joint_acceleration
+            ),
+        )
         return plant(robot, friction=friction, step=step, **impedance, **hand)
     if spec.controller == "fixed_posture":
         return plant(robot, friction=friction, fixed_target=np.asarray(setup.q_fixed), **impedance, **hand)
     if spec.controller == "damped":
-        return plant(robot, friction=friction, fixed_target=q_start, null_stiffness=0.0,
-                     null_damping_ratio=0.7, null_damping_stiffness=100.0, **hand)
+        return plant(
+            robot,
+            friction=friction,
+            fixed_target=q_start,
+            null_stiffness=0.0,
+            null_damping_ratio=0.7,
+            null_damping_stiffness=100.0,
+            **hand,
+        )
     raise ValueError(f"controller: unknown '{spec.controller}' (choose from {', '.join(CONTROLLERS)})")
 
 
@@ -314,25 +394,51 @@ def run_trial(job: Dict[str, Any]) -> Dict[str, Any]:
     wall = time.perf_counter() - t0
     cpu = time.process_time() - c0  # this process's core time: on a loaded machine wall time also counts waiting
     samples = np.asarray(record["samples"])
-    path = os.path.join(job["out_dir"], f"s{spec.subject.index:02d}_{spec.controller}_p{spec.path}_r{spec.repetition}.csv")
-    write_trial(path, samples[:, 0], samples[:, 1:4], samples[:, 4:8], samples[:, 8:11], samples[:, 11:14],
-                subject=spec.subject.index, controller=spec.controller, path_id=spec.path, repetition=spec.repetition)
+    path = os.path.join(
+        job["out_dir"], f"s{spec.subject.index:02d}_{spec.controller}_p{spec.path}_r{spec.repetition}.csv"
+    )
+    write_trial(
+        path,
+        samples[:, 0],
+        samples[:, 1:4],
+        samples[:, 4:8],
+        samples[:, 8:11],
+        samples[:, 11:14],
+        subject=spec.subject.index,
+        controller=spec.controller,
+        path_id=spec.path,
+        repetition=spec.repetition,
+    )
     # The hand reference at the recorded periods (every record_every-th and the last), as the tool.
     recorded = np.unique(np.r_[np.arange(0, len(position), setup.record_every), len(position) - 1])
     hand, tool = position[recorded], samples[:, 1:4]
     hand_path = float(np.sum(np.linalg.norm(np.diff(hand, axis=0), axis=1)))
     tool_path = float(np.sum(np.linalg.norm(np.diff(tool, axis=0), axis=1)))
     figures = {name: float(record.get(name, math.nan)) for name in SELF_MOTION_RECORD}  # nan: not from this plant
-    return {"file": path, "subject": spec.subject.index, "controller": spec.controller, "path": spec.path,
-            "repetition": spec.repetition, "simulated_s": len(position) * DT, "wall_s": wall, "cpu_s": cpu,
-            "rejected_steps": record["rejected_steps"], "limited_steps": record["limited_steps"],
-            "max_tool_speed": record["max_tool_speed"], "mean_joint_speed": record["mean_joint_speed"],
-            "hand_path_length": hand_path, "tool_path_length": tool_path, "tool_path_ratio": tool_path / hand_path,
-            "max_hand_lag": float(np.max(np.linalg.norm(hand - tool, axis=1))), **figures}
+    return {
+        "file": path,
+        "subject": spec.subject.index,
+        "controller": spec.controller,
+        "path": spec.path,
+        "repetition": spec.repetition,
+        "simulated_s": len(position) * DT,
+        "wall_s": wall,
+        "cpu_s": cpu,
+        "rejected_steps": record["rejected_steps"],
+        "limited_steps": record["limited_steps"],
+        "max_tool_speed": record["max_tool_speed"],
+        "mean_joint_speed": record["mean_joint_speed"],
+        "hand_path_length": hand_path,
+        "tool_path_length": tool_path,
+        "tool_path_ratio": tool_path / hand_path,
+        "max_hand_lag": float(np.max(np.linalg.norm(hand - tool, axis=1))),
+        **figures,
+    }
 
 
-def protocol(subjects: int = 8, orders: int = 5, repetitions: int = 3, seed: int = 0,
-             controllers: Sequence[str] = CONTROLLERS) -> List[TrialSpec]:
+def protocol(
+    subjects: int = 8, orders: int = 5, repetitions: int = 3, seed: int = 0, controllers: Sequence[str] = CONTROLLERS
+) -> List[TrialSpec]:
     """The trial list, in the order a subject would run it."""
     for name, value in (("subjects", subjects), ("orders", orders), ("repetitions", repetitions)):
         if isinstance(value, bool) or not isinstance(value, int) or value < 1:
@@ -356,9 +462,17 @@ def protocol(subjects: int = 8, orders: int = 5, repetitions: int = 3, seed: int
     return specs
 
 
-def run_trials(out_dir: str, subjects: int = 8, orders: int = 5, repetitions: int = 3, seed: int = 0,
-               controllers: Sequence[str] = CONTROLLERS, executor=None, progress: Optional[bool] = None,
-               setup: Optional[TrialSetup] = None) -> Dict[str, Any]:
+def run_trials(
+    out_dir: str,
+    subjects: int = 8,
+    orders: int = 5,
+    repetitions: int = 3,
+    seed: int = 0,
+    controllers: Sequence[str] = CONTROLLERS,
+    executor=None,
+    progress: Optional[bool] = None,
+    setup: Optional[TrialSetup] = None,
+) -> Dict[str, Any]:
     """Simulate the protocol; trial CSVs go to out_dir/trials/, protocol.json to out_dir. Returns the
     protocol summary (parameters, subjects, real-time factor)."""
     from ..studies.result import write_json
@@ -382,24 +496,40 @@ def run_trials(out_dir: str, subjects: int = 8, orders: int = 5, repetitions: in
         "subjects": [dataclasses.asdict(s) for s in {spec.subject.index: spec.subject for spec in specs}.values()],
         "paths": sorted({spec.path: list(spec.order) for spec in specs}.items()),
         "controllers": list(controllers),
-        "parameters": {"seed": seed, "orders": orders, "repetitions": repetitions, "beta": setup.beta,
-                       "tau_max": setup.tau_max, "friction": setup.friction, "null_stiffness": setup.null_stiffness,
-                       "null_damping_ratio": setup.null_damping_ratio, "dt": DT, "substeps": setup.substeps,
-                       "plant": setup.plant, "plant_options": setup.plant_options,
-                       "record_every": setup.record_every, "target_centre": TARGET_CENTRE.tolist(),
-                       "target_radius": TARGET_RADIUS, "reference_points": reference_points().tolist(),
-                       "q_starts": [list(q) for q in setup.q_starts], "q_fixed": list(setup.q_fixed),
-                       "self_motion_friction": setup.self_motion_friction,
-                       "tool_acceleration_compensation": setup.tool_acceleration_compensation},
+        "parameters": {
+            "seed": seed,
+            "orders": orders,
+            "repetitions": repetitions,
+            "beta": setup.beta,
+            "tau_max": setup.tau_max,
+            "friction": setup.friction,
+            "null_stiffness": setup.null_stiffness,
+            "null_damping_ratio": setup.null_damping_ratio,
+            "dt": DT,
+            "substeps": setup.substeps,
+            "plant": setup.plant,
+            "plant_options": setup.plant_options,
+            "record_every": setup.record_every,
+            "target_centre": TARGET_CENTRE.tolist(),
+            "target_radius": TARGET_RADIUS,
+            "reference_points": reference_points().tolist(),
+            "q_starts": [list(q) for q in setup.q_starts],
+            "q_fixed": list(setup.q_fixed),
+            "self_motion_friction": setup.self_motion_friction,
+            "tool_acceleration_compensation": setup.tool_acceleration_compensation,
+        },
         "simulated_s": simulated,
         "wall_s": wall,
         "real_time_factor_per_core": simulated / loop_wall if loop_wall > 0 else math.inf,
         "real_time_factor_per_controller": {
-            c: sum(r["simulated_s"] for r, j in zip(results, jobs) if j["spec"].controller == c) /
-            sum(r["wall_s"] for r, j in zip(results, jobs) if j["spec"].controller == c) for c in controllers},
+            c: sum(r["simulated_s"] for r, j in zip(results, jobs) if j["spec"].controller == c)
+            / sum(r["wall_s"] for r, j in zip(results, jobs) if j["spec"].controller == c)
+            for c in controllers
+        },
         "mean_joint_speed_per_controller": {
             c: float(np.mean([r["mean_joint_speed"] for r, j in zip(results, jobs) if j["spec"].controller == c]))
-            for c in controllers},
+            for c in controllers
+        },
         "rejected_steps": sum(r["rejected_steps"] for r in results),
         "limited_steps": sum(r["limited_steps"] for r in results),
         "max_tool_speed": max(r["max_tool_speed"] for r in results),

@@ -17,7 +17,8 @@ CONTROLLER_ORDER = ("active", "fixed_posture", "elbow_up", "damped")
 WORK_DEFINITION = (
     "sum over sample intervals k of |F_k . dp_k| + |tau_k . dphi_k|, dp_k = p_{k+1} - p_k, dphi_k = "
     "rotation vector of q_{k+1} q_k^-1 (base frame), F_k and tau_k the mean of the hand's wrench "
-    "at samples k and k+1 (midpoint rule)")
+    "at samples k and k+1 (midpoint rule)"
+)
 
 
 def order_controllers(names: Iterable[str]) -> List[str]:
@@ -37,8 +38,10 @@ def work_increments(trial: pd.DataFrame) -> Tuple[np.ndarray, np.ndarray]:
     rotation_vector = (rotation[1:] * rotation[:-1].inv()).as_rotvec()
     force_mid = 0.5 * (force[1:] + force[:-1])
     torque_mid = 0.5 * (torque[1:] + torque[:-1])
-    return (np.abs(np.einsum("ij,ij->i", force_mid, displacement)),
-            np.abs(np.einsum("ij,ij->i", torque_mid, rotation_vector)))
+    return (
+        np.abs(np.einsum("ij,ij->i", force_mid, displacement)),
+        np.abs(np.einsum("ij,ij->i", torque_mid, rotation_vector)),
+    )
 
 
 def _describe_trial(trial: pd.DataFrame) -> str:

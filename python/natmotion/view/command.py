@@ -19,10 +19,12 @@ from pathlib import Path
 from .._cli_common import CliError, add_robot_arguments, load_robot, parse_vector
 from ..controllers import STRATEGIES
 
-DESCRIPTION = ("A viser page with the arm, its mass ellipsoid and friction forces at the tool, and a gizmo on the tool "
-               "that is the surgeon's hand: the real 1 ms step runs at real time against it. --replay shows a trial "
-               "CSV (re-simulated) or one row of a study's trials.csv side by side. Needs the extra: "
-               "pip install 'natmotion[view]'.")
+DESCRIPTION = (
+    "A viser page with the arm, its mass ellipsoid and friction forces at the tool, and a gizmo on the tool "
+    "that is the surgeon's hand: the real 1 ms step runs at real time against it. --replay shows a trial "
+    "CSV (re-simulated) or one row of a study's trials.csv side by side. Needs the extra: "
+    "pip install 'natmotion[view]'."
+)
 
 
 def setup(parser: argparse.ArgumentParser):
@@ -33,19 +35,28 @@ def setup(parser: argparse.ArgumentParser):
 
 def _configure(parser: argparse.ArgumentParser) -> None:
     add_robot_arguments(parser, required=False)
-    parser.add_argument("--q", metavar='"q1,...,qn"',
-                        help="start configuration in rad (default: the trials' nominal posture for 7 joints)")
-    parser.add_argument("--strategy", choices=STRATEGIES, default="active",
-                        help="redundancy strategy of the step (default active; changeable in the page)")
-    parser.add_argument("--host", default="127.0.0.1",
-                        help="address to serve on (default 127.0.0.1: this machine only)")
+    parser.add_argument(
+        "--q",
+        metavar='"q1,...,qn"',
+        help="start configuration in rad (default: the trials' nominal posture for 7 joints)",
+    )
+    parser.add_argument(
+        "--strategy",
+        choices=STRATEGIES,
+        default="active",
+        help="redundancy strategy of the step (default active; changeable in the page)",
+    )
+    parser.add_argument(
+        "--host", default="127.0.0.1", help="address to serve on (default 127.0.0.1: this machine only)"
+    )
     parser.add_argument("--port", type=int, help="TCP port (default: a free one, printed)")
     parser.add_argument("--no-browser", action="store_true", help="do not open a browser")
     parser.add_argument("--replay", metavar="PATH", help="show a trial CSV or a study's trials.csv instead")
     parser.add_argument("--row", type=int, default=0, help="with --replay of a study: the row, from 0 (default 0)")
     parser.add_argument("--seconds", type=float, help="stop after this many seconds (default: run until Ctrl-C)")
-    parser.add_argument("--screenshot", metavar="PNG",
-                        help="write a headless-Chromium screenshot of the page to PNG, then stop")
+    parser.add_argument(
+        "--screenshot", metavar="PNG", help="write a headless-Chromium screenshot of the page to PNG, then stop"
+    )
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -66,8 +77,9 @@ def _run(args: argparse.Namespace) -> int:
         path = Path(args.replay)
         if not path.is_file():
             raise CliError(f"--replay: no such file: '{path}'")
-        viewer = ReplayViewer(new_robot, path, row=args.row, host=args.host, port=args.port,
-                              progress=lambda text: print(text, flush=True))
+        viewer = ReplayViewer(
+            new_robot, path, row=args.row, host=args.host, port=args.port, progress=lambda text: print(text, flush=True)
+        )
     else:
         from .server import HandsOnViewer
 
@@ -90,4 +102,3 @@ def _run(args: argparse.Namespace) -> int:
         except KeyboardInterrupt:
             print("", file=sys.stderr)
     return 0
-

@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import numpy as np
+
 from .._core import AtanFriction, MeasureTerm, Robot, StepStatus
 from ..controllers import STRATEGIES, make_step
 from .scene import ArmDrawing, readout, wxyz_rotation
@@ -46,8 +47,10 @@ def replay_kind(path: Path) -> str:
         return "study"
     if all(c in header for c in TRIAL_COLUMNS):
         return "trial"
-    raise ValueError(f"{path}: neither a trial file (columns {', '.join(TRIAL_COLUMNS[:8])}, ...) "
-                     f"nor a study's trials.csv (a q0 column)")
+    raise ValueError(
+        f"{path}: neither a trial file (columns {', '.join(TRIAL_COLUMNS[:8])}, ...) "
+        f"nor a study's trials.csv (a q0 column)"
+    )
 
 
 def study_postures(path: Path, row: int, dof: int) -> List[Tuple[str, np.ndarray]]:
@@ -106,8 +109,15 @@ def resimulate_trial(robot: Robot, frame: Any) -> Dict[str, Any]:
 class ReplayViewer:
     """A viser server showing a replay (no step thread for a study row; a play thread for a trial)."""
 
-    def __init__(self, load_robot: Callable[[], Robot], path: Path, row: int = 0, host: str = "127.0.0.1",
-                 port: Optional[int] = None, progress: Optional[Callable[[str], None]] = None) -> None:
+    def __init__(
+        self,
+        load_robot: Callable[[], Robot],
+        path: Path,
+        row: int = 0,
+        host: str = "127.0.0.1",
+        port: Optional[int] = None,
+        progress: Optional[Callable[[str], None]] = None,
+    ) -> None:
         self._robot = load_robot()
         self._friction = AtanFriction(self._robot.dof)
         self._speed = MeasureTerm.DEFAULT_LINEAR_SPEED
@@ -119,16 +129,19 @@ class ReplayViewer:
 
             say(f"re-simulating {path} with the real step ...")
             self.trial = resimulate_trial(self._robot, read_trial(path))
-            say(f"{self.trial['time'][-1]:.1f} s, strategy {self.trial['strategy']}, "
-                f"{self.trial['rejected']} rejected steps")
+            say(
+                f"{self.trial['time'][-1]:.1f} s, strategy {self.trial['strategy']}, "
+                f"{self.trial['rejected']} rejected steps"
+            )
         else:
             self.postures = study_postures(path, row, self._robot.dof)
         if self.kind == "trial":
             self.server = new_server(host, port)
         else:
             width = SIDE_BY_SIDE_SPACING * len(self.postures) + 1.0
-            self.server = new_server(host, port, (0.0, SIDE_BY_SIDE_SPACING * (len(self.postures) - 1) / 2, 0.0),
-                                     (2.0, width))
+            self.server = new_server(
+                host, port, (0.0, SIDE_BY_SIDE_SPACING * (len(self.postures) - 1) / 2, 0.0), (2.0, width)
+            )
         self.port = int(self.server.get_port())
         self._stop = threading.Event()
         self._thread: Optional[threading.Thread] = None
@@ -169,15 +182,20 @@ class ReplayViewer:
                 r = self._readout(q)
                 ArmDrawing(scene, f"/{label}", r, offset=offset)
                 scene.add_label(f"/{label}_label", label, position=np.asarray(offset) + [0.0, 0.0, 1.25])
-                gui.add_markdown(f"**{label}**: largest mass {r.largest_mass:.3f} kg, "
-                                 f"friction {r.friction_magnitude:.3f} N")
+                gui.add_markdown(
+                    f"**{label}**: largest mass {r.largest_mass:.3f} kg, friction {r.friction_magnitude:.3f} N"
+                )
 
     def _build_trial(self) -> None:
         scene, gui = self.server.scene, self.server.gui
         trial = self.trial
         path = trial["positions"]
-        scene.add_line_segments("/tool_path", points=np.stack([path[:-1], path[1:]], axis=1).astype(np.float32),
-                                colors=(90, 90, 90), thickness=0.003)
+        scene.add_line_segments(
+            "/tool_path",
+            points=np.stack([path[:-1], path[1:]], axis=1).astype(np.float32),
+            colors=(90, 90, 90),
+            thickness=0.003,
+        )
         arm = ArmDrawing(scene, "/arm", self._readout(trial["q"][0]))
         duration = float(trial["time"][-1])
         with gui.add_folder("Replay"):

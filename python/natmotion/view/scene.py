@@ -69,7 +69,7 @@ class Readout:
 
     @property
     def friction_magnitude(self) -> float:
-        return float(np.sqrt(np.sum(self.friction_forces ** 2)))
+        return float(np.sqrt(np.sum(self.friction_forces**2)))
 
 
 def principal_masses(lambda_v_inv: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
@@ -103,8 +103,9 @@ def limit_fraction(robot: Any, q: np.ndarray) -> np.ndarray:
     return np.clip(fraction, 0.0, 1.0)
 
 
-def readout(robot: Any, friction: Any, speed: float, q: Sequence[float],
-            qd: Optional[Sequence[float]] = None) -> Readout:
+def readout(
+    robot: Any, friction: Any, speed: float, q: Sequence[float], qd: Optional[Sequence[float]] = None
+) -> Readout:
     """The Readout of ``robot`` at q (and joint speed qd, zero if None); friction a FrictionModel,
     speed the potential tool speed of eq. (15) in [m/s]."""
     q = np.asarray(q, dtype=float)
@@ -133,9 +134,13 @@ def rotation_wxyz(rotation: np.ndarray) -> np.ndarray:
 def wxyz_rotation(wxyz: Sequence[float]) -> np.ndarray:
     """3x3 rotation matrix of a quaternion (w, x, y, z) (normalised first)."""
     w, x, y, z = np.asarray(wxyz, dtype=float) / np.linalg.norm(wxyz)
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 def segment_placement(a: np.ndarray, b: np.ndarray) -> Tuple[np.ndarray, np.ndarray, float]:
@@ -165,7 +170,7 @@ def _ellipse_rings(axes: np.ndarray, semi: np.ndarray, samples: int = 48) -> np.
     angles = np.linspace(0.0, 2.0 * math.pi, samples + 1)
     segments = []
     for i, j in ((0, 1), (1, 2), (0, 2)):
-        ring = (np.outer(np.cos(angles), axes[:, i] * semi[i]) + np.outer(np.sin(angles), axes[:, j] * semi[j]))
+        ring = np.outer(np.cos(angles), axes[:, i] * semi[i]) + np.outer(np.sin(angles), axes[:, j] * semi[j])
         segments.append(np.stack([ring[:-1], ring[1:]], axis=1))
     return np.concatenate(segments)
 
@@ -176,40 +181,82 @@ class ArmDrawing:
     belts and scale bar and the friction force arrows. ``ghost`` draws translucent grey links only.
     Every node is created already in place, so a page that loads mid-way shows a consistent arm."""
 
-    def __init__(self, scene: Any, prefix: str, first: Readout, ghost: bool = False, decorations: bool = True,
-                 offset: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
+    def __init__(
+        self,
+        scene: Any,
+        prefix: str,
+        first: Readout,
+        ghost: bool = False,
+        decorations: bool = True,
+        offset: Sequence[float] = (0.0, 0.0, 0.0),
+    ) -> None:
         self._ghost = ghost
         self._decorations = decorations and not ghost
         self._offset = np.asarray(offset, dtype=float)
         points = first.body_positions
-        self._segments = [(i, i + 1) for i in range(len(points) - 1)
-                          if np.linalg.norm(points[i + 1] - points[i]) > 1e-6]
+        self._segments = [
+            (i, i + 1) for i in range(len(points) - 1) if np.linalg.norm(points[i + 1] - points[i]) > 1e-6
+        ]
         g = self._geometry(first)
-        look = dict(opacity=0.45 if ghost else None, color=GHOST_COLOR if ghost else LINK_COLOR,
-                    cast_shadow=False, receive_shadow=False)
-        self._links = [scene.add_cylinder(f"{prefix}/link{i}", radius=LINK_RADIUS, height=length, position=centre,
-                                          wxyz=wxyz, **look)
-                       for (i, _), (centre, wxyz, length) in zip(self._segments, g["links"])]
+        look = dict(
+            opacity=0.45 if ghost else None,
+            color=GHOST_COLOR if ghost else LINK_COLOR,
+            cast_shadow=False,
+            receive_shadow=False,
+        )
+        self._links = [
+            scene.add_cylinder(
+                f"{prefix}/link{i}", radius=LINK_RADIUS, height=length, position=centre, wxyz=wxyz, **look
+            )
+            for (i, _), (centre, wxyz, length) in zip(self._segments, g["links"])
+        ]
         # a sphere on every point: the base origin, each joint frame origin and the tool point
-        self._joints = [scene.add_icosphere(f"{prefix}/joint{k}", radius=JOINT_RADIUS, subdivisions=2, position=p,
-                                            **dict(look, color=g["joint_colors"][k] if not ghost else look["color"]))
-                        for k, p in enumerate(g["points"])]
-        self._tool = None if ghost else scene.add_frame(f"{prefix}/tool", axes_length=0.12, axes_radius=0.006,
-                                                        position=g["tool_point"], wxyz=g["tool_wxyz"])
+        self._joints = [
+            scene.add_icosphere(
+                f"{prefix}/joint{k}",
+                radius=JOINT_RADIUS,
+                subdivisions=2,
+                position=p,
+                **dict(look, color=g["joint_colors"][k] if not ghost else look["color"]),
+            )
+            for k, p in enumerate(g["points"])
+        ]
+        self._tool = (
+            None
+            if ghost
+            else scene.add_frame(
+                f"{prefix}/tool", axes_length=0.12, axes_radius=0.006, position=g["tool_point"], wxyz=g["tool_wxyz"]
+            )
+        )
         if self._decorations:
-            self._ellipsoid = scene.add_icosphere(f"{prefix}/mass_ellipsoid", radius=1.0, color=ELLIPSOID_COLOR,
-                                                  opacity=0.35, subdivisions=3, cast_shadow=False,
-                                                  receive_shadow=False, scale=g["semi"], position=g["tool_point"],
-                                                  wxyz=g["mass_wxyz"])
-            self._belts = scene.add_line_segments(f"{prefix}/mass_belts", points=g["belts"], colors=ELLIPSOID_COLOR,
-                                                  thickness=0.004)
+            self._ellipsoid = scene.add_icosphere(
+                f"{prefix}/mass_ellipsoid",
+                radius=1.0,
+                color=ELLIPSOID_COLOR,
+                opacity=0.35,
+                subdivisions=3,
+                cast_shadow=False,
+                receive_shadow=False,
+                scale=g["semi"],
+                position=g["tool_point"],
+                wxyz=g["mass_wxyz"],
+            )
+            self._belts = scene.add_line_segments(
+                f"{prefix}/mass_belts", points=g["belts"], colors=ELLIPSOID_COLOR, thickness=0.004
+            )
             bar = np.array([[[0.0, 0.0, 0.0], [MASS_SCALE * MASS_BAR, 0.0, 0.0]]], dtype=np.float32)
-            self._bar = scene.add_line_segments(f"{prefix}/mass_bar", points=bar, colors=(20, 20, 20), thickness=0.006,
-                                                position=g["bar_start"])
+            self._bar = scene.add_line_segments(
+                f"{prefix}/mass_bar", points=bar, colors=(20, 20, 20), thickness=0.006, position=g["bar_start"]
+            )
             self._bar_label = scene.add_label(f"{prefix}/mass_bar_label", f"{MASS_BAR:g} kg", position=g["bar_end"])
-            self._arrows = scene.add_arrows(f"{prefix}/friction", points=g["arrows"],
-                                            colors=np.array(AXIS_COLORS, dtype=np.uint8), shaft_radius=0.006,
-                                            head_radius=0.014, head_length=0.03)
+            self._arrows = scene.add_arrows(
+                f"{prefix}/friction",
+                points=g["arrows"],
+                colors=np.array(AXIS_COLORS, dtype=np.uint8),
+                shaft_radius=0.006,
+                head_radius=0.014,
+                head_length=0.03,
+            )
 
     def _geometry(self, r: Readout) -> dict:
         points = r.body_positions + self._offset
@@ -247,7 +294,10 @@ class ArmDrawing:
             self._tool.position, self._tool.wxyz = g["tool_point"], g["tool_wxyz"]
         if self._decorations:
             self._ellipsoid.position, self._ellipsoid.wxyz, self._ellipsoid.scale = (
-                g["tool_point"], g["mass_wxyz"], g["semi"])
+                g["tool_point"],
+                g["mass_wxyz"],
+                g["semi"],
+            )
             self._belts.points = g["belts"]
             self._bar.position = g["bar_start"]
             self._bar_label.position = g["bar_end"]

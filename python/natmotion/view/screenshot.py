@@ -78,16 +78,23 @@ class _DevTools:
         self._socket.close()
 
 
-def capture(url: str, out_png: Union[str, Path], width: int = 1280, height: int = 800,
-            ready: Optional[Callable[[], Any]] = None, settle_s: float = SETTLE_SECONDS,
-            timeout: float = 120.0) -> Path:
+def capture(
+    url: str,
+    out_png: Union[str, Path],
+    width: int = 1280,
+    height: int = 800,
+    ready: Optional[Callable[[], Any]] = None,
+    settle_s: float = SETTLE_SECONDS,
+    timeout: float = 120.0,
+) -> Path:
     """Render ``url`` in a headless Chromium and write a width x height PNG to ``out_png``: after
     the page loaded, ``ready()`` (if given) returned true and ``settle_s`` more seconds passed.
     FileNotFoundError when no Chromium is installed; RuntimeError when it cannot take the image."""
     chromium = find_chromium()
     if chromium is None:
-        raise FileNotFoundError(f"no Chromium found (tried {', '.join(CHROMIUM_NAMES)}); "
-                                "on Debian: apt-get install chromium")
+        raise FileNotFoundError(
+            f"no Chromium found (tried {', '.join(CHROMIUM_NAMES)}); on Debian: apt-get install chromium"
+        )
     out_png = Path(out_png).resolve()
     out_png.parent.mkdir(parents=True, exist_ok=True)
     deadline = time.monotonic() + timeout
@@ -98,17 +105,27 @@ def capture(url: str, out_png: Union[str, Path], width: int = 1280, height: int 
     with tempfile.TemporaryDirectory(prefix="natmotion-chromium-") as profile_dir:
         profile = Path(profile_dir)
         command = [
-            chromium, "--headless", "--no-sandbox", "--no-first-run", "--hide-scrollbars",
-            "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist",
-            f"--window-size={width},{height}", f"--user-data-dir={profile}", "--remote-debugging-port=0",
+            chromium,
+            "--headless",
+            "--no-sandbox",
+            "--no-first-run",
+            "--hide-scrollbars",
+            "--use-gl=angle",
+            "--use-angle=swiftshader",
+            "--enable-unsafe-swiftshader",
+            "--ignore-gpu-blocklist",
+            f"--window-size={width},{height}",
+            f"--user-data-dir={profile}",
+            "--remote-debugging-port=0",
             "about:blank",
         ]
         with open(profile / "stderr.txt", "w") as log:
             process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=log)
         devtools = None
         try:
-            port = wait_until(lambda: process.poll() is None and _devtools_port(profile), left(),
-                              "chromium's DevTools port")
+            port = wait_until(
+                lambda: process.poll() is None and _devtools_port(profile), left(), "chromium's DevTools port"
+            )
 
             def page_target() -> Optional[str]:
                 with urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list", timeout=10) as response:
@@ -118,14 +135,14 @@ def capture(url: str, out_png: Union[str, Path], width: int = 1280, height: int 
 
             devtools = _DevTools(wait_until(page_target, left(), "a chromium page target"))
             devtools.call("Page.enable")
-            devtools.call("Emulation.setDeviceMetricsOverride", width=width, height=height, deviceScaleFactor=1,
-                          mobile=False)
+            devtools.call(
+                "Emulation.setDeviceMetricsOverride", width=width, height=height, deviceScaleFactor=1, mobile=False
+            )
             devtools.call("Page.navigate", url=url)
             if ready is not None:
                 wait_until(ready, left(), "the page to be ready")
             time.sleep(settle_s)
-            data = devtools.call("Page.captureScreenshot", timeout=max(1.0, left()),
-                                 format="png")["data"]
+            data = devtools.call("Page.captureScreenshot", timeout=max(1.0, left()), format="png")["data"]
             out_png.write_bytes(base64.b64decode(data))
         finally:
             if devtools is not None:

@@ -95,8 +95,12 @@ def free_port(host: str = "127.0.0.1") -> int:
         return int(s.getsockname()[1])
 
 
-def new_server(host: str, port: Optional[int], floor_centre: Sequence[float] = (0.0, 0.0, 0.0),
-               floor_size: Tuple[float, float] = (2.0, 2.0)) -> viser.ViserServer:
+def new_server(
+    host: str,
+    port: Optional[int],
+    floor_centre: Sequence[float] = (0.0, 0.0, 0.0),
+    floor_size: Tuple[float, float] = (2.0, 2.0),
+) -> viser.ViserServer:
     """A viser server on host:port (port None: a free one), z up, a floor grid, the camera looking at
     the arm from the front right, no share button (the page stays on this machine)."""
     server = viser.ViserServer(host=host, port=free_port(host) if port is None else int(port), verbose=False)
@@ -108,8 +112,9 @@ def new_server(host: str, port: Optional[int], floor_centre: Sequence[float] = (
     server.scene.configure_default_lights(enabled=True, cast_shadow=False)
     server.scene.add_light_ambient("/ambient", intensity=1.5)
     centre = np.asarray(floor_centre, dtype=float)
-    server.scene.add_grid("/floor", width=floor_size[0], height=floor_size[1], cell_size=0.1, section_size=0.5,
-                          position=tuple(centre))
+    server.scene.add_grid(
+        "/floor", width=floor_size[0], height=floor_size[1], cell_size=0.1, section_size=0.5, position=tuple(centre)
+    )
     # from the front right, the arm left of the middle of the page (the GUI panel is on the right)
     extent = max(floor_size)
     look_at = centre + [0.4, 0.2, 0.45]
@@ -175,8 +180,13 @@ def quaternion_angle(a: np.ndarray, b: np.ndarray) -> float:
 class HandTarget:
     """The pose fed to the step: it follows the gizmo at bounded linear and angular speed."""
 
-    def __init__(self, position: np.ndarray, wxyz: np.ndarray, speed: float = HAND_SPEED,
-                 angular_speed: float = HAND_ANGULAR_SPEED) -> None:
+    def __init__(
+        self,
+        position: np.ndarray,
+        wxyz: np.ndarray,
+        speed: float = HAND_SPEED,
+        angular_speed: float = HAND_ANGULAR_SPEED,
+    ) -> None:
         self.speed, self.angular_speed = speed, angular_speed
         self.reset(position, wxyz)
 
@@ -215,10 +225,17 @@ class HandsOnViewer:
     The scripted hand: ``move_hand(position, wxyz)`` sets the gizmo exactly as a drag in the
     browser does; ``snapshot()`` returns the step thread's state."""
 
-    def __init__(self, load_robot: Callable[[], Robot], strategy: str = "active", q0: Optional[Sequence[float]] = None,
-                 host: str = "127.0.0.1", port: Optional[int] = None, weights: Tuple[float, float] = (0.5, 0.5),
-                 self_motion_bound: float = DEFAULT_SELF_MOTION_BOUND,
-                 speed: float = MeasureTerm.DEFAULT_LINEAR_SPEED) -> None:
+    def __init__(
+        self,
+        load_robot: Callable[[], Robot],
+        strategy: str = "active",
+        q0: Optional[Sequence[float]] = None,
+        host: str = "127.0.0.1",
+        port: Optional[int] = None,
+        weights: Tuple[float, float] = (0.5, 0.5),
+        self_motion_bound: float = DEFAULT_SELF_MOTION_BOUND,
+        speed: float = MeasureTerm.DEFAULT_LINEAR_SPEED,
+    ) -> None:
         if strategy not in STRATEGIES:
             raise ValueError(f"strategy must be one of {', '.join(STRATEGIES)}, got {strategy!r}")
         low, high = SELF_MOTION_BOUND_RANGE
@@ -253,8 +270,10 @@ class HandsOnViewer:
         self._ghost = ArmDrawing(self.server.scene, "/ghost", first, ghost=True)
         self.gizmo = self.server.scene.add_transform_controls("/hand", scale=0.2, position=position, wxyz=wxyz)
         self._build_gui()
-        self._threads = [threading.Thread(target=self._step_loop, name="natmotion-step", daemon=True),
-                         threading.Thread(target=self._display_loop, name="natmotion-display", daemon=True)]
+        self._threads = [
+            threading.Thread(target=self._step_loop, name="natmotion-step", daemon=True),
+            threading.Thread(target=self._display_loop, name="natmotion-display", daemon=True),
+        ]
 
     # --- public API ------------------------------------------------------------------------------
 
@@ -327,19 +346,29 @@ class HandsOnViewer:
             # q* = the posture of now: the joint PD of this strategy has no speed saturation, so a
             # distant q* would be approached at an unbounded speed; the go-to buttons descend instead
             return make_step(self._robot, "fixed_posture", q0=q, target=q), q
-        return make_step(self._robot, settings.strategy, q0=q, weights=weights, speed=self._speed,
-                         self_motion=limits), q
+        return make_step(
+            self._robot, settings.strategy, q0=q, weights=weights, speed=self._speed, self_motion=limits
+        ), q
 
     def _capture(self, time_s: float, real_time_factor: float) -> Dict[str, Any]:
         step = self._step
         q_desired = np.asarray(step.q_desired)
         return {
-            "q": np.asarray(step.q), "qd": np.asarray(step.qd), "q_desired": q_desired,
+            "q": np.asarray(step.q),
+            "qd": np.asarray(step.qd),
+            "q_desired": q_desired,
             "tool_pose": np.asarray(self._robot.forward_kinematics(q_desired)),
-            "hand_position": self._hand.position.copy(), "hand_wxyz": self._hand.wxyz.copy(),
-            "statuses": dict(self._statuses), "limited_steps": self._limited_steps, "last_problem": self._last_problem,
-            "time_s": time_s, "real_time_factor": real_time_factor, "settings": self._settings,
-            "measure_origin": self._measure_origin.copy(), "paused": self._paused, "step_self_motion_bound": self._step_self_motion_bound,
+            "hand_position": self._hand.position.copy(),
+            "hand_wxyz": self._hand.wxyz.copy(),
+            "statuses": dict(self._statuses),
+            "limited_steps": self._limited_steps,
+            "last_problem": self._last_problem,
+            "time_s": time_s,
+            "real_time_factor": real_time_factor,
+            "settings": self._settings,
+            "measure_origin": self._measure_origin.copy(),
+            "paused": self._paused,
+            "step_self_motion_bound": self._step_self_motion_bound,
         }
 
     def _step_loop(self) -> None:
@@ -424,8 +453,12 @@ class HandsOnViewer:
         if settings.goal is not None:
             term, sign = GOALS[settings.goal]
             return goal_measure(self._view_robot, term, sign, state["measure_origin"], self._speed)
-        return default_active_measure(self._view_robot, state["measure_origin"],
-                                      (settings.weight_mass, settings.weight_friction), speed=self._speed)
+        return default_active_measure(
+            self._view_robot,
+            state["measure_origin"],
+            (settings.weight_mass, settings.weight_friction),
+            speed=self._speed,
+        )
 
     def _update_numbers(self, state: Dict[str, Any], r: Any) -> None:
         self._numbers["mass"].value = round(r.largest_mass, 3) if math.isfinite(r.largest_mass) else 9999.0
@@ -438,10 +471,12 @@ class HandsOnViewer:
         problems = ", ".join(f"{k} {v}" for k, v in counts.items() if k != "ok" and v) or "none"
         settings: Settings = state["settings"]
         mode = f"going to the local {settings.goal}" if settings.goal else f"strategy {settings.strategy}"
-        self._status.content = (f"**{mode}**, t = {state['time_s']:.1f} s  \n"
-                                f"accepted steps {counts.get('ok', 0)}, self-motion dropped at a limit "
-                                f"{state['limited_steps']}  \nrejected: {problems}  \n"
-                                f"last: {state['last_problem'] or '-'}")
+        self._status.content = (
+            f"**{mode}**, t = {state['time_s']:.1f} s  \n"
+            f"accepted steps {counts.get('ok', 0)}, self-motion dropped at a limit "
+            f"{state['limited_steps']}  \nrejected: {problems}  \n"
+            f"last: {state['last_problem'] or '-'}"
+        )
 
     # --- GUI -------------------------------------------------------------------------------------
 

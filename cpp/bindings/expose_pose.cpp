@@ -114,9 +114,9 @@ max_iterations: Newton steps at most, >= 1 (default 30).
 
     m.def(
         "project_to_pose",
-        [](Robot& robot, py::handle target, py::handle q0, const nm::PoseProjectionOptions& options) {
-            return nm::project_to_pose(*robot.model, *robot.data, to_frame(target, "target"), robot.q(q0, "q0"),
-                                       options);
+        [](const Robot& robot, py::handle target, py::handle q0, const nm::PoseProjectionOptions& options) {
+            const Robot::Workspace w(robot);
+            return nm::project_to_pose(*robot.model, *w, to_frame(target, "target"), robot.q(q0, "q0"), options);
         },
         "robot"_a, "target"_a, "q0"_a, "options"_a = nm::PoseProjectionOptions{}, R"doc(
 q0 carried onto the tool pose `target` (4x4 homogeneous transform, base frame) by Newton steps

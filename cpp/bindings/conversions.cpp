@@ -147,18 +147,6 @@ KDL::Frame to_frame(py::handle obj, const std::string& name) {
 
 bool is_scalar(py::handle obj, const std::string& name) { return float_array(obj, name).ndim() == 0; }
 
-int check_dof(int dof) {
-    if (dof < 1) throw py::value_error("dof must be >= 1, got " + std::to_string(dof));
-    return dof;
-}
-
-double positive(double v, const std::string& name, bool zero_ok) {
-    if (!std::isfinite(v) || (zero_ok ? v < 0.0 : v <= 0.0)) {
-        throw py::value_error(name + " must be finite and " + (zero_ok ? ">= 0" : "> 0") + ", got " + number(v));
-    }
-    return v;
-}
-
 // ------------------------------------------------------------------------------------------------
 // Output conversion
 

@@ -43,9 +43,6 @@ double to_scalar(double v, const std::string& name);
 //! A 4 x 4 homogeneous transform: finite, bottom row [0 0 0 1], proper orthonormal rotation.
 KDL::Frame to_frame(py::handle obj, const std::string& name);
 bool is_scalar(py::handle obj, const std::string& name);
-int check_dof(int dof);
-//! A finite scalar > 0 (>= 0 when zero_ok).
-double positive(double v, const std::string& name, bool zero_ok = false);
 
 //! obj as a reference to the bound class T; TypeError naming the argument otherwise.
 template <class T>
@@ -105,13 +102,6 @@ void validated_field(py::class_<S>& c, const char* name, T S::* field, const cha
             s = changed;
         },
         doc);
-}
-
-template <class S>
-void checked_field(py::class_<S>& c, const char* name, double S::* field, bool zero_ok, const char* doc) {
-    c.def_property(
-        name, [field](const S& s) { return s.*field; },
-        [field, name, zero_ok](S& s, double v) { s.*field = positive(v, name, zero_ok); }, doc);
 }
 
 }  // namespace natmotion_python

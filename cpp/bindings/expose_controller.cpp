@@ -182,8 +182,7 @@ damping_ratio: zeta (finite, >= 0; default 0.1).
                                             (a.ndim() == 0 ? std::string("a scalar") : "shape " + shape_string(a)));
                   }
                   const Vector t = to_vector(target, "target", a.shape(0));
-                  return std::make_shared<nm::FixedPostureStrategy>(t, positive(stiffness, "stiffness"),
-                                                                    positive(damping_ratio, "damping_ratio", true));
+                  return std::make_shared<nm::FixedPostureStrategy>(t, stiffness, damping_ratio);
               }),
               "target"_a, "stiffness"_a = 100.0, "damping_ratio"_a = 0.1,
               "FixedPostureStrategy(target [rad], stiffness=100 [Nm/rad], damping_ratio=0.1).");
@@ -203,10 +202,6 @@ elbow_joint: index of the elbow joint in [0, dof), or -1 for the middle joint (d
 )doc");
     elbow.def(py::init([](py::object robot, py::object g, int elbow_joint) {
                   const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
-                  if (elbow_joint < -1 || elbow_joint >= r.dof()) {
-                      throw py::value_error("elbow_joint must be -1 (the middle joint) or in [0, " +
-                                            std::to_string(r.dof()) + "), got " + std::to_string(elbow_joint));
-                  }
                   return std::make_shared<nm::ElbowUpStrategy>(r.model, gains_arg(g), elbow_joint);
               }),
               "robot"_a, "gains"_a = nm::SentisGains{}, "elbow_joint"_a = -1,
@@ -223,10 +218,7 @@ hand-guiding behaviour), F_p = -D qd with D_i = 2 zeta sqrt(K A_ii(q)).
 DampedStrategy(reference_stiffness=100, damping_ratio=0.7)
 reference_stiffness: K in [Nm/rad] (finite, > 0). damping_ratio: zeta (finite, > 0).
 )doc");
-    damped.def(py::init([](double k, double zeta) {
-                   return std::make_shared<nm::DampedStrategy>(positive(k, "reference_stiffness"),
-                                                               positive(zeta, "damping_ratio"));
-               }),
+    damped.def(py::init([](double k, double zeta) { return std::make_shared<nm::DampedStrategy>(k, zeta); }),
                "reference_stiffness"_a = 100.0, "damping_ratio"_a = 0.7,
                "DampedStrategy(reference_stiffness=100 [Nm/rad], damping_ratio=0.7).");
 
@@ -248,11 +240,7 @@ Lambda (Kp e + Kd (xd_target - xd)) towards a target pose and twist.
 )doc");
     tool.def(py::init([] { return std::make_shared<nm::ToolTask>(); }), "ToolTask(): no impedance.");
     tool.def(
-        "set_impedance",
-        [](nm::ToolTask& t, double stiffness, double damping) {
-            t.set_impedance(positive(stiffness, "stiffness", true), positive(damping, "damping", true));
-        },
-        "stiffness"_a, "damping"_a,
+        "set_impedance", &nm::ToolTask::set_impedance, "stiffness"_a, "damping"_a,
         "Impedance gains Kp in [1/s^2] and Kd in [1/s] (they multiply Lambda; finite, >= 0; 0 and 0 turn it off).");
     tool.def(
         "set_target",
@@ -296,8 +284,7 @@ compute() evaluates into the controller's own workspace; the quantities of the l
     controller.def(py::init([](py::object robot, py::object tasks, double threshold) {
                        const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
                        auto list = task_list(tasks);
-                       return std::make_shared<PyController>(robot, r, std::move(list),
-                                                             positive(threshold, "singular_threshold"));
+                       return std::make_shared<PyController>(robot, r, std::move(list), threshold);
                    }),
                    "robot"_a, "tasks"_a, "singular_threshold"_a = nm::kFullSingularThreshold,
                    "NullSpaceController(robot, tasks, singular_threshold=1e-6).");

@@ -100,7 +100,7 @@ tau_max must be finite and >= 0, beta finite and > 0.
     atan.attr("DEFAULT_TAU_MAX") = nm::AtanFriction::kDefaultTauMax;
     atan.attr("DEFAULT_BETA") = nm::AtanFriction::kDefaultBeta;
     atan.def(py::init([](int dof, py::object tau_max, py::object beta) {
-                 check_dof(dof);
+                 nm::check_friction_dof(dof);  // before the scalars are broadcast to dof entries
                  return std::make_shared<nm::AtanFriction>(per_joint(tau_max, "tau_max", dof),
                                                            per_joint(beta, "beta", dof));
              }),
@@ -111,7 +111,6 @@ tau_max must be finite and >= 0, beta finite and > 0.
                      throw py::value_error("AtanFriction needs dof, or tau_max as an array of per-joint values");
                  }
                  const Vector t = per_joint(tau_max, "tau_max", -1);
-                 check_dof(static_cast<int>(t.size()));
                  return std::make_shared<nm::AtanFriction>(t, per_joint(beta, "beta", static_cast<int>(t.size())));
              }),
              "tau_max"_a, "beta"_a = nm::AtanFriction::kDefaultBeta,
@@ -135,7 +134,7 @@ smoothing: smoothing speed in [rad/s] (finite, >= 0); 0 gives the sign function,
     is taken as 0.
 )doc");
     cv.def(py::init([](py::object coulomb, py::object viscous, double smoothing, std::optional<int> dof) {
-               int n = dof ? check_dof(*dof) : -1;
+               int n = dof ? nm::check_friction_dof(*dof) : -1;
                if (n < 0) {
                    const bool sc = is_scalar(coulomb, "coulomb"), sv = is_scalar(viscous, "viscous");
                    if (sc && sv) {
@@ -144,7 +143,6 @@ smoothing: smoothing speed in [rad/s] (finite, >= 0); 0 gives the sign function,
                    }
                    n = static_cast<int>(sc ? per_joint(viscous, "viscous", -1).size()
                                            : per_joint(coulomb, "coulomb", -1).size());
-                   check_dof(n);
                }
                return std::make_shared<nm::CoulombViscousFriction>(per_joint(coulomb, "coulomb", n),
                                                                    per_joint(viscous, "viscous", n), smoothing);

@@ -221,16 +221,15 @@ target normal it is kept along (rotation about the tool axis is free). HandsOnSi
 HandImpedance(stiffness=300 [N/m], damping=15 [N s/m], tilt_stiffness=2 [Nm/rad], tilt_damping=0.1 [Nm s/rad]).
 )doc");
     hand.def(py::init([](double stiffness, double damping, double tilt_stiffness, double tilt_damping) {
-                 nm::HandImpedance h{positive(stiffness, "stiffness", true), positive(damping, "damping", true),
-                                     positive(tilt_stiffness, "tilt_stiffness", true),
-                                     positive(tilt_damping, "tilt_damping", true)};
+                 const nm::HandImpedance h{stiffness, damping, tilt_stiffness, tilt_damping};
+                 h.validate();
                  return h;
              }),
              "stiffness"_a = 300.0, "damping"_a = 15.0, "tilt_stiffness"_a = 2.0, "tilt_damping"_a = 0.1);
-    checked_field(hand, "stiffness", &nm::HandImpedance::stiffness, true, "K_h, in [N/m].");
-    checked_field(hand, "damping", &nm::HandImpedance::damping, true, "D_h, in [N s/m].");
-    checked_field(hand, "tilt_stiffness", &nm::HandImpedance::tilt_stiffness, true, "K_r, in [Nm/rad].");
-    checked_field(hand, "tilt_damping", &nm::HandImpedance::tilt_damping, true, "D_r, in [Nm s/rad].");
+    validated_field(hand, "stiffness", &nm::HandImpedance::stiffness, "K_h, in [N/m].");
+    validated_field(hand, "damping", &nm::HandImpedance::damping, "D_h, in [N s/m].");
+    validated_field(hand, "tilt_stiffness", &nm::HandImpedance::tilt_stiffness, "K_r, in [Nm/rad].");
+    validated_field(hand, "tilt_damping", &nm::HandImpedance::tilt_damping, "D_r, in [Nm s/rad].");
     hand.def(
         "wrench",
         [](const nm::HandImpedance& h, py::handle tool_position, py::handle tool_axis, py::handle tool_twist,

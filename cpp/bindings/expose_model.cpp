@@ -29,14 +29,7 @@ std::unique_ptr<Robot> load(bool from_file, const std::string& source, const std
     if (tip) options.tip = *tip;
     if (!tool.is_none()) options.tool = to_frame(tool, "tool");
     if (!gravity.is_none()) options.gravity = to_vector(gravity, "gravity", 3);
-    if (locked) {
-        for (const auto& [name, value] : *locked) {
-            if (!std::isfinite(value)) {
-                throw py::value_error("locked['" + name + "'] must be finite, got " + number(value));
-            }
-        }
-        options.locked_positions = *locked;
-    }
+    if (locked) options.locked_positions = *locked;  // ModelOptions::validate() checks the values
     auto model = from_file ? nm::load_urdf_file(source, options) : nm::load_urdf_string(source, options);
     return std::make_unique<Robot>(std::move(model));
 }
@@ -215,6 +208,16 @@ they compute, so such calls from several threads run in parallel.
         "Eigenvalue of the full 6x6 Lambda^-1 (SI units, mixed) below which Lambda, J_bar and N are damped "
         "(default 1e-6). Applies to everything evaluated on this Robot.");
 
+    robot.def(
+        "check_configuration",
+        [](const Robot& r, py::handle q, const std::string& name) {
+            const Vector v = r.q(q, name.c_str());
+            nm::check_configuration(*r.model, v, name);
+            return vector_out(v);
+        },
+        "q"_a, "name"_a = "q",
+        "q as a float array (dof,) in [rad] or [m], finite and within the joint limits; ValueError naming "
+        "name[i], the value and the limits otherwise.");
     robot.def("__repr__", [](const Robot& r) {
         return "<natmotion.Robot '" + r.model->robot_name + "' " + std::to_string(r.dof()) + " dof, " +
                r.model->base_link + " -> " + r.model->tip_link + ">";

@@ -25,15 +25,7 @@ The state starts at q = 0, qd = 0, time 0; use reset().
     simulation.def(py::init([](py::object robot, py::object c, py::object friction, double dt, int substeps) {
                        const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
                        auto ctrl = shared_arg<PyController>(c, "controller", "a NullSpaceController");
-                       if (ctrl->model()->dof() != r.dof()) {
-                           throw py::value_error("controller is for " + std::to_string(ctrl->model()->dof()) +
-                                                 " joints, robot has " + std::to_string(r.dof()));
-                       }
                        auto f = shared_arg<nm::FrictionModel>(friction, "friction", "a FrictionModel", true);
-                       if (f && f->dof() != r.dof()) {
-                           throw py::value_error("friction has " + std::to_string(f->dof()) + " joints, robot has " +
-                                                 std::to_string(r.dof()));
-                       }
                        nm::SimulationOptions options;
                        options.dt = dt;
                        options.substeps = substeps;  // Simulation validates the options

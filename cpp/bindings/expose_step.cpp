@@ -101,7 +101,7 @@ max_search_steps: steps of the search at most (default 400).
         "calibrate_descent",
         [](const Robot& r, const PyMeasure& measure, py::handle q0, double kd, const nm::DescentTiming& t) {
             const Vector q = r.q(q0, "q0");
-            return nm::calibrate_descent(r.model, measure.measure, q, positive(kd, "kd"), t);
+            return nm::calibrate_descent(r.model, measure.measure, q, kd, t);
         },
         "robot"_a, "measure"_a, "q0"_a, "kd"_a = nm::SentisGains{}.kd, "timing"_a = nm::DescentTiming{},
         "Optimum of the measure along the self-motion from q0, its curvature there and kp = kd / (tau kappa). "
@@ -110,7 +110,7 @@ max_search_steps: steps of the search at most (default 400).
         "calibrate_elbow_descent",
         [](const Robot& r, py::handle q0, int elbow_joint, double kd, const nm::DescentTiming& t) {
             const Vector q = r.q(q0, "q0");
-            return nm::calibrate_elbow_descent(r.model, q, elbow_joint, positive(kd, "kd"), t);
+            return nm::calibrate_elbow_descent(r.model, q, elbow_joint, kd, t);
         },
         "robot"_a, "q0"_a, "elbow_joint"_a = -1, "kd"_a = nm::SentisGains{}.kd, "timing"_a = nm::DescentTiming{},
         "calibrate_descent() for ElbowUpStrategy's cost -z_elbow [m].");

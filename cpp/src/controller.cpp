@@ -5,6 +5,7 @@
 
 #include "natmotion/dynamics.hpp"
 #include "natmotion/pose.hpp"
+#include "validation.hpp"
 
 namespace natmotion {
 
@@ -25,9 +26,8 @@ void ToolTask::force(const TaskContext& c, Eigen::Ref<Eigen::VectorXd> force) no
 }
 
 void ToolTask::set_impedance(double stiffness, double damping) {
-    if (!(stiffness >= 0.0 && damping >= 0.0 && std::isfinite(stiffness) && std::isfinite(damping))) {
-        throw std::invalid_argument("tool impedance gains must be finite and >= 0");
-    }
+    validation::non_negative("ToolTask.stiffness", stiffness, "1/s^2");
+    validation::non_negative("ToolTask.damping", damping, "1/s");
     stiffness_ = stiffness;
     damping_ = damping;
 }
@@ -78,7 +78,7 @@ NullSpaceController::NullSpaceController(std::shared_ptr<const RobotModel> model
     : model_(std::move(model)), tasks_(std::move(tasks)) {
     const int n = model_->dof();
     if (tasks_.empty()) throw std::invalid_argument("tasks must hold at least one Task");
-    if (!(singular_threshold > 0.0)) throw std::invalid_argument("singular_threshold must be > 0");
+    validation::positive("NullSpaceController.singular_threshold", singular_threshold);
     levels_.reserve(tasks_.size());  // built in place: a Level holds solvers that must not be copied uncomputed
     for (std::size_t k = 0; k < tasks_.size(); ++k) {
         const auto& task = tasks_[k];

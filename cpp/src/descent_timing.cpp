@@ -61,7 +61,7 @@ DescentCalibration calibrate_descent(std::shared_ptr<const RobotModel> model, co
                                      const Eigen::VectorXd& q0, double kd, const DescentTiming& timing) {
     if (!model) throw std::invalid_argument("calibrate_descent needs a model");
     check_configuration(*model, q0, "q0");
-    if (!(kd > 0.0 && std::isfinite(kd))) throw std::invalid_argument("kd must be finite and > 0");
+    validation::positive("calibrate_descent kd", kd, "Nm s/rad");
     timing.validate();
     SelfMotionPath path(model, q0);
     DescentCalibration result;
@@ -151,8 +151,9 @@ DescentCalibration calibrate_elbow_descent(std::shared_ptr<const RobotModel> mod
     if (!model) throw std::invalid_argument("calibrate_elbow_descent needs a model");
     const int elbow = elbow_joint < 0 ? model->dof() / 2 : elbow_joint;
     if (elbow_joint < -1 || elbow >= model->dof()) {
-        throw std::invalid_argument("elbow_joint must be -1 (the middle joint) or a joint index below " +
-                                    std::to_string(model->dof()));
+        validation::fail("calibrate_elbow_descent elbow_joint",
+                         "-1 (the middle joint) or in [0, " + std::to_string(model->dof()) + ")",
+                         std::to_string(elbow_joint));
     }
     auto data = std::make_shared<Data>(model);
     const RobotModel& m = *model;

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "validation.hpp"
+
 namespace natmotion {
 namespace {
 
@@ -28,19 +30,18 @@ std::string list(const Eigen::VectorXd& v) {
 
 }  // namespace
 
-namespace {
-int checked_dof(int dof) {
-    if (dof < 1) throw std::invalid_argument("dof must be >= 1, got " + std::to_string(dof));
+int check_friction_dof(int dof) {
+    validation::at_least("dof", dof, 1);
     return dof;
 }
-}  // namespace
 
 AtanFriction::AtanFriction(int dof, double tau_max, double beta)
-    : AtanFriction(Eigen::VectorXd::Constant(checked_dof(dof), tau_max),
-                   Eigen::VectorXd::Constant(checked_dof(dof), beta)) {}
+    : AtanFriction(Eigen::VectorXd::Constant(check_friction_dof(dof), tau_max),
+                   Eigen::VectorXd::Constant(check_friction_dof(dof), beta)) {}
 
 AtanFriction::AtanFriction(const Eigen::VectorXd& tau_max, const Eigen::VectorXd& beta)
     : tau_max_(tau_max), beta_(beta) {
+    check_friction_dof(static_cast<int>(tau_max.size()));
     if (tau_max.size() != beta.size()) throw std::invalid_argument("tau_max and beta must have the same size");
     check(tau_max_, "tau_max", true);
     check(beta_, "beta", false);
@@ -62,6 +63,7 @@ std::string AtanFriction::describe() const {
 CoulombViscousFriction::CoulombViscousFriction(const Eigen::VectorXd& coulomb, const Eigen::VectorXd& viscous,
                                                double smoothing)
     : coulomb_(coulomb), viscous_(viscous), smoothing_(smoothing) {
+    check_friction_dof(static_cast<int>(coulomb.size()));
     if (coulomb.size() != viscous.size()) throw std::invalid_argument("coulomb and viscous must have the same size");
     check(coulomb_, "coulomb", true);
     check(viscous_, "viscous", true);

@@ -14,8 +14,6 @@ void require(bool ok, const std::string& what) {
     if (!ok) throw std::invalid_argument("HandsOnSimulation: " + what);
 }
 
-bool finite_nonnegative(double v) { return std::isfinite(v) && v >= 0.0; }
-
 }  // namespace
 
 void HandsOnOptions::validate() const {
@@ -27,6 +25,13 @@ void HandsOnOptions::validate() const {
         v::fail("HandsOnOptions.tool_axis", "a unit vector (|axis| = 1 within 1e-9)",
                 "norm " + v::number(tool_axis.norm()));
     }
+}
+
+void HandImpedance::validate() const {
+    validation::non_negative("HandImpedance.stiffness", stiffness, "N/m");
+    validation::non_negative("HandImpedance.damping", damping, "N s/m");
+    validation::non_negative("HandImpedance.tilt_stiffness", tilt_stiffness, "Nm/rad");
+    validation::non_negative("HandImpedance.tilt_damping", tilt_damping, "Nm s/rad");
 }
 
 void hand_wrench(const HandImpedance& hand, const Eigen::Vector3d& tool_position, const Eigen::Vector3d& tool_axis,
@@ -60,9 +65,11 @@ HandsOnSimulation::HandsOnSimulation(std::shared_ptr<const RobotModel> model,
     require(!step_ || step_->simulation()->model()->dof() == n_, "step is for a robot with another number of joints");
     require(step_ || fixed_target_.size() == n_, "fixed_target must have " + std::to_string(n_) + " entries");
     require(fixed_target_.size() == 0 || fixed_target_.allFinite(), "fixed_target must be finite");
-    require(finite_nonnegative(hand_.stiffness) && finite_nonnegative(hand_.damping) &&
-                finite_nonnegative(hand_.tilt_stiffness) && finite_nonnegative(hand_.tilt_damping),
-            "hand impedance parameters must be finite and >= 0");
+    try {
+        hand_.validate();
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("HandsOnSimulation: hand impedance: ") + e.what());
+    }
     options_.validate();
     q_.setZero(n_);
     qd_.setZero(n_);

@@ -15,6 +15,8 @@
 #include <Eigen/Eigenvalues>
 #include <kdl/rigidbodyinertia.hpp>
 
+#include "validation.hpp"
+
 namespace natmotion {
 namespace {
 
@@ -274,7 +276,35 @@ struct Lumping {
 
 }  // namespace
 
+void ModelOptions::validate() const {
+    // ModelError "<field> must be <bound>, got <value> <unit>" (the format of validation.hpp).
+    const auto fail = [](const std::string& field, const std::string& bound, double value, const char* unit) {
+        throw ModelError(field + " must be " + bound + ", got " + validation::number(value) + " " + unit);
+    };
+    const auto bounded = [&](const std::string& field, double value, double bound, const char* unit) {
+        if (!(std::abs(value) <= bound)) fail(field, "finite and |.| <= " + validation::number(bound), value, unit);
+    };
+    for (int i = 0; i < 3; ++i) {
+        if (!std::isfinite(gravity[i]))
+            fail("ModelOptions.gravity[" + std::to_string(i) + "]", "finite", gravity[i], "m/s^2");
+    }
+    bounded("ModelOptions.gravity (its norm)", gravity.norm(), kMaxGravity, "m/s^2");
+    for (int i = 0; i < 3; ++i) {
+        bounded("ModelOptions.tool position[" + std::to_string(i) + "]", tool.p[i], kMaxLength, "m");
+        for (int j = 0; j < 3; ++j) {
+            if (!std::isfinite(tool.M(i, j))) {
+                fail("ModelOptions.tool rotation(" + std::to_string(i) + ", " + std::to_string(j) + ")", "finite",
+                     tool.M(i, j), "");
+            }
+        }
+    }
+    for (const auto& [name, value] : locked_positions) {
+        bounded("ModelOptions.locked_positions: locked['" + name + "']", value, kMaxJointPosition, "rad or m");
+    }
+}
+
 std::shared_ptr<const RobotModel> load_urdf_string(const std::string& xml, const ModelOptions& options) {
+    options.validate();
     check_xml_depth(xml);
     const urdf::ModelInterfaceSharedPtr urdf = parse_urdf(xml);
     if (!urdf->getRoot()) throw ModelError("URDF has no root link");
@@ -315,34 +345,14 @@ std::shared_ptr<const RobotModel> load_urdf_string(const std::string& xml, const
         tip = leaves.front();
     }
     if (!urdf->getLink(tip)) throw ModelError("tip link '" + tip + "' is not in the URDF");
-    if (!std::isfinite(options.gravity.norm())) throw ModelError("gravity has a non-finite component");
-    for (int i = 0; i < 3; ++i) {
-        if (!std::isfinite(options.tool.p[i])) throw ModelError("tool offset has a non-finite position");
-        if (std::abs(options.tool.p[i]) > kMaxLength) {
-            throw ModelError("tool offset position " + number(options.tool.p[i]) + " m is beyond the bound " +
-                             number(kMaxLength) + " m");
-        }
-        for (int j = 0; j < 3; ++j) {
-            if (!std::isfinite(options.tool.M(i, j))) throw ModelError("tool offset has a non-finite rotation");
-        }
-    }
     for (const auto& [name, value] : options.locked_positions) {
         if (!urdf->getJoint(name)) throw ModelError("locked joint '" + name + "' is not in the URDF");
-        if (!std::isfinite(value)) throw ModelError("locked joint '" + name + "' has a non-finite position");
-        if (std::abs(value) > kMaxJointPosition) {
-            throw ModelError("locked joint '" + name + "' position " + number(value) + " is beyond the bound " +
-                             number(kMaxJointPosition));
-        }
         const int type = urdf->getJoint(name)->type;
         if (type == urdf::Joint::FLOATING || type == urdf::Joint::PLANAR) {
             throw ModelError("locked joint '" + name +
                              "' is floating or planar: it is locked at its neutral pose, "
                              "a single position cannot be given");
         }
-    }
-    if (std::abs(options.gravity.norm()) > kMaxGravity) {
-        throw ModelError("gravity " + number(options.gravity.norm()) + " m/s^2 is beyond the bound " +
-                         number(kMaxGravity) + " m/s^2");
     }
 
     // Path from base to tip, as the list of joints in order.

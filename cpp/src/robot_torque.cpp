@@ -7,13 +7,14 @@
 
 #include "natmotion/dynamics.hpp"
 #include "natmotion/operational_space.hpp"
+#include "validation.hpp"
 
 namespace natmotion {
-namespace {
-
-bool finite_nonnegative(double v) { return std::isfinite(v) && v >= 0.0; }
-
-}  // namespace
+void NullSpaceImpedance::validate() const {
+    validation::non_negative("NullSpaceImpedance.stiffness", stiffness, "Nm/rad");
+    validation::non_negative("NullSpaceImpedance.damping_ratio", damping_ratio);
+    validation::non_negative("NullSpaceImpedance.damping_stiffness", damping_stiffness, "Nm/rad");
+}
 
 RobotTorqueController::RobotTorqueController(std::shared_ptr<const RobotModel> model, NullSpaceImpedance impedance,
                                              std::shared_ptr<const FrictionModel> friction,
@@ -26,15 +27,7 @@ RobotTorqueController::RobotTorqueController(std::shared_ptr<const RobotModel> m
         throw std::invalid_argument("RobotTorqueController: friction must have " + std::to_string(model_->dof()) +
                                     " joints");
     }
-    const std::pair<const char*, double> fields[] = {{"stiffness", impedance_.stiffness},
-                                                     {"damping_ratio", impedance_.damping_ratio},
-                                                     {"damping_stiffness", impedance_.damping_stiffness}};
-    for (const auto& [name, value] : fields) {
-        if (!finite_nonnegative(value)) {
-            throw std::invalid_argument(std::string("RobotTorqueController: null-space impedance ") + name +
-                                        " must be finite and >= 0, got " + std::to_string(value));
-        }
-    }
+    impedance_.validate();
     joint_impedance_.setZero(model_->dof());
     torque_.setZero(model_->dof());
     compensation_torque_.setZero(model_->dof());

@@ -27,8 +27,14 @@ Simulation::Simulation(std::shared_ptr<const RobotModel> model, std::shared_ptr<
       torque_(Eigen::VectorXd::Zero(model_->dof())),
       stepper_(std::make_unique<Stepper>()) {
     if (!controller_) throw std::invalid_argument("Simulation needs a controller");
-    if (controller_->model()->dof() != n_) throw std::invalid_argument("controller and model differ in joints");
-    if (friction_ && friction_->dof() != n_) throw std::invalid_argument("friction model and model differ in joints");
+    if (controller_->model()->dof() != n_) {
+        throw std::invalid_argument("controller is for " + std::to_string(controller_->model()->dof()) +
+                                    " joints, robot has " + std::to_string(n_));
+    }
+    if (friction_ && friction_->dof() != n_) {
+        throw std::invalid_argument("friction has " + std::to_string(friction_->dof()) + " joints, robot has " +
+                                    std::to_string(n_));
+    }
     options_.validate();
     stepper_->rk.adjust_size(state_);  // size the stage buffers now, not in the first step
     // The controller's model is the plant's: its b + g compensation and the plant's b + g cancel exactly,

@@ -57,10 +57,8 @@ void ActiveStrategy::posture_force(const Data&, const Eigen::Ref<const Eigen::Ve
 FixedPostureStrategy::FixedPostureStrategy(const Eigen::VectorXd& target, double stiffness, double damping_ratio)
     : target_(target), stiffness_(stiffness), damping_ratio_(damping_ratio) {
     if (!target_.allFinite()) throw std::invalid_argument("fixed posture target must be finite");
-    if (!(stiffness > 0.0 && std::isfinite(stiffness))) throw std::invalid_argument("stiffness must be finite and > 0");
-    if (!(damping_ratio >= 0.0 && std::isfinite(damping_ratio))) {
-        throw std::invalid_argument("damping_ratio must be finite and >= 0");
-    }
+    validation::positive("FixedPostureStrategy.stiffness", stiffness, "Nm/rad");
+    validation::non_negative("FixedPostureStrategy.damping_ratio", damping_ratio);
 }
 
 void FixedPostureStrategy::posture_force(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -84,8 +82,9 @@ ElbowUpStrategy::ElbowUpStrategy(std::shared_ptr<const RobotModel> model, Sentis
       gradient_(Eigen::VectorXd::Zero(model_->dof())) {
     gains_.validate();
     if (elbow_joint < -1 || elbow_joint_ >= model_->dof()) {
-        throw std::invalid_argument("elbow_joint must be -1 (the middle joint) or a joint index below " +
-                                    std::to_string(model_->dof()));
+        validation::fail("ElbowUpStrategy.elbow_joint",
+                         "-1 (the middle joint) or in [0, " + std::to_string(model_->dof()) + ")",
+                         std::to_string(elbow_joint));
     }
     elbow_segment_ = model_->coordinate_chain_joint[elbow_joint_];
 }
@@ -107,11 +106,8 @@ void ElbowUpStrategy::posture_force(const Data&, const Eigen::Ref<const Eigen::V
 
 DampedStrategy::DampedStrategy(double reference_stiffness, double damping_ratio)
     : stiffness_(reference_stiffness), damping_ratio_(damping_ratio) {
-    if (!(reference_stiffness > 0.0 && std::isfinite(reference_stiffness))) {
-        throw std::invalid_argument("reference_stiffness must be finite and > 0");
-    }
-    if (!(damping_ratio > 0.0 && std::isfinite(damping_ratio)))
-        throw std::invalid_argument("damping_ratio must be > 0");
+    validation::positive("DampedStrategy.reference_stiffness", reference_stiffness, "Nm/rad");
+    validation::positive("DampedStrategy.damping_ratio", damping_ratio);
 }
 
 void DampedStrategy::posture_force(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,

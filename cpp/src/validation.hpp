@@ -41,7 +41,7 @@ inline void positive_or_infinite(const std::string& field, double v, const char*
 
 //! 0 < v <= upper.
 inline void positive_at_most(const std::string& field, double v, double upper, const char* unit = "") {
-    if (!(v > 0.0 && v <= upper)) fail(field, "finite and > 0, at most " + number(upper), number(v), unit);
+    if (!(v > 0.0 && v <= upper)) fail(field, "finite and > 0 (at most " + number(upper) + ")", number(v), unit);
 }
 
 //! lower < v <= upper.

@@ -274,16 +274,4 @@ def _weights(weights: Sequence[float]) -> Tuple[float, float]:
 
 def _configuration(robot: Robot, q: npt.ArrayLike, name: str) -> npt.NDArray[np.float64]:
     """q as a float array of robot.dof finite entries within the joint limits (ValueError naming `name`)."""
-    try:
-        a = np.asarray(q, dtype=float)
-    except (TypeError, ValueError):
-        raise TypeError(f"{name} must be an array of real numbers, got {type(q).__name__}") from None
-    if a.shape != (robot.dof,):
-        raise ValueError(f"{name} must have {robot.dof} entries, got shape {a.shape}")
-    lower, upper = robot.lower_limits, robot.upper_limits
-    for i, x in enumerate(a):
-        if not math.isfinite(x):
-            raise ValueError(f"{name}[{i}] must be finite, got {x}")
-        if x < lower[i] or x > upper[i]:
-            raise ValueError(f"{name}[{i}] = {x:.6g} is outside the joint limits [{lower[i]:.6g}, {upper[i]:.6g}]")
-    return a
+    return robot.check_configuration(q, name)

@@ -10,10 +10,13 @@
 #include "check.hpp"
 #include "fixtures.hpp"
 #include "natmotion/descent_timing.hpp"
+#include "natmotion/friction.hpp"
 #include "natmotion/hands_on.hpp"
 #include "natmotion/make_step.hpp"
 #include "natmotion/measures.hpp"
+#include "natmotion/model.hpp"
 #include "natmotion/posture_optimization.hpp"
+#include "natmotion/robot_torque.hpp"
 #include "natmotion/simulation.hpp"
 #include "natmotion/step.hpp"
 #include "natmotion/strategies.hpp"
@@ -166,6 +169,82 @@ TEST_CASE("SimulationOptions, HandsOnOptions, ActiveStepOptions, SentisGains, De
               g.w_max = kInf;
               g.validate();
           }).empty());  // inf: no saturation
+}
+
+TEST_CASE("ModelOptions, HandImpedance, NullSpaceImpedance::validate name the field; their users call it") {
+    using M = ModelOptions;
+    using H = HandImpedance;
+    using N = NullSpaceImpedance;
+    check_bad_fields({
+        {"ModelOptions.gravity[1]", "nan m/s^2", with<M>([](M& o) { o.gravity[1] = kNan; })},
+        {"ModelOptions.gravity (its norm)", "2000 m/s^2", with<M>([](M& o) { o.gravity << 0.0, 0.0, -2000.0; })},
+        {"ModelOptions.tool position[2]", "inf m", with<M>([](M& o) { o.tool.p[2] = kInf; })},
+        {"ModelOptions.tool position[0]", "1001 m", with<M>([](M& o) { o.tool.p[0] = 1001.0; })},
+        {"ModelOptions.tool rotation(1, 1)", "nan", with<M>([](M& o) { o.tool.M(1, 1) = kNan; })},
+        {"ModelOptions.locked_positions: locked['finger']", "nan rad or m",
+         with<M>([](M& o) { o.locked_positions["finger"] = kNan; })},
+        {"ModelOptions.locked_positions: locked['finger']", "20000 rad or m",
+         with<M>([](M& o) { o.locked_positions["finger"] = 2e4; })},
+        {"HandImpedance.stiffness", "-1 N/m", with<H>([](H& h) { h.stiffness = -1.0; })},
+        {"HandImpedance.damping", "nan N s/m", with<H>([](H& h) { h.damping = kNan; })},
+        {"HandImpedance.tilt_stiffness", "inf Nm/rad", with<H>([](H& h) { h.tilt_stiffness = kInf; })},
+        {"HandImpedance.tilt_damping", "-0.1 Nm s/rad", with<H>([](H& h) { h.tilt_damping = -0.1; })},
+        {"NullSpaceImpedance.stiffness", "nan Nm/rad", with<N>([](N& n) { n.stiffness = kNan; })},
+        {"NullSpaceImpedance.damping_ratio", "-0.1", with<N>([](N& n) { n.damping_ratio = -0.1; })},
+        {"NullSpaceImpedance.damping_stiffness", "inf Nm/rad", with<N>([](N& n) { n.damping_stiffness = kInf; })},
+    });
+    CHECK(message_of([] { ModelOptions().validate(); }).empty());
+    CHECK(message_of([] { HandImpedance().validate(); }).empty());
+    CHECK(message_of([] { NullSpaceImpedance().validate(); }).empty());
+    H zero{0.0, 0.0, 0.0, 0.0};  // >= 0: a hand that holds nothing
+    CHECK(message_of([&] { zero.validate(); }).empty());
+
+    // The users: loading, the robot's torque law, the hands-on simulation.
+    auto model = fixtures::lwr();
+    ModelOptions bad_model;
+    bad_model.gravity[0] = kInf;
+    CHECK(contains(message_of([&] { load_urdf_file(fixtures::lwr_path(), bad_model); }), "ModelOptions.gravity[0]"));
+    N bad_impedance;
+    bad_impedance.damping_ratio = kNan;
+    CHECK(contains(message_of([&] { RobotTorqueController controller(model, bad_impedance); }),
+                   "NullSpaceImpedance.damping_ratio must be finite and >= 0, got nan"));
+    H bad_hand;
+    bad_hand.tilt_damping = -1.0;
+    const std::string hands_on = message_of([&] {
+        HandsOnSimulation simulation(model, nullptr, nullptr, Eigen::VectorXd::Zero(model->dof()), N{}, bad_hand);
+    });
+    CHECK(contains(hands_on, "hand impedance") && contains(hands_on, "HandImpedance.tilt_damping must be"));
+}
+
+TEST_CASE("constructor arguments: the core's message names the field, the value and the bound") {
+    auto model = fixtures::lwr();
+    const int n = model->dof();
+    const Eigen::VectorXd q0 = Eigen::VectorXd::Constant(n, 0.3);
+    const auto names = [](const std::function<void()>& f, const std::string& field, const std::string& value) {
+        const std::string message = message_of(f);
+        const bool named = contains(message, field + " must be") && contains(message, "got " + value);
+        if (!named) std::printf("  %s = %s: \"%s\"\n", field.c_str(), value.c_str(), message.c_str());
+        CHECK(named);
+    };
+    names([&] { FixedPostureStrategy s(q0, 0.0, 0.1); }, "FixedPostureStrategy.stiffness", "0 Nm/rad");
+    names([&] { FixedPostureStrategy s(q0, 100.0, -0.1); }, "FixedPostureStrategy.damping_ratio", "-0.1");
+    names([&] { DampedStrategy s(kNan, 0.7); }, "DampedStrategy.reference_stiffness", "nan Nm/rad");
+    names([&] { DampedStrategy s(100.0, 0.0); }, "DampedStrategy.damping_ratio", "0");
+    names([&] { ElbowUpStrategy s(model, SentisGains{}, n); }, "ElbowUpStrategy.elbow_joint", std::to_string(n));
+    names([&] { ElbowUpStrategy s(model, SentisGains{}, -2); }, "ElbowUpStrategy.elbow_joint", "-2");
+    names([&] { NullSpaceController c(model, {std::make_shared<ToolTask>()}, 0.0); },
+          "NullSpaceController.singular_threshold", "0");
+    names([&] { NullSpaceController c(model, {std::make_shared<ToolTask>()}, kNan); },
+          "NullSpaceController.singular_threshold", "nan");
+    names([&] { ToolTask().set_impedance(-1.0, 0.0); }, "ToolTask.stiffness", "-1 1/s^2");
+    names([&] { ToolTask().set_impedance(0.0, kInf); }, "ToolTask.damping", "inf 1/s");
+    names([&] { calibrate_elbow_descent(model, q0, -1, -5.0); }, "calibrate_descent kd", "-5 Nm s/rad");
+    names([&] { calibrate_elbow_descent(model, q0, n + 1, 5.0); }, "calibrate_elbow_descent elbow_joint",
+          std::to_string(n + 1));
+    names([] { AtanFriction f(0, 1.5, 100.0); }, "dof", "0");
+    names([] { AtanFriction f(Eigen::VectorXd(), Eigen::VectorXd()); }, "dof", "0");
+    names([] { CoulombViscousFriction f(Eigen::VectorXd(), Eigen::VectorXd(), 1e-3); }, "dof", "0");
+    CHECK(check_friction_dof(3) == 3);
 }
 
 TEST_CASE("the measure kinds table: one entry per kind, read by the factories, names, flags and checks") {

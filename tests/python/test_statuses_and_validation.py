@@ -134,6 +134,46 @@ def test_setters_ask_the_core_and_keep_the_old_value(lwr):
         natmotion.optimize_posture(lwr, natmotion.Measure(lwr, [MeasureTerm.mass()]), np.zeros(7) + 0.3, options)
 
 
+def test_core_checks_reach_python_with_field_value_and_bound(lwr, lwr_path):
+    """The checks the bindings no longer repeat: the core's message, naming the field, the value and the
+    bound, arrives as ValueError (ModelError for the load)."""
+    q0 = np.zeros(7) + 0.3
+    cases = [
+        (lambda: natmotion.FixedPostureStrategy(q0, stiffness=0.0), r"FixedPostureStrategy.stiffness .* got 0 Nm/rad"),
+        (lambda: natmotion.DampedStrategy(damping_ratio=math.nan), r"DampedStrategy.damping_ratio .* got nan"),
+        (
+            lambda: natmotion.ElbowUpStrategy(lwr, elbow_joint=9),
+            r"ElbowUpStrategy.elbow_joint must be .*\[0, 7\), got 9",
+        ),
+        (
+            lambda: natmotion.NullSpaceController(lwr, [natmotion.ToolTask()], singular_threshold=math.inf),
+            "NullSpaceController.singular_threshold must be finite and > 0, got inf",
+        ),
+        (lambda: natmotion.ToolTask().set_impedance(1.0, -2.0), r"ToolTask.damping .* got -2 1/s"),
+        (lambda: natmotion.calibrate_elbow_descent(lwr, q0, kd=0.0), r"kd must be finite and > 0, got 0 Nm s/rad"),
+        (lambda: natmotion.AtanFriction(0), "dof must be >= 1, got 0"),
+        (lambda: natmotion.AtanFriction([]), "dof must be >= 1, got 0"),
+        (lambda: natmotion.CoulombViscousFriction([], 0.0), "dof must be >= 1, got 0"),
+        (lambda: natmotion.HandImpedance(damping=-1.0), r"HandImpedance.damping must be finite and >= 0, got -1 N s/m"),
+        (
+            lambda: natmotion.RobotTorqueController(lwr, damping_stiffness=math.nan),
+            "NullSpaceImpedance.damping_stiffness must be finite and >= 0, got nan Nm/rad",
+        ),
+        (lambda: natmotion.Robot.from_urdf(lwr_path, gravity=[0.0, 0.0, -2000.0]), r"ModelOptions.gravity .* got 2000"),
+        (lambda: lwr.check_configuration(np.r_[q0[:3], 5.0, q0[4:]], "q_start"), r"q_start\[3\] = 5 is outside"),
+    ]
+    for make, message in cases:
+        with pytest.raises(ValueError, match=message):
+            make()
+    with pytest.raises(natmotion.ModelError, match=r"locked\['lwr_e1'\] must be finite .* got inf"):
+        natmotion.Robot.from_urdf(lwr_path, locked={"lwr_e1": math.inf})
+    hand = natmotion.HandImpedance()
+    with pytest.raises(ValueError, match="HandImpedance.tilt_stiffness must be finite and >= 0, got -1 Nm/rad"):
+        hand.tilt_stiffness = -1.0
+    assert hand.tilt_stiffness == natmotion.HandImpedance().tilt_stiffness
+    assert np.array_equal(lwr.check_configuration(q0), q0)
+
+
 def _count_job(job):
     return {"index": job["index"], "total": sum(i * i for i in range(job["n"]))}
 

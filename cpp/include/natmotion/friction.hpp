@@ -9,6 +9,10 @@
 
 namespace natmotion {
 
+//! The number of joints of a friction model: dof >= 1, else std::invalid_argument
+//! "dof must be >= 1, got <dof>"; returns dof. The constructors below check it.
+int check_friction_dof(int dof);
+
 class FrictionModel {
 public:
     virtual ~FrictionModel() = default;

@@ -29,6 +29,9 @@ struct HandImpedance {
     double damping = 15.0;        //!< translational, in [N s/m]
     double tilt_stiffness = 2.0;  //!< about axes orthogonal to the tool axis, in [Nm/rad]
     double tilt_damping = 0.1;    //!< in [Nm s/rad]
+
+    //! std::invalid_argument naming the field, the bound and the value: every field finite and >= 0.
+    void validate() const;
 };
 
 //! The hand's wrench on the tool point (base frame, [N; Nm]) from the tool's position [m], unit axis and

@@ -78,6 +78,11 @@ struct ModelOptions {
     //! (bolt's feet). Every other check stays; a mass matrix that is then not positive definite is
     //! still reported at evaluation (Data::mass_matrix_invertible).
     bool strict = true;
+
+    //! ModelError naming the field, the bound and the value: gravity, tool and locked positions finite
+    //! and within kMaxGravity, kMaxLength and kMaxJointPosition. The load functions call it first; the
+    //! checks against the URDF (links and joints that exist) stay in the load.
+    void validate() const;
 };
 
 //! A loaded robot. Immutable after loading, so one model may be shared by threads, each with its own

@@ -53,6 +53,9 @@ struct NullSpaceImpedance {
     double stiffness = 100.0;          //!< K, in [Nm/rad] (paper: 100)
     double damping_ratio = 0.1;        //!< zeta (paper: 0.1)
     double damping_stiffness = 100.0;  //!< K_d of the damping law, in [Nm/rad] (= K unless K = 0)
+
+    //! std::invalid_argument naming the field, the bound and the value: every field finite and >= 0.
+    void validate() const;
 };
 
 class RobotTorqueController {

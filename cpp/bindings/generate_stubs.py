@@ -52,6 +52,8 @@ ARRAY_PARAMETERS = {
     "gravity",
     "tool",
     "pose",
+    "from_pose",
+    "to_pose",
     "tau_max",
     "beta",
     "coulomb",

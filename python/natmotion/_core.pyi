@@ -2214,7 +2214,7 @@ def optimize_posture(robot: Robot, measure: Measure, q0: numpy.typing.ArrayLike,
     """
     Local optimum of the measure for the tool pose of q0 (docs/method.md eqs. 19-20). method simulation: the arm is simulated under the controller (22) with the active strategy while the real-time step holds the tool at the pose of q0, until it comes to rest (or max_time); method kinematic: steepest descent along the self-motion with pose correction. q0 in [rad], within the joint limits. Returns a PostureOptimizationResult. Releases the GIL while it runs: threads may optimise on one Robot and Measure in parallel.
     """
-def pose_error(from_pose: typing.Any, to_pose: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+def pose_error(from_pose: numpy.typing.ArrayLike, to_pose: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     The twist that carries from_pose onto to_pose (both 4x4 homogeneous transforms in the base frame)
     in unit time: (6,) = [p_to - p_from; rotation vector of R_to R_from^T], in [m] and [rad]. Exact

@@ -242,7 +242,7 @@ TEST_CASE("constructor arguments: the core's message names the field, the value 
     names([&] { calibrate_elbow_descent(model, q0, n + 1, 5.0); }, "calibrate_elbow_descent elbow_joint",
           std::to_string(n + 1));
     names([] { AtanFriction f(0, 1.5, 100.0); }, "dof", "0");
-    names([] { AtanFriction f(Eigen::VectorXd(), Eigen::VectorXd()); }, "dof", "0");
+    names([] { AtanFriction f{Eigen::VectorXd(), Eigen::VectorXd()}; }, "dof", "0");
     names([] { CoulombViscousFriction f(Eigen::VectorXd(), Eigen::VectorXd(), 1e-3); }, "dof", "0");
     CHECK(check_friction_dof(3) == 3);
 }

@@ -86,6 +86,10 @@ class Robot:
         """
         Base origin, the origin of each moving body's frame and the tool point at q, (len(chain_joint_names) + 2, 3) in [m] (for stick drawings).
         """
+    def check_configuration(self, q: numpy.typing.ArrayLike, name: str = 'q') -> numpy.typing.NDArray[numpy.float64]:
+        """
+        q as a float array (dof,) in [rad] or [m], finite and within the joint limits; ValueError naming name[i], the value and the limits otherwise.
+        """
     def coriolis(self, q: numpy.typing.ArrayLike, qd: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
         """
         Coriolis and centrifugal torques b(q, qd) = C(q, qd) qd (n,), in [Nm]; qd in [rad/s].

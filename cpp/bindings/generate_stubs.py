@@ -38,8 +38,6 @@ ARRAY_PARAMETERS = {
     "measured_q",
     "u",
     "target",
-    "from_pose",
-    "to_pose",
     "fixed_target",
     "tool_axis",
     "normal",

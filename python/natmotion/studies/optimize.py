@@ -42,19 +42,20 @@ class Objective:
 #: Two optima count as the same when their joint vectors are this close (L2, [rad]).
 SAME_OPTIMUM_TOLERANCE = 1e-2
 
-_LOCAL = threading.local()
+_ROBOTS: Dict[Tuple[Any, Optional[str]], Any] = {}
+_ROBOTS_LOCK = threading.Lock()
 
 
 def cached_robot(config_robot, urdf: Optional[str] = None):
-    """The robot of a spec, cached per thread: a Robot's Python-side workspace must not be shared by
-    threads (thread and Dask executors run jobs concurrently in one process)."""
-    cache = _LOCAL.__dict__.setdefault("robots", {})
+    """The robot of a spec, loaded once per process and shared by its threads (a Robot borrows a
+    workspace per evaluation, so thread and Dask executors may use one Robot concurrently)."""
     key = (config_robot, urdf)
-    if key not in cache:
-        if len(cache) >= 4:
-            cache.pop(next(iter(cache)))
-        cache[key] = config_robot.load(urdf)
-    return cache[key]
+    with _ROBOTS_LOCK:
+        if key not in _ROBOTS:
+            if len(_ROBOTS) >= 4:
+                _ROBOTS.pop(next(iter(_ROBOTS)))
+            _ROBOTS[key] = config_robot.load(urdf)
+        return _ROBOTS[key]
 
 
 def measure(config: StudyConfig, robot, objective: Objective, q0: np.ndarray):

@@ -16,8 +16,8 @@ void ToolTask::jacobian(const Data& dynamics, const Eigen::Ref<const Eigen::Vect
 
 void ToolTask::force(const TaskContext& c, Eigen::Ref<Eigen::VectorXd> force) noexcept {
     // u_t + p_t = J_bar^T (b + g) - Lambda dJ/dt qd
-    force.noalias() = c.jacobian_bar.transpose() * c.dynamics.bias_torque;
-    force.noalias() -= c.lambda * c.dynamics.jdot_qdot;
+    force.noalias() = c.jacobian_bar.transpose().lazyProduct(c.dynamics.bias_torque);
+    force.noalias() -= c.lambda.lazyProduct(c.dynamics.jdot_qdot);
     if (stiffness_ > 0.0 || damping_ > 0.0) {
         Eigen::Matrix<double, 6, 1> acceleration = stiffness_ * pose_error(c.dynamics.tool_pose, target_pose_);
         acceleration.noalias() += damping_ * (target_twist_ - c.dynamics.jacobian * c.qd);
@@ -50,6 +50,11 @@ PostureTask::PostureTask(int dof, std::shared_ptr<RedundancyStrategy> strategy)
 void PostureTask::begin_step(const Eigen::Ref<const Eigen::VectorXd>& q,
                              const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
     strategy_->begin_step(q, qd);
+}
+
+void PostureTask::begin_step(Data& workspace, const Eigen::Ref<const Eigen::VectorXd>& q,
+                             const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+    strategy_->begin_step(workspace, q, qd);
 }
 
 void PostureTask::jacobian(const Data&, const Eigen::Ref<const Eigen::VectorXd>&,
@@ -85,8 +90,9 @@ NullSpaceController::NullSpaceController(std::shared_ptr<const RobotModel> model
         const std::string entry = "tasks[" + std::to_string(k) + "]";
         if (!task) throw std::invalid_argument(entry + " is null");
         if (task->dimension() < 1) throw std::invalid_argument(entry + " (" + task->name() + ") has no rows");
-        if (dynamic_cast<const PostureTask*>(task.get()) && task->dimension() != n) {
-            throw std::invalid_argument(entry + " (PostureTask) has dof " + std::to_string(task->dimension()) +
+        if (task->jacobian_is_identity() && task->dimension() != n) {  // a joint-space task (PostureTask)
+            const std::string kind = dynamic_cast<const PostureTask*>(task.get()) ? "PostureTask" : task->name();
+            throw std::invalid_argument(entry + " (" + kind + ") has dof " + std::to_string(task->dimension()) +
                                         ", but the robot has " + std::to_string(n) + " joints");
         }
         levels_.emplace_back(task->dimension(), n, singular_threshold);
@@ -108,6 +114,11 @@ std::shared_ptr<NullSpaceController> NullSpaceController::two_task(std::shared_p
 void NullSpaceController::begin_step(const Eigen::Ref<const Eigen::VectorXd>& q,
                                      const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
     for (auto& task : tasks_) task->begin_step(q, qd);
+}
+
+void NullSpaceController::begin_step(Data& workspace, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                     const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+    for (auto& task : tasks_) task->begin_step(workspace, q, qd);
 }
 
 bool NullSpaceController::compensates_bias() const {
@@ -136,11 +147,15 @@ void NullSpaceController::compute(Data& data, const Eigen::Ref<const Eigen::Vect
     for (std::size_t k = 0; k < tasks_.size(); ++k) {
         Task& task = *tasks_[k];
         Level& level = levels_[k];
-        task.jacobian(data, q_, level.task_jacobian);
-        if (k == 0) {
-            level.jacobian = level.task_jacobian;
+        if (task.jacobian_is_identity()) {
+            level.jacobian = nullspace_;  // I N_prec (N_prec = I for the first task)
         } else {
-            level.jacobian.noalias() = level.task_jacobian.lazyProduct(nullspace_);
+            task.jacobian(data, q_, level.task_jacobian);
+            if (k == 0) {
+                level.jacobian = level.task_jacobian;
+            } else {
+                level.jacobian.noalias() = level.task_jacobian.lazyProduct(nullspace_);
+            }
         }
         const bool restricted_needed = k < last || task.needs_lambda();
         if (restricted_needed) {
@@ -151,7 +166,7 @@ void NullSpaceController::compute(Data& data, const Eigen::Ref<const Eigen::Vect
         }
         const TaskContext context{model, data, q_, qd_, level.jacobian, level.lambda.inverse(), level.jacobian_bar};
         task.force(context, level.force);
-        level.torque.noalias() = level.jacobian.transpose() * level.force;
+        level.torque.noalias() = level.jacobian.transpose().lazyProduct(level.force);
         torque_ += level.torque;
         if (k < last) nullspace_.noalias() -= level.jacobian_bar.lazyProduct(level.jacobian);
         level.nullspace_after = nullspace_;

@@ -46,7 +46,7 @@ Data::Data(std::shared_ptr<const RobotModel> model_in)
       jw_bar(Eigen::MatrixXd::Zero(n, 3)),
       j_bar(Eigen::MatrixXd::Zero(n, 6)),
       nullspace(Eigen::MatrixXd::Identity(n, n)),
-      composite(n_chain, KDL::RigidBodyInertia::Zero()),
+      composite(n_chain),
       composite_axis(n_chain * n_chain),
       dmass_dq(n, Eigen::MatrixXd::Zero(n, n)),
       djacobian_dq(n, Matrix6Xd::Zero(6, n)),
@@ -77,6 +77,18 @@ Data::Data(std::shared_ptr<const RobotModel> model_in)
       newton_euler_solver(chain, to_kdl(model->gravity)),
       jacobian_dot_solver(chain) {
     mass_llt.compute(mass_matrix);
+    chain_joints.resize(n_chain);
+    for (int k = 0; k < n_chain; ++k) {
+        const KDL::Segment& segment = chain.getSegment(k);
+        const KDL::Joint& joint = segment.getJoint();
+        ChainJoint& c = chain_joints[k];
+        const KDL::Vector axis = joint.JointAxis(), origin = joint.JointOrigin();
+        c.axis = Eigen::Vector3d(axis.x(), axis.y(), axis.z());
+        c.origin = Eigen::Vector3d(origin.x(), origin.y(), origin.z());
+        c.tip_at_zero = segment.pose(0.0);
+        c.prismatic = joint.getType() >= KDL::Joint::TransAxis && joint.getType() <= KDL::Joint::TransZ;
+        c.inertia = SpatialInertia::from_kdl(segment.getInertia());
+    }
 }
 
 }  // namespace natmotion

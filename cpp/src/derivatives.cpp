@@ -8,6 +8,9 @@ namespace natmotion {
 void compute_derivatives(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
     const int n = data.n_chain;
     if (!data.has_mass_matrix || data.mass_q != q) compute_mass_matrix(model, data, q);
+    for (int m = 0; m < n; ++m) {
+        for (int j = 0; j <= m; ++j) data.composite_axis[m * n + j] = data.composite[m].momentum(data.joint_axes[j]);
+    }
     const KDL::Vector tool = data.tool_pose.p;
     // With coupled mimic followers: the chain's derivatives first, contracted below.
     std::vector<Eigen::MatrixXd>& dmass = model.coupled ? data.chain_dmass_dq : data.dmass_dq;

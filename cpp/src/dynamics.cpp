@@ -3,6 +3,8 @@
 #include "natmotion/coupling.hpp"
 #include "natmotion/damped_inverse.hpp"
 
+#include <cmath>
+
 #include <kdl/chainfksolverpos_recursive.hpp>
 
 namespace natmotion {
@@ -51,13 +53,37 @@ void compute_kinematics(const RobotModel& model, Data& data, const Eigen::Ref<co
     const Eigen::VectorXd& q_chain = data.q_chain;
     KDL::Frame frame = KDL::Frame::Identity();
     for (int k = 0; k < data.n_chain; ++k) {
-        const KDL::Segment& segment = data.chain.getSegment(k);  // the Data's copy: pose() writes a cache
-        const KDL::Joint& joint = segment.getJoint();
-        const KDL::Vector axis = frame.M * joint.JointAxis();
-        const bool prismatic = joint.getType() >= KDL::Joint::TransAxis && joint.getType() <= KDL::Joint::TransZ;
-        data.joint_axes[k] =
-            prismatic ? KDL::Twist(axis, KDL::Vector::Zero()) : KDL::Twist((frame * joint.JointOrigin()) * axis, axis);
-        frame = frame * segment.pose(q_chain[k]);
+        const Data::ChainJoint& joint = data.chain_joints[k];
+        const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> rotation(frame.M.data);
+        const Eigen::Map<const Eigen::Vector3d> position(frame.p.data);
+        const Eigen::Vector3d axis = rotation * joint.axis;
+        const KDL::Vector axis_base(axis.x(), axis.y(), axis.z());
+        // The segment's pose at q (Data::ChainJoint), without KDL's per-call Frame products and caches.
+        KDL::Frame segment = joint.tip_at_zero;
+        if (joint.prismatic) {
+            data.joint_axes[k] = KDL::Twist(axis_base, KDL::Vector::Zero());
+            const Eigen::Vector3d shift = joint.axis * q_chain[k];
+            segment.p += KDL::Vector(shift.x(), shift.y(), shift.z());
+        } else {
+            const Eigen::Vector3d origin = rotation * joint.origin + position;
+            data.joint_axes[k] = KDL::Twist(KDL::Vector(origin.x(), origin.y(), origin.z()) * axis_base, axis_base);
+            // Rodrigues: R = cos 1 + sin [a]x + (1 - cos) a a^T, about the axis through `origin`.
+            const double s = std::sin(q_chain[k]), c = std::cos(q_chain[k]);
+            const Eigen::Vector3d& a = joint.axis;
+            Eigen::Matrix<double, 3, 3, Eigen::RowMajor> r = (1.0 - c) * a * a.transpose();
+            r.diagonal().array() += c;
+            r(0, 1) -= s * a.z();
+            r(1, 0) += s * a.z();
+            r(0, 2) += s * a.y();
+            r(2, 0) -= s * a.y();
+            r(1, 2) -= s * a.x();
+            r(2, 1) += s * a.x();
+            const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> tip_rotation(joint.tip_at_zero.M.data);
+            const Eigen::Map<const Eigen::Vector3d> tip_position(joint.tip_at_zero.p.data);
+            Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(segment.M.data).noalias() = r * tip_rotation;
+            Eigen::Map<Eigen::Vector3d>(segment.p.data).noalias() = r * (tip_position - joint.origin) + joint.origin;
+        }
+        frame = frame * segment;
         data.body_frames[k] = frame;
     }
     data.tool_pose = frame;
@@ -85,14 +111,19 @@ void compute_mass_matrix(const RobotModel& model, Data& data, const Eigen::Ref<c
     if (kinematics_current && data.has_mass_matrix && data.mass_model == &model && data.mass_q == q) return;
     if (!kinematics_current) compute_kinematics(model, data, q);
     Eigen::MatrixXd& mass = model.coupled ? data.chain_mass_matrix : data.mass_matrix;
-    for (int k = 0; k < n; ++k) data.composite[k] = data.body_frames[k] * model.chain.getSegment(k).getInertia();
-    for (int k = n - 2; k >= 0; --k) data.composite[k] = data.composite[k] + data.composite[k + 1];
-    for (int m = 0; m < n; ++m) {
-        for (int j = 0; j <= m; ++j) data.composite_axis[m * n + j] = data.composite[m] * data.joint_axes[j];
+    // The inertias of `model` (another model than data's may share its kinematics: a plant and its controller).
+    const bool own_model = &model == data.model.get();
+    for (int k = 0; k < n; ++k) {
+        const SpatialInertia body =
+            own_model ? data.chain_joints[k].inertia : SpatialInertia::from_kdl(model.chain.getSegment(k).getInertia());
+        body.transform_into(data.body_frames[k], data.composite[k]);
     }
+    for (int k = n - 2; k >= 0; --k) data.composite[k] += data.composite[k + 1];
+    // C_i is symmetric, so for j <= i A_ij = S_i . C_i S_j = S_j . (C_i S_i): one spatial force per joint.
     for (int i = 0; i < n; ++i) {
+        const KDL::Wrench force = data.composite[i].momentum(data.joint_axes[i]);
         for (int j = 0; j <= i; ++j) {
-            const double a = KDL::dot(data.joint_axes[i], data.composite_axis[i * n + j]);  // S_i . C_i S_j, j <= i
+            const double a = KDL::dot(data.joint_axes[j], force);
             mass(i, j) = a;
             mass(j, i) = a;
         }

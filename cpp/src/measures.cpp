@@ -216,8 +216,7 @@ Measure::Measure(const RobotModel& model, std::vector<MeasureTerm> terms, std::s
 
 double Measure::evaluate(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                          Eigen::VectorXd* gradient, double* term_values) const noexcept {
-    compute_kinematics(model, data, q);
-    compute_mass_matrix(model, data, q);
+    compute_mass_matrix(model, data, q);  // and the kinematics, unless data holds both at q already
     compute_operational_blocks(data, needs_linear_, needs_angular_, false);
     if (gradient) {
         gradient->setZero();

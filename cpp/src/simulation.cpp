@@ -59,16 +59,18 @@ void Simulation::operator()(const Eigen::VectorXd& x, Eigen::VectorXd& dxdt, dou
     const auto qd = x.tail(n_);
     controller_->compute(data_, q, qd, !cancel_bias_);  // fills data_ with A^-1, J, b + g (or 0) at (q, qd)
     torque_ = controller_->torque() - data_.bias_torque;
-    torque_.noalias() += data_.jacobian.transpose() * tool_wrench_;
+    torque_.noalias() += data_.jacobian.transpose().lazyProduct(tool_wrench_);
     if (friction_) {
         for (int i = 0; i < n_; ++i) torque_[i] -= friction_->torque(i, qd[i]);
     }
     dxdt.head(n_) = qd;
-    dxdt.tail(n_).noalias() = data_.mass_inverse * torque_;
+    dxdt.tail(n_).noalias() = data_.mass_inverse.lazyProduct(torque_);
 }
 
 void Simulation::step() noexcept {
-    controller_->begin_step(state_.head(n_), state_.tail(n_));
+    // The workspace may hold the kinematics and A at q (RealtimeStep's velocity setting): the gradient of a
+    // zero-order-hold strategy and the first stage reuse them.
+    controller_->begin_step(data_, state_.head(n_), state_.tail(n_));
     const double h = options_.dt / options_.substeps;
     for (int s = 0; s < options_.substeps; ++s) {
         stepper_->rk.do_step(std::ref(*this), state_, time_, h);

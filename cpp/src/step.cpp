@@ -156,13 +156,13 @@ void RealtimeStep::bound_self_motion() noexcept {
     // nullspace_ = N = I - J_bar J at the step's start (remember_start).
     // The step's displacement = the hand's part + dt qd_s.
     hand_motion_ = state.head(n_) - saved_state_.head(n_);
-    raw_self_motion_.noalias() = nullspace_ * hand_motion_;
+    raw_self_motion_.noalias() = nullspace_.lazyProduct(hand_motion_);
     raw_self_motion_ /= dt;
     hand_motion_.noalias() -= dt * raw_self_motion_;
     // Speed bounds on the simulated self-motion, then the change from the last one (carried into this
     // null space) bounded, then the speed bounds again (the null space turned a little since).
     const double target_scale = speed_scale(raw_self_motion_);
-    correction_.noalias() = nullspace_ * self_motion_;
+    correction_.noalias() = nullspace_.lazyProduct(self_motion_);
     self_motion_ = target_scale * raw_self_motion_ - correction_;
     const double change = self_motion_.norm(), max_change = options_.self_motion.joint_acceleration * dt;
     const bool accelerating = change > max_change;
@@ -174,7 +174,7 @@ void RealtimeStep::bound_self_motion() noexcept {
     self_motion_bounded_ = target_scale < 1.0 || accelerating || final_scale < 1.0;
     if (!self_motion_bounded_) return;  // the simulated step stands as it is
     state.head(n_) = saved_state_.head(n_) + hand_motion_ + dt * self_motion_;
-    correction_.noalias() = nullspace_ * state.tail(n_);
+    correction_.noalias() = nullspace_.lazyProduct(state.tail(n_));
     state.tail(n_) += self_motion_ - correction_;
 }
 
@@ -206,7 +206,7 @@ void RealtimeStep::tool_task_space(Data& data, const Eigen::Ref<const Eigen::Vec
 }
 
 void RealtimeStep::remember_start(const Data& data) noexcept {
-    nullspace_.noalias() = -j_bar_ * data.jacobian;
+    nullspace_.noalias() = -j_bar_.lazyProduct(data.jacobian);
     nullspace_.diagonal().array() += 1.0;
     for (int k = 0; k < data.n_chain; ++k) {
         start_link_positions_[k] = data.body_frames[k].p;
@@ -226,7 +226,7 @@ bool RealtimeStep::project(const KDL::Frame& pose) noexcept {
             return true;
         if (iteration == options_.projection_iterations) break;
         tool_task_space(data_, state.head(n_));
-        correction_.noalias() = j_bar_ * error_;
+        correction_.noalias() = j_bar_.lazyProduct(error_);
         state.head(n_) += correction_;
     }
     // Not converged to the tolerance: acceptable while still within the resync tolerance.
@@ -280,8 +280,8 @@ StepStatus RealtimeStep::step(const Eigen::Vector3d& position, const Eigen::Vect
     // Give the simulated tool the hand's velocity, changing nothing in the null space.
     Data& start = share_start_ ? simulation_->workspace() : data_;
     tool_task_space(start, state.head(n_));
-    error_ = tool_twist_ - start.jacobian * state.tail(n_);
-    state.tail(n_).noalias() += j_bar_ * error_;
+    error_ = tool_twist_ - start.jacobian.lazyProduct(state.tail(n_));
+    state.tail(n_).noalias() += j_bar_.lazyProduct(error_);
     if (bounds_active_) remember_start(start);
     simulation_->step();
     if (!state.allFinite()) return restore(StepStatus::simulation_diverged);
@@ -298,7 +298,7 @@ StepStatus RealtimeStep::step(const Eigen::Vector3d& position, const Eigen::Vect
         self_motion_.setZero();
         self_motion_link_speed_ = 0.0;
         tool_task_space(data_, state.head(n_));
-        state.tail(n_).noalias() = j_bar_ * tool_twist_;
+        state.tail(n_).noalias() = j_bar_.lazyProduct(tool_twist_);
         if (!project(pose_) || !within_limits(state.head(n_))) {
             state = saved_state_;
             state.tail(n_).setZero();

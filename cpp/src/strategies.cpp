@@ -47,6 +47,15 @@ void ActiveStrategy::begin_step(const Eigen::Ref<const Eigen::VectorXd>& q,
     if (timing_ == GradientTiming::zero_order_hold) value_ = measure_.value_and_gradient(*model_, data_, q, gradient_);
 }
 
+void ActiveStrategy::begin_step(Data& workspace, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+    if (timing_ != GradientTiming::zero_order_hold) return;
+    // The step's first stage and the gradient share q: one set of kinematics and A serves both.
+    Data& data = workspace.model == model_ ? workspace : data_;
+    value_ = measure_.value_and_gradient(*model_, data, q, gradient_);
+    (void)qd;
+}
+
 void ActiveStrategy::posture_force(const Data&, const Eigen::Ref<const Eigen::VectorXd>& q,
                                    const Eigen::Ref<const Eigen::VectorXd>& qd,
                                    Eigen::Ref<Eigen::VectorXd> force) noexcept {

@@ -42,9 +42,19 @@ public:
         (void)q;
         (void)qd;
     }
+    //! The same with the controller's workspace at q (see RedundancyStrategy::begin_step). Default:
+    //! begin_step(q, qd).
+    virtual void begin_step(Data& workspace, const Eigen::Ref<const Eigen::VectorXd>& q,
+                            const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+        (void)workspace;
+        begin_step(q, qd);
+    }
     //! The task Jacobian J_k at q (m x n); `dynamics` already holds the tool Jacobian at q.
     virtual void jacobian(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
                           Eigen::Ref<Eigen::MatrixXd> jacobian) noexcept = 0;
+    //! True when jacobian() is always the n x n identity (a joint-space task): the controller then
+    //! takes J_{k|prec(k)} = N_prec(k) without calling jacobian() or forming the product.
+    virtual bool jacobian_is_identity() const { return false; }
     //! False when force() needs neither Lambda nor J_bar; then, for the last task, they are not
     //! computed (context.lambda and context.jacobian_bar are left as they were).
     virtual bool needs_lambda() const { return true; }
@@ -84,8 +94,11 @@ public:
     int dimension() const override { return dof_; }
     void begin_step(const Eigen::Ref<const Eigen::VectorXd>& q,
                     const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept override;
+    void begin_step(Data& workspace, const Eigen::Ref<const Eigen::VectorXd>& q,
+                    const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept override;
     void jacobian(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
                   Eigen::Ref<Eigen::MatrixXd> jacobian) noexcept override;
+    bool jacobian_is_identity() const override { return true; }
     bool needs_lambda() const override { return false; }
     void force(const TaskContext& context, Eigen::Ref<Eigen::VectorXd> force) noexcept override;
     std::string name() const override { return "posture:" + strategy_->name(); }
@@ -112,6 +125,10 @@ public:
 
     //! Once per control period (forwards to the tasks: zero-order-hold gradients are taken here).
     void begin_step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
+    //! The same, the tasks given `workspace` (a Data of this controller's model, which may hold the kinematics
+    //! and A at q; Simulation::step passes its own, which the first integrator stage then reuses).
+    void begin_step(Data& workspace, const Eigen::Ref<const Eigen::VectorXd>& q,
+                    const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
 
     //! Gamma at (q, qd) -> torque(). Fills `data` with A, A^-1, J, b + g and dJ/dt qd at (q, qd).
     //! with_bias = false: data.bias_torque is set to zero instead of computed, so torque() is Gamma - (b + g)

@@ -17,6 +17,7 @@
 #include <kdl/jntspaceinertiamatrix.hpp>
 
 #include "natmotion/model.hpp"
+#include "natmotion/spatial_inertia.hpp"
 #include "natmotion/spectral_inverse.hpp"
 
 namespace natmotion {
@@ -36,7 +37,20 @@ struct Data {
     int n;        //!< model->dof(): the coordinates q, and every result below unless marked "chain"
     int n_chain;  //!< model->chain_dof(): the chain's joints (n unless mimic followers are coupled)
 
+    //! One chain joint's constants, read once from `chain` (compute_kinematics, compute_mass_matrix):
+    //! segment k's pose is [R(axis, q), origin - R origin] * tip_at_zero (revolute) or
+    //! [1, axis q] * tip_at_zero (prismatic), R by Rodrigues' formula; axis and origin in the segment's
+    //! root frame, as KDL::Joint holds them.
+    struct ChainJoint {
+        Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  //!< unit
+        Eigen::Vector3d origin = Eigen::Vector3d::Zero();  //!< in [m]
+        KDL::Frame tip_at_zero = KDL::Frame::Identity();   //!< the segment's pose at q = 0
+        bool prismatic = false;
+        SpatialInertia inertia;  //!< the body's inertia in its own (tip) frame
+    };
+
     // --- kinematics and dynamics (dynamics.hpp) -------------------------------------------------
+    std::vector<ChainJoint> chain_joints;  //!< chain: per joint
     Eigen::VectorXd q;                       //!< configuration the kinematic results belong to, in [rad]
     Eigen::VectorXd mass_q;                  //!< configuration the mass matrix (and composites) belong to
     const RobotModel* mass_model = nullptr;  //!< the model whose inertias the mass matrix was computed with
@@ -88,9 +102,8 @@ struct Data {
     Eigen::MatrixXd nullspace;                        //!< N = I - J_bar J (n x n)
 
     // --- derivatives with respect to q (derivatives.hpp) ----------------------------------------
-    std::vector<KDL::RigidBodyInertia>
-        composite;                            //!< chain: C_k, inertia of bodies k.., base frame (compute_mass_matrix)
-    std::vector<KDL::Wrench> composite_axis;  //!< chain: C_m S_j for m >= j, at m * n_chain + j (compute_mass_matrix)
+    std::vector<SpatialInertia> composite;    //!< chain: C_k, inertia of bodies k.., base frame (compute_mass_matrix)
+    std::vector<KDL::Wrench> composite_axis;  //!< chain: C_m S_j for m >= j, at m * n_chain + j (compute_derivatives)
     std::vector<Eigen::MatrixXd> dmass_dq;    //!< dA/dq_k (n of n x n)
     std::vector<Matrix6Xd> djacobian_dq;      //!< dJ/dq_k (n of 6 x n)
     std::vector<Eigen::MatrixXd> chain_dmass_dq;    //!< chain: dA_chain/dq_chain_s (empty unless coupled)

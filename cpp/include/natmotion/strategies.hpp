@@ -44,6 +44,15 @@ public:
         (void)q;
         (void)qd;
     }
+    //! The same, given `workspace`: a Data of the controller's model that may already hold the kinematics
+    //! and A at q (the simulation's, after the real-time step's velocity setting), which a strategy may
+    //! reuse instead of recomputing them in a Data of its own. It may leave any result of the workspace
+    //! at q overwritten; the kinematics and A stay those of q. Default: begin_step(q, qd).
+    virtual void begin_step(Data& workspace, const Eigen::Ref<const Eigen::VectorXd>& q,
+                            const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+        (void)workspace;
+        begin_step(q, qd);
+    }
     //! Posture torque F_p in [Nm] at (q, qd); `dynamics` holds A(q) at the same q (real-time safe).
     virtual void posture_force(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
                                const Eigen::Ref<const Eigen::VectorXd>& qd,
@@ -59,6 +68,10 @@ public:
     ActiveStrategy(std::shared_ptr<const RobotModel> model, Measure measure, SentisGains gains = {},
                    GradientTiming timing = GradientTiming::zero_order_hold);
     void begin_step(const Eigen::Ref<const Eigen::VectorXd>& q,
+                    const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept override;
+    //! Takes the zero-order-hold gradient in `workspace` when it is a Data of this strategy's model (it reuses
+    //! the kinematics and A held there at q), else in the strategy's own Data.
+    void begin_step(Data& workspace, const Eigen::Ref<const Eigen::VectorXd>& q,
                     const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept override;
     void posture_force(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>& q,
                        const Eigen::Ref<const Eigen::VectorXd>& qd,
@@ -78,7 +91,7 @@ private:
     Measure measure_;
     SentisGains gains_;
     GradientTiming timing_;
-    Data data_;  // the measure's own workspace, so it never overwrites the controller's
+    Data data_;  // the measure's own workspace (every_stage, or no shared workspace): never the controller's
     Eigen::VectorXd gradient_;
     double value_ = 0.0;
 };

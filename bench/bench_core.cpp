@@ -157,41 +157,6 @@ Options parse(int argc, char** argv) {
     return o;
 }
 
-//! Workspace of adjoint_c_mass.
-struct AdjointWork {
-    explicit AdjointWork(int n) : x(n, 3), y(n, 3), w(n, n) {}
-    Eigen::Matrix<double, Eigen::Dynamic, 3> x, y;
-    Eigen::MatrixXd w;
-};
-
-//! Sketch of a reverse-mode gradient of c_mass = -det(Lambda_v^-1), Lambda_v^-1 = Jv X, X = A^-1 Jv^T:
-//! d Lambda_v^-1/dq_k = dJv_k X + X^T dJv_k^T - X^T dA_k X, and d det(M) = tr(adj(M) dM), so with
-//! Y = X adj and W = X adj X^T (formed once) dc/dq_k = -(2 <Y^T, dJv_k> - <W, dA_k>): O(n^2) per joint,
-//! no d(A^-1 Jv^T)/dq_k, no spectral-inverse derivative. Compared with Measure at start-up.
-double adjoint_c_mass(const RobotModel& m, Data& d, const Eigen::VectorXd& q, AdjointWork& work,
-                      Eigen::VectorXd& gradient) {
-    compute_kinematics(m, d, q);
-    compute_mass_matrix(m, d, q);
-    compute_derivatives(m, d, q);
-    const auto jv = d.jacobian.topRows<3>();
-    work.x.noalias() = d.mass_inverse * jv.transpose();
-    Eigen::Matrix3d lambda_v_inv;
-    lambda_v_inv.noalias() = jv * work.x;
-    lambda_v_inv = 0.5 * (lambda_v_inv + lambda_v_inv.transpose()).eval();
-    Eigen::Matrix3d adj;  // adjugate (symmetric here)
-    adj.row(0) = lambda_v_inv.col(1).cross(lambda_v_inv.col(2)).transpose();
-    adj.row(1) = lambda_v_inv.col(2).cross(lambda_v_inv.col(0)).transpose();
-    adj.row(2) = lambda_v_inv.col(0).cross(lambda_v_inv.col(1)).transpose();
-    work.y.noalias() = work.x * adj;
-    work.w.noalias() = work.y * work.x.transpose();
-    for (int k = 0; k < d.n; ++k) {
-        const double t = 2.0 * d.djacobian_dq[k].topRows<3>().cwiseProduct(work.y.transpose()).sum() -
-                         d.dmass_dq[k].cwiseProduct(work.w).sum();
-        gradient[k] = -t;
-    }
-    return -lambda_v_inv.determinant();
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -271,21 +236,6 @@ int main(int argc, char** argv) {
         }
         keep(gradient[0]);
     };
-
-    // The sketch must agree with the library before its figure means anything.
-    AdjointWork adjoint(n);
-    {
-        Eigen::VectorXd reference(n);
-        double worst = 0.0;
-        for (int c = 0; c < std::min(configs, 64); ++c) {
-            measures[0].value_and_gradient(m, data, qs[c], reference);
-            adjoint_c_mass(m, data, qs[c], adjoint, gradient);
-            worst = std::max(worst, (gradient - reference).norm() / std::max(reference.norm(), 1e-300));
-        }
-        if (!(worst < 1e-8)) {
-            std::fprintf(stderr, "natmotion_bench: grad_c_mass_adjoint_sketch disagrees with Measure (%.3g)\n", worst);
-        }
-    }
 
     if (!options.list) {
         std::printf("natmotion_bench: robot %s, %d dof, %d calls per entry after %d warm-up calls, %d configurations\n",
@@ -368,10 +318,6 @@ int main(int argc, char** argv) {
               [&](int i) { keep(combined.value(m, data, q_of(i))); });
     bench.run("grad_combined_analytic", "Measure::value_and_gradient, " + combined_what,
               [&](int i) { keep(combined.value_and_gradient(m, data, q_of(i), gradient)); });
-    bench.run("grad_c_mass_adjoint_sketch",
-              "bench-side sketch, not library code: c_mass and its gradient in reverse mode from the public "
-              "compute_kinematics + compute_mass_matrix + compute_derivatives",
-              [&](int i) { keep(adjoint_c_mass(m, data, q_of(i), adjoint, gradient)); });
     bench.run("grad_c_mass_central_difference", "14 Measure::value calls (central difference, h 1e-6) of c_mass",
               [&](int i) { central_difference(measures[0], q_of(i)); });
     bench.run("grad_combined_central_difference",

@@ -48,9 +48,36 @@ void block_derivatives(Data& d, int offset, const SpectralInverse<3>& lambda, st
     }
 }
 
-//! Friction felt at the tool for potential velocities s * u (u = each axis when direction is null).
-double friction_term(const FrictionModel& friction, Data& d, const MatrixN3& j_bar, const std::vector<MatrixN3>& dj_bar,
-                     double speed, const Eigen::Vector3d* direction, double* gradient) noexcept {
+//! Reverse mode through one block (offset 0: linear, 3: angular): from the adjoints of the terms,
+//! g_lambda_inv = dc/d Lambda_b^-1 and g_j_bar = dc/d J_bar_b, adds this block's share of dc/dA to
+//! d.adjoint_mass and writes dc/dJ_b to rows offset..offset+2 of d.adjoint_jacobian. It transposes
+//! block_derivatives, once for all k:
+//!   J_bar = X Lambda:    <G_J, dX Lambda + X dLambda> = <G_J Lambda, dX> + <D(sym(X^T G_J)), dLambda^-1>,
+//!                        D the Daleckii-Krein derivative of the spectral inverse, self-adjoint under <,>;
+//!   Lambda^-1 = J_b X:   <G, sym(dJ_b X + J_b dX)> = <G X^T, dJ_b> + <J_b^T G, dX>, G symmetric;
+//!   X = A^-1 J_b^T:      <G_X, A^-1 (dJ_b^T - dA X)> = <Y^T, dJ_b> - <Y X^T, dA>, Y = A^-T G_X.
+void pull_back_block(Data& d, int offset, const SpectralInverse<3>& lambda, const Eigen::Matrix3d& g_lambda_inv,
+                     const MatrixN3& g_j_bar) noexcept {
+    const auto x = d.minv_jt.middleCols<3>(offset);    // A^-1 J_b^T
+    const auto jb = d.jacobian.middleRows<3>(offset);  // J_b
+    Eigen::Matrix3d through_lambda;
+    through_lambda.noalias() = x.transpose() * g_j_bar;
+    through_lambda = 0.5 * (through_lambda + through_lambda.transpose()).eval();
+    Eigen::Matrix3d g = g_lambda_inv + lambda.derivative(through_lambda);
+    g = 0.5 * (g + g.transpose()).eval();
+    d.scratch_n3.noalias() = g_j_bar * lambda.inverse();  // dc/dX
+    d.scratch_n3.noalias() += jb.transpose() * g;
+    d.adjoint_x.noalias() = d.mass_inverse.transpose().lazyProduct(d.scratch_n3);
+    auto t = d.adjoint_jacobian.middleRows<3>(offset);
+    t.noalias() = g * x.transpose();
+    t += d.adjoint_x.transpose();
+    d.adjoint_mass.noalias() -= d.adjoint_x.lazyProduct(x.transpose());
+}
+
+//! Friction felt at the tool for potential velocities s * u (u = each axis when direction is null);
+//! adds factor * d value/d J_bar to g_j_bar when given.
+double friction_term(const FrictionModel& friction, Data& d, const MatrixN3& j_bar, double speed,
+                     const Eigen::Vector3d* direction, double factor, MatrixN3* g_j_bar) noexcept {
     double value = 0.0;
     const int count = direction ? 1 : 3;
     for (int a = 0; a < count; ++a) {
@@ -62,40 +89,35 @@ double friction_term(const FrictionModel& friction, Data& d, const MatrixN3& j_b
         }
         const Eigen::Vector3d force = j_bar.transpose() * d.scratch_tau;
         value += force.squaredNorm();
-        if (!gradient) continue;
-        for (int k = 0; k < d.n; ++k) {
-            d.scratch_dqd.noalias() = speed * (dj_bar[k] * u);
-            d.scratch_dqd.array() *= d.scratch_slope.array();
-            Eigen::Vector3d dforce = dj_bar[k].transpose() * d.scratch_tau;
-            dforce.noalias() += j_bar.transpose() * d.scratch_dqd;
-            gradient[k] += 2.0 * force.dot(dforce);
-        }
+        if (!g_j_bar) continue;
+        // F = J_bar^T tau(s J_bar u): d|F|^2 = 2 <tau F^T + s (slope o J_bar F) u^T, dJ_bar>.
+        d.scratch_dqd.noalias() = j_bar * force;
+        d.scratch_dqd.array() *= d.scratch_slope.array();
+        g_j_bar->noalias() += d.scratch_tau * ((2.0 * factor) * force).transpose();
+        g_j_bar->noalias() += d.scratch_dqd * ((2.0 * factor * speed) * u).transpose();
     }
     return value;
 }
 
-double determinant_term(const Eigen::Matrix3d& lambda_inv, const std::vector<Eigen::Matrix3d>& dlambda_inv, int n,
-                        double* gradient) noexcept {
-    if (gradient) {
-        const Eigen::Matrix3d adj_t = adjugate(lambda_inv).transpose();
-        for (int k = 0; k < n; ++k) gradient[k] -= adj_t.cwiseProduct(dlambda_inv[k]).sum();
-    }
+//! -det(Lambda^-1); adds factor * d value/d Lambda^-1 = -factor adj(Lambda^-1)^T to g_lambda_inv when given.
+double determinant_term(const Eigen::Matrix3d& lambda_inv, double factor, Eigen::Matrix3d* g_lambda_inv) noexcept {
+    if (g_lambda_inv) *g_lambda_inv -= factor * adjugate(lambda_inv).transpose();
     return -lambda_inv.determinant();
 }
 
-double directional_term(const Eigen::Matrix3d& lambda_inv, const std::vector<Eigen::Matrix3d>& dlambda_inv, int n,
-                        const Eigen::Vector3d& u, int exponent, double* gradient) noexcept {
+//! (u^T Lambda^-1 u)^e; adds factor * d value/d Lambda^-1 to g_lambda_inv when given.
+double directional_term(const Eigen::Matrix3d& lambda_inv, const Eigen::Vector3d& u, int exponent, double factor,
+                        Eigen::Matrix3d* g_lambda_inv) noexcept {
     constexpr double kFloor = 1e-12;  // keeps 1/m_u finite at an exact singularity
     const double inverse_mass = std::max(u.dot(lambda_inv * u), kFloor);
-    const double factor = exponent > 0 ? 1.0 : -1.0 / (inverse_mass * inverse_mass);
-    if (gradient) {
-        for (int k = 0; k < n; ++k) gradient[k] += factor * u.dot(dlambda_inv[k] * u);
-    }
+    const double slope = exponent > 0 ? 1.0 : -1.0 / (inverse_mass * inverse_mass);
+    if (g_lambda_inv) g_lambda_inv->noalias() += (factor * slope) * u * u.transpose();
     return exponent > 0 ? inverse_mass : 1.0 / inverse_mass;
 }
 
+//! The joint-limit barrier; adds factor * d value/dq to gradient when given.
 double joint_limit_term(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q, double margin,
-                        double* gradient) noexcept {
+                        double factor, double* gradient) noexcept {
     double value = 0.0;
     for (int i = 0; i < model.dof(); ++i) {
         const double lo = model.lower_limits[i], hi = model.upper_limits[i];
@@ -108,7 +130,7 @@ double joint_limit_term(const RobotModel& model, const Eigen::Ref<const Eigen::V
             if (inside[side] <= 0.0) continue;
             const double r = inside[side] / width;
             value += r * r * r;
-            if (gradient) gradient[i] += sign[side] * 3.0 * r * r / width;
+            if (gradient) gradient[i] += factor * sign[side] * 3.0 * r * r / width;
         }
     }
     return value;
@@ -219,44 +241,58 @@ double Measure::evaluate(const RobotModel& model, Data& data, const Eigen::Ref<c
     compute_kinematics(model, data, q);
     compute_mass_matrix(model, data, q);
     compute_operational_blocks(data, needs_linear_, needs_angular_, false);
+    // Reverse mode: the terms add their adjoints dc/d Lambda_b^-1 and dc/d J_bar_b (weighted), which
+    // pull_back_block turns into dc/dA and dc/dJ once; then dc/dq_k = <dA/dq_k, dc/dA> + <dJ/dq_k, dc/dJ>.
     if (gradient) {
         gradient->setZero();
-        compute_derivatives(model, data, q);
-        compute_operational_space_derivatives(data, needs_linear_, needs_angular_);
+        data.adjoint_lambda_v_inv.setZero();
+        data.adjoint_lambda_w_inv.setZero();
+        data.adjoint_jv_bar.setZero();
+        data.adjoint_jw_bar.setZero();
     }
-    const int n = data.n;
     double total = 0.0;
     for (std::size_t t = 0; t < terms_.size(); ++t) {
         const MeasureTerm& term = terms_[t];
-        double* g = nullptr;
-        if (gradient) {
-            data.gradient_term.setZero();
-            g = data.gradient_term.data();
-        }
         const MeasureKindTraits& kind = traits(term.kind);
         const bool linear = kind.block == MeasureBlock::linear;
         const Eigen::Matrix3d& lambda_inv = linear ? data.lambda_v_inv : data.lambda_w_inv;
-        const std::vector<Eigen::Matrix3d>& dlambda_inv = linear ? data.dlambda_v_inv_dq : data.dlambda_w_inv_dq;
         const MatrixN3& j_bar = linear ? data.jv_bar : data.jw_bar;
-        const std::vector<MatrixN3>& dj_bar = linear ? data.djv_bar_dq : data.djw_bar_dq;
+        Eigen::Matrix3d* g_lambda_inv = nullptr;
+        MatrixN3* g_j_bar = nullptr;
+        double* g = nullptr;
+        if (gradient) {
+            g_lambda_inv = linear ? &data.adjoint_lambda_v_inv : &data.adjoint_lambda_w_inv;
+            g_j_bar = linear ? &data.adjoint_jv_bar : &data.adjoint_jw_bar;
+            g = gradient->data();
+        }
+        const double factor = term.weight / term.scale;
         double value = 0.0;
         switch (kind.form) {
-            case MeasureForm::determinant: value = determinant_term(lambda_inv, dlambda_inv, n, g); break;
+            case MeasureForm::determinant: value = determinant_term(lambda_inv, factor, g_lambda_inv); break;
             case MeasureForm::directional:
-                value = directional_term(lambda_inv, dlambda_inv, n, term.direction, term.exponent, g);
+                value = directional_term(lambda_inv, term.direction, term.exponent, factor, g_lambda_inv);
                 break;
             case MeasureForm::friction:
-                value = friction_term(*friction_, data, j_bar, dj_bar, term.speed, nullptr, g);
+                value = friction_term(*friction_, data, j_bar, term.speed, nullptr, factor, g_j_bar);
                 break;
             case MeasureForm::directional_friction:
-                value = friction_term(*friction_, data, j_bar, dj_bar, term.speed, &term.direction, g);
+                value = friction_term(*friction_, data, j_bar, term.speed, &term.direction, factor, g_j_bar);
                 break;
-            case MeasureForm::joint_limits: value = joint_limit_term(model, q, term.margin, g); break;
+            case MeasureForm::joint_limits: value = joint_limit_term(model, q, term.margin, factor, g); break;
         }
         if (term_values) term_values[t] = value;
-        const double factor = term.weight / term.scale;
         total += factor * value;
-        if (gradient) *gradient += factor * data.gradient_term;
+    }
+    if (gradient && (needs_linear_ || needs_angular_)) {
+        compute_derivatives(model, data, q);
+        data.adjoint_mass.setZero();
+        data.adjoint_jacobian.setZero();
+        if (needs_linear_) pull_back_block(data, 0, data.lambda_v, data.adjoint_lambda_v_inv, data.adjoint_jv_bar);
+        if (needs_angular_) pull_back_block(data, 3, data.lambda_w, data.adjoint_lambda_w_inv, data.adjoint_jw_bar);
+        for (int k = 0; k < data.n; ++k) {
+            (*gradient)[k] += data.dmass_dq[k].cwiseProduct(data.adjoint_mass).sum() +
+                              data.djacobian_dq[k].cwiseProduct(data.adjoint_jacobian).sum();
+        }
     }
     return total;
 }

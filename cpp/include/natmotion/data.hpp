@@ -103,7 +103,14 @@ struct Data {
     // --- scratch for the measures (measures.hpp) ------------------------------------------------
     Eigen::Matrix<double, Eigen::Dynamic, 3> scratch_n3;
     Eigen::VectorXd scratch_qd, scratch_tau, scratch_slope, scratch_dqd;
-    Eigen::VectorXd gradient_term, measure_gradient;
+    Eigen::VectorXd measure_gradient;
+    // Reverse-mode gradient of a measure c: the adjoint of a quantity M is dc/dM, the matrix whose
+    // Frobenius product with dM/dq_k is M's share of dc/dq_k.
+    Eigen::Matrix3d adjoint_lambda_v_inv, adjoint_lambda_w_inv;               //!< dc/d Lambda_v^-1, dc/d Lambda_w^-1
+    Eigen::Matrix<double, Eigen::Dynamic, 3> adjoint_jv_bar, adjoint_jw_bar;  //!< dc/d Jv_bar, dc/d Jw_bar (n x 3)
+    Eigen::Matrix<double, Eigen::Dynamic, 3> adjoint_x;  //!< A^-T dc/dX of one block, X = A^-1 J_b^T (n x 3)
+    Eigen::MatrixXd adjoint_mass;                        //!< dc/dA (n x n)
+    Matrix6Xd adjoint_jacobian;                          //!< dc/dJ (6 x n)
 
     // --- KDL solvers and their buffers (jacobian_solver: KDL's own J, a reference for tests) -------
     //! This Data's copy of model->chain: KDL joints cache their last pose in mutable members, so

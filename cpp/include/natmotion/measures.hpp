@@ -1,6 +1,10 @@
 #pragma once
 //! The posture measures of docs/method.md, eqs. (8)-(18), plus a joint-limit barrier, and their exact
-//! gradients with respect to q (forward-mode chain rule through dA/dq and dJ/dq, derivatives.hpp).
+//! gradients with respect to q, in reverse mode: the terms' adjoints dc/d Lambda_b^-1 and dc/d J_bar_b
+//! are summed and pulled back once through J_bar = X Lambda, Lambda^-1 = J_b X and X = A^-1 J_b^T to
+//! dc/dA and dc/dJ, then dc/dq_k = <dA/dq_k, dc/dA> + <dJ/dq_k, dc/dJ> (Frobenius products, dA/dq_k
+//! and dJ/dq_k from derivatives.hpp). compute_operational_space_derivatives is the forward-mode
+//! counterpart (every d Lambda_b^-1/dq_k and d J_bar_b/dq_k), kept as a public reference.
 //!
 //! A Measure is a weighted sum of terms, c = sum_t weight_t * value_t / scale_t. Every measure is
 //! to be minimised. Term values (SI units):
@@ -192,7 +196,9 @@ public:
     double value(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                  double* term_values = nullptr) const noexcept;
 
-    //! c(q) and its gradient dc/dq (model.dof() entries). Real-time safe.
+    //! c(q) and its gradient dc/dq (model.dof() entries), in reverse mode (see the top of this file);
+    //! also leaves dA/dq_k and dJ/dq_k (compute_derivatives) in data unless no term uses a block.
+    //! Real-time safe.
     double value_and_gradient(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                               Eigen::Ref<Eigen::VectorXd> gradient, double* term_values = nullptr) const noexcept;
 
@@ -212,8 +218,9 @@ private:
     bool needs_angular_ = false;
 };
 
-//! d Lambda_v^-1/dq_k, d Jv_bar/dq_k (and the angular block) for every k -> data.dlambda_*_dq, data.dj*_bar_dq.
-//! Needs compute_operational_space and compute_derivatives at the same q.
+//! Forward mode: d Lambda_v^-1/dq_k, d Jv_bar/dq_k (and the angular block) for every k -> data.dlambda_*_dq,
+//! data.dj*_bar_dq. Needs compute_operational_space and compute_derivatives at the same q. Measure does
+//! not use it (its reverse mode never forms these); it serves callers that need the derivatives themselves.
 void compute_operational_space_derivatives(Data& data, bool linear = true, bool angular = true) noexcept;
 
 }  // namespace natmotion

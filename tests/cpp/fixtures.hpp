@@ -60,6 +60,26 @@ inline bool covers_every_kind(const std::vector<natmotion::MeasureTerm>& terms) 
     return true;
 }
 
+//! One term of every kind of natmotion::kMeasureKinds, both exponents of the directional ones, along
+//! u = (1, -2, 0.5)/|.| and with a joint-limit margin of 0.3 (wide, so that random poses reach it).
+inline std::vector<natmotion::MeasureTerm> every_kind() {
+    using natmotion::MeasureTerm;
+    const Eigen::Vector3d u = Eigen::Vector3d(1.0, -2.0, 0.5).normalized();
+    return {
+        MeasureTerm::mass(),
+        MeasureTerm::inertia(),
+        MeasureTerm::directional_mass(u, 1),
+        MeasureTerm::directional_mass(u, -1),
+        MeasureTerm::directional_inertia(u, 1),
+        MeasureTerm::directional_inertia(u, -1),
+        MeasureTerm::friction_force(),
+        MeasureTerm::friction_torque(),
+        MeasureTerm::directional_friction_force(u),
+        MeasureTerm::directional_friction_torque(u),
+        MeasureTerm::joint_limits(0.3),
+    };
+}
+
 //! Uniform within the joint limits, shrunk by `margin` [rad] so finite differences stay inside.
 inline Eigen::VectorXd random_configuration(const natmotion::RobotModel& m, std::mt19937& rng, double margin = 0.05) {
     Eigen::VectorXd q(m.dof());

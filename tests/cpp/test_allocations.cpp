@@ -320,20 +320,7 @@ TEST_CASE("Measure::value and value_and_gradient allocate nothing, every term ki
         auto atan_friction = std::make_shared<AtanFriction>(m.dof(), 1.5, 10.0);
         auto coulomb = std::make_shared<CoulombViscousFriction>(Eigen::VectorXd::Constant(m.dof(), 1.2),
                                                                 Eigen::VectorXd::Constant(m.dof(), 0.3), 0.01);
-        const Eigen::Vector3d u = Eigen::Vector3d(1.0, -2.0, 0.5).normalized();
-        const std::vector<MeasureTerm> kinds = {
-            MeasureTerm::mass(),
-            MeasureTerm::inertia(),
-            MeasureTerm::directional_mass(u, 1),
-            MeasureTerm::directional_mass(u, -1),
-            MeasureTerm::directional_inertia(u, 1),
-            MeasureTerm::directional_inertia(u, -1),
-            MeasureTerm::friction_force(),
-            MeasureTerm::friction_torque(),
-            MeasureTerm::directional_friction_force(u),
-            MeasureTerm::directional_friction_torque(u),
-            MeasureTerm::joint_limits(0.3),
-        };
+        const std::vector<MeasureTerm> kinds = fixtures::every_kind();
         CHECK(fixtures::covers_every_kind(kinds));
         std::vector<std::pair<std::string, Measure> > measures;
         for (const MeasureTerm& t : kinds) {

@@ -96,20 +96,7 @@ TEST_CASE("every measure's gradient matches a sixth-order central difference to 
     auto model = fixtures::lwr();
     Data data(model);
     auto friction = std::make_shared<AtanFriction>(model->dof(), 1.5, 10.0);
-    const Eigen::Vector3d u = Eigen::Vector3d(1.0, -2.0, 0.5).normalized();
-    const std::vector<MeasureTerm> terms = {
-        MeasureTerm::mass(),
-        MeasureTerm::inertia(),
-        MeasureTerm::directional_mass(u, 1),
-        MeasureTerm::directional_mass(u, -1),
-        MeasureTerm::directional_inertia(u, 1),
-        MeasureTerm::directional_inertia(u, -1),
-        MeasureTerm::friction_force(),
-        MeasureTerm::friction_torque(),
-        MeasureTerm::directional_friction_force(u),
-        MeasureTerm::directional_friction_torque(u),
-        MeasureTerm::joint_limits(0.3),
-    };
+    const std::vector<MeasureTerm> terms = fixtures::every_kind();
     CHECK(fixtures::covers_every_kind(terms));
     std::mt19937 rng(2);
     for (const MeasureTerm& term : terms) {

@@ -82,8 +82,7 @@ Eigen::VectorXd forward_gradient(const RobotModel& model, const Data& d, const M
 }
 
 //! Forward mode for the whole measure: sum_t weight_t / scale_t * d value_t/dq.
-Eigen::VectorXd forward_gradient(const RobotModel& model, Data& d, const Measure& measure,
-                                 const Eigen::VectorXd& q) {
+Eigen::VectorXd forward_gradient(const RobotModel& model, Data& d, const Measure& measure, const Eigen::VectorXd& q) {
     compute_operational_space(model, d, q);
     compute_derivatives(model, d, q);
     compute_operational_space_derivatives(d, true, true);
@@ -92,24 +91,6 @@ Eigen::VectorXd forward_gradient(const RobotModel& model, Data& d, const Measure
         g += term.weight / term.scale * forward_gradient(model, d, term, *measure.friction(), q);
     }
     return g;
-}
-
-std::vector<MeasureTerm> every_kind() {
-    const Eigen::Vector3d u = Eigen::Vector3d(1.0, -2.0, 0.5).normalized();
-    const Eigen::Vector3d w = Eigen::Vector3d(-0.3, 0.4, 1.0).normalized();
-    return {
-        MeasureTerm::mass(),
-        MeasureTerm::inertia(),
-        MeasureTerm::directional_mass(u, 1),
-        MeasureTerm::directional_mass(w, -1),
-        MeasureTerm::directional_inertia(u, 1),
-        MeasureTerm::directional_inertia(w, -1),
-        MeasureTerm::friction_force(),
-        MeasureTerm::friction_torque(),
-        MeasureTerm::directional_friction_force(u),
-        MeasureTerm::directional_friction_torque(w),
-        MeasureTerm::joint_limits(0.2),
-    };
 }
 
 //! Configurations: uniform within the limits, then stretched-arm poses (q2 = q4 = q6 = 0, q4 also
@@ -156,7 +137,7 @@ void check_every_kind_alone_and_combined(const std::shared_ptr<const RobotModel>
     const std::vector<Eigen::VectorXd> qs = configurations(*model, data, rng, 200, &damped);
     std::printf("  %zu configurations, Lambda_v damped at %d\n", qs.size(), damped);
     CHECK(damped >= least_damped);
-    const std::vector<MeasureTerm> terms = every_kind();
+    const std::vector<MeasureTerm> terms = fixtures::every_kind();
     CHECK(fixtures::covers_every_kind(terms));
     for (const MeasureTerm& term : terms) {
         const double worst = worst_difference(*model, data, reference, Measure(*model, {term}, friction), qs);

@@ -4,28 +4,49 @@
 
 namespace natmotion {
 
-void inverse_from_cholesky(const Eigen::LLT<Eigen::MatrixXd>& llt, Eigen::MatrixXd& inverse) noexcept {
-    const Eigen::MatrixXd& l = llt.matrixLLT();  // lower triangle holds L
-    const Eigen::Index n = l.rows();
-    // Columns of L^-1 into the lower triangle of `inverse` (forward substitution).
-    for (Eigen::Index j = 0; j < n; ++j) {
-        for (Eigen::Index i = j; i < n; ++i) {
+namespace {
+
+//! M^-1 from the Cholesky factor L (column-major, lower triangle) of an n x n M, into x. N > 0 fixes n at
+//! compile time, so that the compiler unrolls the short loops (at n = 7 about 5x fewer instructions);
+//! N = 0 takes n at run time. The same operations in the same order either way: the same result.
+template <int N>
+void invert_from_factor(int n_runtime, const double* __restrict l, double* __restrict x) noexcept {
+    const int n = N > 0 ? N : n_runtime;
+    // Columns of L^-1 into the lower triangle of x (forward substitution).
+    for (int j = 0; j < n; ++j) {
+        double* column = x + j * n;
+        for (int i = j; i < n; ++i) {
             double sum = i == j ? 1.0 : 0.0;
-            for (Eigen::Index k = j; k < i; ++k) sum -= l(i, k) * inverse(k, j);
-            inverse(i, j) = sum / l(i, i);
+            for (int k = j; k < i; ++k) sum -= l[i + k * n] * column[k];
+            column[i] = sum / l[i + i * n];
         }
     }
-    // M^-1 = L^-T L^-1: (i, j) = sum_{k >= j} L^-1_ki L^-1_kj for j >= i. Row by row, the entries
-    // overwritten so far are never read again.
-    for (Eigen::Index i = 0; i < n; ++i) {
-        for (Eigen::Index j = i; j < n; ++j) {
+    // M^-1 = L^-T L^-1: (i, j) = sum_{k >= j} L^-1_ki L^-1_kj for j >= i, the dot product of columns
+    // i and j of L^-1 from row j on. Row by row, the entries overwritten so far are never read again.
+    for (int i = 0; i < n; ++i) {
+        const double* column_i = x + i * n;
+        for (int j = i; j < n; ++j) {
+            const double* column_j = x + j * n;
             double sum = 0.0;
-            for (Eigen::Index k = j; k < n; ++k) sum += inverse(k, i) * inverse(k, j);
-            inverse(i, j) = sum;
+            for (int k = j; k < n; ++k) sum += column_i[k] * column_j[k];
+            x[i + j * n] = sum;
         }
     }
-    for (Eigen::Index i = 0; i < n; ++i) {
-        for (Eigen::Index j = 0; j < i; ++j) inverse(i, j) = inverse(j, i);
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < i; ++j) x[i + j * n] = x[j + i * n];
+    }
+}
+
+}  // namespace
+
+void inverse_from_cholesky(const Eigen::LLT<Eigen::MatrixXd>& llt, Eigen::MatrixXd& inverse) noexcept {
+    const Eigen::MatrixXd& factor = llt.matrixLLT();  // lower triangle holds L
+    const int n = static_cast<int>(factor.rows());
+    // The 6 x 6 Lambda^-1 of a tool and the mass matrix of a 7-joint arm: every integrator stage.
+    switch (n) {
+        case 6: invert_from_factor<6>(n, factor.data(), inverse.data()); break;
+        case 7: invert_from_factor<7>(n, factor.data(), inverse.data()); break;
+        default: invert_from_factor<0>(n, factor.data(), inverse.data()); break;
     }
 }
 

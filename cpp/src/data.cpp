@@ -91,7 +91,9 @@ Data::Data(std::shared_ptr<const RobotModel> model_in)
         const KDL::Vector axis = joint.JointAxis(), origin = joint.JointOrigin();
         c.axis = Eigen::Vector3d(axis.x(), axis.y(), axis.z());
         c.origin = Eigen::Vector3d(origin.x(), origin.y(), origin.z());
-        c.tip_at_zero = segment.pose(0.0);
+        const KDL::Frame tip = segment.pose(0.0);
+        c.tip_rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(tip.M.data);
+        c.tip_position = Eigen::Vector3d(tip.p.x(), tip.p.y(), tip.p.z());
         c.prismatic = joint.getType() >= KDL::Joint::TransAxis && joint.getType() <= KDL::Joint::TransZ;
         c.inertia = SpatialInertia::from_kdl(segment.getInertia());
     }

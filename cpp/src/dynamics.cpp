@@ -51,26 +51,24 @@ void compute_kinematics(const RobotModel& model, Data& data, const Eigen::Ref<co
     data.q = q;
     expand_configuration(model, q, data.q_chain);
     const Eigen::VectorXd& q_chain = data.q_chain;
-    KDL::Frame frame = KDL::Frame::Identity();
+    // The running body frame [rotation, position] in fixed-size Eigen; KDL's per-call Frame products cost more.
+    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
     for (int k = 0; k < data.n_chain; ++k) {
         const Data::ChainJoint& joint = data.chain_joints[k];
-        const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> rotation(frame.M.data);
-        const Eigen::Map<const Eigen::Vector3d> position(frame.p.data);
         const Eigen::Vector3d axis = rotation * joint.axis;
         const KDL::Vector axis_base(axis.x(), axis.y(), axis.z());
-        // The segment's pose at q (Data::ChainJoint), without KDL's per-call Frame products and caches.
-        KDL::Frame segment = joint.tip_at_zero;
         if (joint.prismatic) {
             data.joint_axes[k] = KDL::Twist(axis_base, KDL::Vector::Zero());
-            const Eigen::Vector3d shift = joint.axis * q_chain[k];
-            segment.p += KDL::Vector(shift.x(), shift.y(), shift.z());
+            position.noalias() += rotation * (joint.tip_position + joint.axis * q_chain[k]);
+            rotation = rotation * joint.tip_rotation;
         } else {
             const Eigen::Vector3d origin = rotation * joint.origin + position;
             data.joint_axes[k] = KDL::Twist(KDL::Vector(origin.x(), origin.y(), origin.z()) * axis_base, axis_base);
             // Rodrigues: R = cos 1 + sin [a]x + (1 - cos) a a^T, about the axis through `origin`.
             const double s = std::sin(q_chain[k]), c = std::cos(q_chain[k]);
             const Eigen::Vector3d& a = joint.axis;
-            Eigen::Matrix<double, 3, 3, Eigen::RowMajor> r = (1.0 - c) * a * a.transpose();
+            Eigen::Matrix3d r = (1.0 - c) * a * a.transpose();
             r.diagonal().array() += c;
             r(0, 1) -= s * a.z();
             r(1, 0) += s * a.z();
@@ -78,14 +76,15 @@ void compute_kinematics(const RobotModel& model, Data& data, const Eigen::Ref<co
             r(2, 0) -= s * a.y();
             r(1, 2) -= s * a.x();
             r(2, 1) += s * a.x();
-            const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> tip_rotation(joint.tip_at_zero.M.data);
-            const Eigen::Map<const Eigen::Vector3d> tip_position(joint.tip_at_zero.p.data);
-            Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(segment.M.data).noalias() = r * tip_rotation;
-            Eigen::Map<Eigen::Vector3d>(segment.p.data).noalias() = r * (tip_position - joint.origin) + joint.origin;
+            const Eigen::Matrix3d turned = rotation * r;
+            position = origin + turned * (joint.tip_position - joint.origin);
+            rotation.noalias() = turned * joint.tip_rotation;
         }
-        frame = frame * segment;
-        data.body_frames[k] = frame;
+        KDL::Frame& frame = data.body_frames[k];
+        Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(frame.M.data) = rotation;
+        frame.p = KDL::Vector(position.x(), position.y(), position.z());
     }
+    const KDL::Frame& frame = data.n_chain > 0 ? data.body_frames[data.n_chain - 1] : KDL::Frame::Identity();
     data.tool_pose = frame;
     data.has_kinematics = true;
     Matrix6Xd& jacobian = model.coupled ? data.chain_jacobian : data.jacobian;

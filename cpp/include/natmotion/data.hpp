@@ -38,13 +38,14 @@ struct Data {
     int n_chain;  //!< model->chain_dof(): the chain's joints (n unless mimic followers are coupled)
 
     //! One chain joint's constants, read once from `chain` (compute_kinematics, compute_mass_matrix):
-    //! segment k's pose is [R(axis, q), origin - R origin] * tip_at_zero (revolute) or
-    //! [1, axis q] * tip_at_zero (prismatic), R by Rodrigues' formula; axis and origin in the segment's
-    //! root frame, as KDL::Joint holds them.
+    //! with [R0, p0] the segment's pose at q = 0, its pose at q is [R R0, R (p0 - origin) + origin]
+    //! (revolute, R = R(axis, q) by Rodrigues' formula) or [R0, p0 + axis q] (prismatic); axis and
+    //! origin in the segment's root frame, as KDL::Joint holds them.
     struct ChainJoint {
-        Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  //!< unit
-        Eigen::Vector3d origin = Eigen::Vector3d::Zero();  //!< in [m]
-        KDL::Frame tip_at_zero = KDL::Frame::Identity();   //!< the segment's pose at q = 0
+        Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();        //!< unit
+        Eigen::Vector3d origin = Eigen::Vector3d::Zero();       //!< in [m]
+        Eigen::Matrix3d tip_rotation = Eigen::Matrix3d::Identity();  //!< R0
+        Eigen::Vector3d tip_position = Eigen::Vector3d::Zero();      //!< p0, in [m]
         bool prismatic = false;
         SpatialInertia inertia;  //!< the body's inertia in its own (tip) frame
     };

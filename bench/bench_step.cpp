@@ -591,7 +591,7 @@ int main(int argc, char** argv) {
             // Ours by the Newton-Euler / CRBA path (KDL's RNE for b + g) and Pinocchio's ABA.
             compute_mass_matrix(m, check, q);
             compute_bias_torque(m, check, q, qd);
-            const Eigen::VectorXd qdd_ours = check.mass_llt.solve(tau - check.bias_torque);
+            const Eigen::VectorXd qdd_ours = check.mass_matrix.llt().solve(tau - check.bias_torque);
             for (PeerDynamics* p : {peer_local.get(), peer_global.get()}) {
                 p->peer().forward_dynamics(q, qd, tau, qdd_peer);
                 peer_disagreement = std::max(peer_disagreement, (qdd_peer - qdd_ours).norm() / qdd_ours.norm());

@@ -6,12 +6,25 @@ namespace natmotion {
 
 namespace {
 
-//! M^-1 from the Cholesky factor L (column-major, lower triangle) of an n x n M, into x. N > 0 fixes n at
-//! compile time, so that the compiler unrolls the short loops (at n = 7 about 5x fewer instructions);
+//! L (lower triangle of l, column-major) with M = L L^T, then x = M^-1, for an n x n M read from m with
+//! column stride `stride`. N > 0 fixes n at compile time, so that the compiler unrolls the short loops;
 //! N = 0 takes n at run time. The same operations in the same order either way: the same result.
 template <int N>
-void invert_from_factor(int n_runtime, const double* __restrict l, double* __restrict x) noexcept {
+bool factor_and_invert(int n_runtime, const double* m, Eigen::Index stride, double* __restrict l,
+                       double* __restrict x) noexcept {
     const int n = N > 0 ? N : n_runtime;
+    for (int j = 0; j < n; ++j) {
+        double pivot = m[j + j * stride];
+        for (int k = 0; k < j; ++k) pivot -= l[j + k * n] * l[j + k * n];
+        if (!(pivot > 0.0) || !std::isfinite(pivot)) return false;
+        const double diagonal = std::sqrt(pivot);
+        l[j + j * n] = diagonal;
+        for (int i = j + 1; i < n; ++i) {
+            double sum = m[i + j * stride];
+            for (int k = 0; k < j; ++k) sum -= l[i + k * n] * l[j + k * n];
+            l[i + j * n] = sum / diagonal;
+        }
+    }
     // Columns of L^-1 into the lower triangle of x (forward substitution).
     for (int j = 0; j < n; ++j) {
         double* column = x + j * n;
@@ -35,25 +48,25 @@ void invert_from_factor(int n_runtime, const double* __restrict l, double* __res
     for (int i = 0; i < n; ++i) {
         for (int j = 0; j < i; ++j) x[i + j * n] = x[j + i * n];
     }
+    return true;
 }
 
 }  // namespace
 
-void inverse_from_cholesky(const Eigen::LLT<Eigen::MatrixXd>& llt, Eigen::MatrixXd& inverse) noexcept {
-    const Eigen::MatrixXd& factor = llt.matrixLLT();  // lower triangle holds L
-    const int n = static_cast<int>(factor.rows());
-    // The 6 x 6 Lambda^-1 of a tool and the mass matrix of a 7-joint arm: every integrator stage.
+bool cholesky_inverse(const Eigen::Ref<const Eigen::MatrixXd>& m, Eigen::MatrixXd& factor,
+                      Eigen::MatrixXd& inverse) noexcept {
+    const int n = static_cast<int>(m.rows());
+    // The 6 x 6 Lambda^-1 of a tool and the mass matrix of a 7-joint arm: every integrator stage. The
+    // factorisation fails, if it does, before `inverse` is written.
     switch (n) {
-        case 6: invert_from_factor<6>(n, factor.data(), inverse.data()); break;
-        case 7: invert_from_factor<7>(n, factor.data(), inverse.data()); break;
-        default: invert_from_factor<0>(n, factor.data(), inverse.data()); break;
+        case 6: return factor_and_invert<6>(n, m.data(), m.outerStride(), factor.data(), inverse.data());
+        case 7: return factor_and_invert<7>(n, m.data(), m.outerStride(), factor.data(), inverse.data());
+        default: return factor_and_invert<0>(n, m.data(), m.outerStride(), factor.data(), inverse.data());
     }
 }
 
 void DampedInverse::compute(const Eigen::Ref<const Eigen::MatrixXd>& m) noexcept {
-    llt_.compute(m);
-    if (llt_.info() == Eigen::Success) {
-        inverse_from_cholesky(llt_, inverse_);
+    if (cholesky_inverse(m, factor_, inverse_)) {
         const double norm = inverse_.norm();  // lambda_min >= 1 / ||M^-1||_F
         if (std::isfinite(norm) && norm * threshold_ < 1.0) {
             damped_ = false;

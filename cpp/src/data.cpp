@@ -20,7 +20,7 @@ Data::Data(std::shared_ptr<const RobotModel> model_in)
       joint_axes(n_chain),
       jacobian(Matrix6Xd::Zero(6, n)),
       mass_matrix(Eigen::MatrixXd::Identity(n, n)),
-      mass_llt(n),
+      mass_factor(Eigen::MatrixXd::Identity(n, n)),
       mass_inverse(Eigen::MatrixXd::Identity(n, n)),
       coriolis(Eigen::VectorXd::Zero(n)),
       gravity_torque(Eigen::VectorXd::Zero(n)),
@@ -82,7 +82,6 @@ Data::Data(std::shared_ptr<const RobotModel> model_in)
       dynamics_solver(chain, to_kdl(model->gravity)),
       newton_euler_solver(chain, to_kdl(model->gravity)),
       jacobian_dot_solver(chain) {
-    mass_llt.compute(mass_matrix);
     chain_joints.resize(n_chain);
     for (int k = 0; k < n_chain; ++k) {
         const KDL::Segment& segment = chain.getSegment(k);

@@ -131,13 +131,9 @@ void compute_mass_matrix(const RobotModel& model, Data& data, const Eigen::Ref<c
         data.mass_matrix.setZero();
         add_contracted_matrix(model, 1.0, data.chain_mass_matrix, data.mass_matrix);
     }
-    data.mass_llt.compute(data.mass_matrix);
-    data.mass_matrix_invertible = data.mass_llt.info() == Eigen::Success && data.mass_matrix.allFinite();
-    if (data.mass_matrix_invertible) {
-        inverse_from_cholesky(data.mass_llt, data.mass_inverse);
-    } else {
-        data.mass_inverse.setZero();  // no acceleration from any torque, rather than NaN
-    }
+    data.mass_matrix_invertible =
+        data.mass_matrix.allFinite() && cholesky_inverse(data.mass_matrix, data.mass_factor, data.mass_inverse);
+    if (!data.mass_matrix_invertible) data.mass_inverse.setZero();  // no acceleration from any torque, rather than NaN
     data.mass_q = q;
     data.mass_model = &model;
     data.has_mass_matrix = true;
@@ -181,8 +177,8 @@ void compute_forward_dynamics(const RobotModel& model, Data& data, const Eigen::
         compute_mass_matrix(model, data, q);
         compute_bias_torque(model, data, q, qd);
         data.forward_dynamics_valid = data.mass_matrix_invertible;
-        data.qdd = tau - data.bias_torque;
-        if (data.forward_dynamics_valid) data.mass_llt.solveInPlace(data.qdd);
+        data.scratch_tau = tau - data.bias_torque;
+        data.qdd.noalias() = data.mass_inverse.lazyProduct(data.scratch_tau);
         if (!data.forward_dynamics_valid || !data.qdd.allFinite()) {
             data.forward_dynamics_valid = false;
             data.qdd.setZero();

@@ -5,21 +5,27 @@
 //! threshold. Both agree above the threshold, so the switch is continuous. No allocation after
 //! construction.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "natmotion/spectral_inverse.hpp"
 
 namespace natmotion {
 
-//! inverse = M^-1 from the Cholesky factor of M (lower triangle of llt.matrixLLT()), by plain loops:
-//! at n <= 12 Eigen's blocked triangular solves cost about ten times more. No allocation.
-void inverse_from_cholesky(const Eigen::LLT<Eigen::MatrixXd>& llt, Eigen::MatrixXd& inverse) noexcept;
+//! The Cholesky factor L of a symmetric n x n matrix M = L L^T into the lower triangle of `factor`, and
+//! inverse = M^-1, by plain loops (unrolled at n = 6 and 7: about 3x fewer instructions than Eigen's LLT
+//! and triangular solves at these sizes). Only M's lower triangle is read. False, with `inverse` left
+//! as it was, when M is not positive definite (a pivot <= 0 or not finite). No allocation; `factor`
+//! and `inverse` must be n x n.
+bool cholesky_inverse(const Eigen::Ref<const Eigen::MatrixXd>& m, Eigen::MatrixXd& factor,
+                      Eigen::MatrixXd& inverse) noexcept;
 
 class DampedInverse {
 public:
     DampedInverse(int size, double threshold)
-        : llt_(size), inverse_(Eigen::MatrixXd::Zero(size, size)), spectral_(threshold, size), threshold_(threshold) {}
+        : factor_(Eigen::MatrixXd::Zero(size, size)),
+          inverse_(Eigen::MatrixXd::Zero(size, size)),
+          spectral_(threshold, size),
+          threshold_(threshold) {}
 
     void compute(const Eigen::Ref<const Eigen::MatrixXd>& m) noexcept;
 
@@ -29,7 +35,7 @@ public:
     double threshold() const { return threshold_; }
 
 private:
-    Eigen::LLT<Eigen::MatrixXd> llt_;
+    Eigen::MatrixXd factor_;
     Eigen::MatrixXd inverse_;
     SpectralInverse<Eigen::Dynamic> spectral_;
     double threshold_;

@@ -64,7 +64,7 @@ struct Data {
     std::vector<KDL::Twist> joint_axes;   //!< chain: unit twist S_i of each joint, base frame, at the base origin
     Matrix6Xd jacobian;                   //!< J = [Jv; Jw], tool point, base frame (6 x n)
     Eigen::MatrixXd mass_matrix;          //!< A(q), in [kg m^2]
-    Eigen::LLT<Eigen::MatrixXd> mass_llt;
+    Eigen::MatrixXd mass_factor;  //!< L of A = L L^T, lower triangle (cholesky_inverse, damped_inverse.hpp)
     //! false when A(q) is not positive definite (or not finite); mass_inverse is then zero, so
     //! everything computed from it stays finite. Callers report it (Python: ValueError).
     bool mass_matrix_invertible = true;

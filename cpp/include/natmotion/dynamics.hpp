@@ -14,7 +14,7 @@ namespace natmotion {
 void compute_kinematics(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
 
 //! A(q) by the composite-rigid-body algorithm, its Cholesky factor and its inverse -> data.mass_matrix,
-//! data.mass_llt, data.mass_inverse (and data.composite, data.composite_axis). Runs
+//! data.mass_factor, data.mass_inverse (and data.composite, data.composite_axis). Runs
 //! compute_kinematics first unless data already holds the kinematics at this q; returns at once when
 //! data already holds A at this q from this model (the real-time step's first stage reuses the
 //! start-of-step A so).

@@ -39,6 +39,8 @@ Simulation method:
   rest_gradient_tolerance: ... and converged when |N grad c| also stays below this meanwhile, in [units
     of c per rad] (default inf: no gradient test, status stationary). speed_tolerance * kd / kp matches
     speed_tolerance: in the overdamped end of the descent kd qd = -kp N grad c.
+  stop_when_blocked: joint_limit on the second step in a row that a joint limit stops (default True): that
+    step starts from rest and ends where it began, so every later step repeats it; False waits settle_time.
 Kinematic method:
   initial_step, max_step, min_step: step lengths along the projected gradient, in [rad]
     (defaults 0.05, 0.2, 1e-9; no decrease at min_step: status no_descent).
@@ -77,6 +79,14 @@ Kinematic method:
         },
         "Stop at a joint limit (True) or ignore the limits after q0.");
     po_options.def_property(
+        "stop_when_blocked", [](const nm::PostureOptimizationOptions& o) { return o.stop_when_blocked; },
+        [](nm::PostureOptimizationOptions& o, py::handle v) {
+            if (!py::isinstance<py::bool_>(v))
+                throw py::type_error("stop_when_blocked must be a bool, got " + type_name(v));
+            o.stop_when_blocked = v.cast<bool>();
+        },
+        "Simulation: joint_limit on the second step in a row that a joint limit stops (True) or after settle_time.");
+    po_options.def_property(
         "timing", [](const nm::PostureOptimizationOptions& o) { return o.timing; },
         [](nm::PostureOptimizationOptions& o, py::handle v) { o.timing = timing_arg(v); }, "GradientTiming.");
     po_options.def_property(
@@ -114,6 +124,7 @@ Kinematic method:
                ", timing=" + timing_string(o.timing) + ", dt=" + number(o.dt) + ", max_time=" + number(o.max_time) +
                ", speed_tolerance=" + number(o.speed_tolerance) + ", settle_time=" + number(o.settle_time) +
                ", rest_gradient_tolerance=" + number(o.rest_gradient_tolerance) +
+               ", stop_when_blocked=" + (o.stop_when_blocked ? "True" : "False") +
                ", initial_step=" + number(o.initial_step) + ", max_step=" + number(o.max_step) +
                ", min_step=" + number(o.min_step) + ", gradient_tolerance=" + number(o.gradient_tolerance) +
                ", max_iterations=" + std::to_string(o.max_iterations) + ")";

@@ -61,6 +61,7 @@ void simulate(const std::shared_ptr<const RobotModel>& model, const Measure& mea
     Eigen::VectorXd projected(model->dof());
     long resting = 0, k = 0;
     double window_gradient = 0.0;  // |N grad c| when the current rest window began
+    bool was_limited = false;      // the previous step dropped its self-motion at a joint limit
     result.status = Status::time_limit;
     for (; k < max_steps; ++k) {
         const StepStatus step_status = step.step(position, quaternion);
@@ -70,6 +71,16 @@ void simulate(const std::shared_ptr<const RobotModel>& model, const Measure& mea
             ++k;
             break;
         }
+        if (options.stop_when_blocked && step.limited() && was_limited) {
+            // The previous limited step put the arm back at its start with no self-motion (the tool's pose is held,
+            // so the hand's part is zero too): this step started from rest, the posture torque of (20) drove a joint
+            // past its limit within one period, and the step put the arm back at the same state. The descent
+            // points into the limit, and every later step repeats this one: at rest against the limit for good.
+            result.status = Status::joint_limit;
+            ++k;
+            break;
+        }
+        was_limited = step.limited();
         compute_kinematics(*model, data, step.q());
         jjt.compute(data.jacobian * data.jacobian.transpose());
         null_space_part(data.jacobian, jjt, step.qd(), projected);

@@ -132,4 +132,35 @@ TEST_CASE("a run that a joint limit blocks ends with joint_limit, for both metho
     CHECK(ended_at_rest(Status::joint_limit) && !ended_at_rest(Status::time_limit));
 }
 
+TEST_CASE("simulation: stop_when_blocked ends a blocked run at once, with the q and status of waiting settle_time") {
+    auto model = fixtures::lwr();
+    std::mt19937 rng(43);
+    PostureOptimizationOptions waiting;  // the workspace study's tolerances
+    waiting.speed_tolerance = 1e-4;
+    waiting.rest_gradient_tolerance = 2e-5;
+    waiting.settle_time = 0.1;
+    waiting.stop_when_blocked = false;
+    PostureOptimizationOptions early = waiting;
+    early.stop_when_blocked = true;
+    const long settle_steps = std::lround(waiting.settle_time / waiting.dt);
+    int blocked = 0;
+    for (int trial = 0; trial < 12 && blocked < 2; ++trial) {
+        const Eigen::VectorXd q0 = fixtures::random_configuration(*model, rng, 0.05);
+        const Measure mass(*model, {MeasureTerm::mass()});
+        const PostureOptimizationResult slow = optimize_posture(model, mass, q0, waiting);
+        if (slow.status != Status::joint_limit) continue;
+        const PostureOptimizationResult fast = optimize_posture(model, mass, q0, early);
+        report("waiting settle_time", slow);
+        report("stop_when_blocked", fast);
+        CHECK(fast.status == Status::joint_limit && fast.at_joint_limit);
+        CHECK((fast.q - slow.q).norm() < 1e-9);
+        CHECK(std::abs(fast.value - slow.value) <= 1e-12 * std::abs(slow.value));
+        // The waiting run spends settle_time at rest against the limit; the early one stops on its second step there.
+        CHECK(fast.iterations <= slow.iterations - (settle_steps - 2));
+        CHECK(fast.iterations > 2);
+        ++blocked;
+    }
+    CHECK(blocked == 2);
+}
+
 int main() { return check::run_all(); }

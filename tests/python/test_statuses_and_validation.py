@@ -211,3 +211,29 @@ def test_workspace_counts_statuses_and_sums_job_times():
     assert cpu <= t["job_cpu_s"]  # the jobs' CPU time includes their optimizations'
     assert t["per_method"]["kinematic"]["cpu_per_optimization_ms"] == pytest.approx(1e3 * cpu / 12)
     assert all(r[f"{label}_status"] for r in result.rows for label in ("mass_min", "friction_max"))
+
+
+def test_stop_when_blocked_keeps_the_optimum_of_a_blocked_run_and_skips_the_wait():
+    """A workspace run whose mass maximum lies beyond a joint limit: ending on the second step in a row that
+    the limit stops gives the q and status of waiting out settle_time, settle_time sooner."""
+    from natmotion.studies.optimize import cached_robot, measure, sample_start_configurations
+    from natmotion.studies.workspace import OBJECTIVES
+
+    config = StudyConfig(trials=1)
+    robot = cached_robot(config.robot)
+    q0 = sample_start_configurations(config, 1, np.random.default_rng(config.seed))[0]
+    weighted = measure(config, robot, OBJECTIVES[1], q0)  # mass_max
+    early = config.optimization_options()
+    assert early.stop_when_blocked is True
+    waiting = config.optimization_options()
+    waiting.stop_when_blocked = False
+    fast = natmotion.optimize_posture(robot, weighted, q0, early)
+    slow = natmotion.optimize_posture(robot, weighted, q0, waiting)
+    assert slow.status.name == fast.status.name == "joint_limit", (slow, fast)
+    assert fast.at_joint_limit and fast.gradient_norm > early.rest_gradient_tolerance
+    assert np.linalg.norm(np.subtract(fast.q, slow.q)) < 1e-9
+    settle_steps = round(config.settle_time / config.dt)
+    assert 2 < fast.iterations <= slow.iterations - (settle_steps - 2)
+    with pytest.raises(TypeError, match="stop_when_blocked must be a bool"):
+        PostureOptimizationOptions(stop_when_blocked=1)
+    assert "stop_when_blocked=False" in repr(waiting)

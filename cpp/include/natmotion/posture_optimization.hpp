@@ -43,8 +43,10 @@ enum class PostureOptimizationStatus {
     //! decrease left is below what double precision resolves).
     no_descent,
     //! Stopped against a joint limit that blocks the descent (respect_joint_limits). simulation: at rest
-    //! while the step drops the self-motion at a limit; kinematic: the descent direction leaves the limits
-    //! within min_step.
+    //! while the step drops the self-motion at a limit, throughout settle_time or, with stop_when_blocked,
+    //! on the second step in a row that the limit stops (that step started from rest and ended where it
+    //! began, so all later ones would repeat it); kinematic: the descent direction leaves the limits within
+    //! min_step.
     joint_limit,
     //! simulation: the real-time step rejected a step (PostureOptimizationResult::step_status says why).
     step_rejected,
@@ -76,6 +78,10 @@ struct PostureOptimizationOptions {
     //! goes on while it does not. In the overdamped end of the descent (20), kd N qd = -kp N grad c,
     //! so speed_tolerance * kd / kp is the matching value. Infinity: no gradient test (status stationary).
     double rest_gradient_tolerance = std::numeric_limits<double>::infinity();
+    //! joint_limit as soon as two steps in a row drop their self-motion at a joint limit, instead of after
+    //! settle_time: the second one starts from rest and returns the arm to that same state (the step is
+    //! deterministic and the pose is held), so waiting changes nothing but the time (same q to rounding).
+    bool stop_when_blocked = true;
     // --- kinematic method
     double initial_step = 0.05;        //!< first step length along the projected gradient, in [rad]
     double max_step = 0.2;             //!< longest step, in [rad]

@@ -85,6 +85,7 @@ SETTER_TYPES = {
     ("PostureOptimizationOptions", "max_iterations"): "int",
     ("PostureOptimizationOptions", "method"): "PostureOptimizationMethod",
     ("PostureOptimizationOptions", "respect_joint_limits"): "bool",
+    ("PostureOptimizationOptions", "stop_when_blocked"): "bool",
     ("PostureOptimizationOptions", "timing"): "GradientTiming",
 }
 #: Results returned as a Python object: method name -> type.

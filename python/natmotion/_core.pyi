@@ -1789,6 +1789,8 @@ class PostureOptimizationOptions:
       rest_gradient_tolerance: ... and converged when |N grad c| also stays below this meanwhile, in [units
         of c per rad] (default inf: no gradient test, status stationary). speed_tolerance * kd / kp matches
         speed_tolerance: in the overdamped end of the descent kd qd = -kp N grad c.
+      stop_when_blocked: joint_limit on the second step in a row that a joint limit stops (default True): that
+        step starts from rest and ends where it began, so every later step repeats it; False waits settle_time.
     Kinematic method:
       initial_step, max_step, min_step: step lengths along the projected gradient, in [rad]
         (defaults 0.05, 0.2, 1e-9; no decrease at min_step: status no_descent).
@@ -1912,6 +1914,14 @@ class PostureOptimizationOptions:
         """
     @speed_tolerance.setter
     def speed_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stop_when_blocked(self) -> bool:
+        """
+        Simulation: joint_limit on the second step in a row that a joint limit stops (True) or after settle_time.
+        """
+    @stop_when_blocked.setter
+    def stop_when_blocked(self, arg1: bool) -> None:
         ...
     @property
     def timing(self) -> GradientTiming:

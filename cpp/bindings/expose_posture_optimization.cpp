@@ -70,22 +70,25 @@ Kinematic method:
             o.method = v.cast<nm::PostureOptimizationMethod>();
         },
         "PostureOptimizationMethod.");
-    po_options.def_property(
-        "respect_joint_limits", [](const nm::PostureOptimizationOptions& o) { return o.respect_joint_limits; },
-        [](nm::PostureOptimizationOptions& o, py::handle v) {
-            if (!py::isinstance<py::bool_>(v))
-                throw py::type_error("respect_joint_limits must be a bool, got " + type_name(v));
-            o.respect_joint_limits = v.cast<bool>();
-        },
-        "Stop at a joint limit (True) or ignore the limits after q0.");
-    po_options.def_property(
-        "stop_when_blocked", [](const nm::PostureOptimizationOptions& o) { return o.stop_when_blocked; },
-        [](nm::PostureOptimizationOptions& o, py::handle v) {
-            if (!py::isinstance<py::bool_>(v))
-                throw py::type_error("stop_when_blocked must be a bool, got " + type_name(v));
-            o.stop_when_blocked = v.cast<bool>();
-        },
-        "Simulation: joint_limit on the second step in a row that a joint limit stops (True) or after settle_time.");
+    struct Flag {
+        const char* name;
+        bool nm::PostureOptimizationOptions::* field;
+        const char* doc;
+    };
+    const Flag flags[] = {
+        {"respect_joint_limits", &nm::PostureOptimizationOptions::respect_joint_limits,
+         "Stop at a joint limit (True) or ignore the limits after q0."},
+        {"stop_when_blocked", &nm::PostureOptimizationOptions::stop_when_blocked,
+         "Simulation: joint_limit on the second step in a row that a joint limit stops (True) or after settle_time."}};
+    for (const Flag& flag : flags) {
+        po_options.def_property(
+            flag.name, [field = flag.field](const nm::PostureOptimizationOptions& o) { return o.*field; },
+            [name = std::string(flag.name), field = flag.field](nm::PostureOptimizationOptions& o, py::handle v) {
+                if (!py::isinstance<py::bool_>(v)) throw py::type_error(name + " must be a bool, got " + type_name(v));
+                o.*field = v.cast<bool>();
+            },
+            flag.doc);
+    }
     po_options.def_property(
         "timing", [](const nm::PostureOptimizationOptions& o) { return o.timing; },
         [](nm::PostureOptimizationOptions& o, py::handle v) { o.timing = timing_arg(v); }, "GradientTiming.");

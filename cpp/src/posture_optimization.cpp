@@ -33,7 +33,10 @@ bool near_limit(const RobotModel& model, const Eigen::VectorXd& q, double margin
 //! out = N v = v - J^T (J J^T)^-1 J v, the kinematic null-space part of v (jjt factorises J J^T of J).
 void null_space_part(const Matrix6Xd& jacobian, const Eigen::LDLT<Matrix6>& jjt, const Eigen::VectorXd& v,
                      Eigen::VectorXd& out) {
-    out = v - jacobian.transpose() * jjt.solve(jacobian * v);
+    // Small products lazily and the 6-vector on the stack: this runs after every step of the simulation method.
+    const Eigen::Matrix<double, 6, 1> task = jjt.solve(jacobian.lazyProduct(v));
+    out = v;
+    out.noalias() -= jacobian.transpose().lazyProduct(task);
 }
 
 void simulate(const std::shared_ptr<const RobotModel>& model, const Measure& measure, const Eigen::VectorXd& q0,
@@ -82,7 +85,7 @@ void simulate(const std::shared_ptr<const RobotModel>& model, const Measure& mea
         }
         was_limited = step.limited();
         compute_kinematics(*model, data, step.q());
-        jjt.compute(data.jacobian * data.jacobian.transpose());
+        jjt.compute(data.jacobian.lazyProduct(data.jacobian.transpose()));
         null_space_part(data.jacobian, jjt, step.qd(), projected);
         const bool still = projected.norm() < options.speed_tolerance;
         const bool blocked = still && step.limited();  // the step dropped the self-motion at a joint limit

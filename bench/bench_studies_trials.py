@@ -6,7 +6,7 @@ bench/results/studies_trials.json.
 - trial loop: simulated time over wall time, and over the process's CPU time (which a loaded machine
   does not inflate by the time spent waiting for a core), of one trial per controller, one core (robot at 1 kHz
   plus, for active and elbow_up, the 1 ms step with its self-motion bounds), on the native plant and on
-  the MuJoCo plant.
+  the MuJoCo plant; the fastest of TRIAL_REPEATS (3) runs of each trial.
 
     python bench/bench_studies_trials.py [--poses 1000] [--simulation-poses 40] [--trials-only]
 """
@@ -25,6 +25,7 @@ from natmotion.studies import StudyConfig, executor_for, run_workspace
 from natmotion.trials import simulate
 
 OUT = Path(__file__).resolve().parent / "results" / "studies_trials.json"
+TRIAL_REPEATS = 3
 
 
 def workspace(method: str, poses: int) -> dict:
@@ -56,7 +57,10 @@ def trial_loop(plant: str = "native") -> dict:
     out = {}
     with tempfile.TemporaryDirectory() as tmp:
         for controller, spec in specs.items():
-            r = simulate.run_trial({"setup": setup, "spec": spec, "out_dir": tmp})
+            # The fastest of TRIAL_REPEATS runs of the same trial: on a shared VM one run's wall time
+            # moves by +-30 % with the neighbours; the fastest is the loop's own cost.
+            runs = [simulate.run_trial({"setup": setup, "spec": spec, "out_dir": tmp}) for _ in range(TRIAL_REPEATS)]
+            r = min(runs, key=lambda run: run["cpu_s"])
             out[controller] = {
                 "simulated_s": r["simulated_s"],
                 "wall_s": r["wall_s"],

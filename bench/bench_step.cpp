@@ -751,16 +751,15 @@ int main(int argc, char** argv) {
             [&] { controller.compute(data, q, qd); }, [&] { keep(controller.torque()[0]); });
         part(
             "step_split_controller_dynamics",
-            "the controller's dynamics per stage: compute_kinematics + compute_mass_matrix + compute_bias_torque + "
-            "compute_jacobian_dot_qdot",
+            "the controller's dynamics per stage: compute_kinematics + compute_mass_matrix + "
+            "compute_jacobian_dot_qdot (no b + g: the simulation cancels the controller's compensation with the plant's)",
             load_state,
             [&] {
                 compute_kinematics(m, data, q);
                 compute_mass_matrix(m, data, q);
-                compute_bias_torque(m, data, q, qd);
                 compute_jacobian_dot_qdot(m, data, qd);
             },
-            [&] { keep(data.bias_torque[0] + data.jdot_qdot[0]); });
+            [&] { keep(data.mass_inverse(0, 0) + data.jdot_qdot[0]); });
         part(
             "step_split_odeint_overhead",
             "the DP5 explicit_generic_rk do_step with a system that does nothing (14 states)", [&] { x = start_state; },
@@ -857,7 +856,7 @@ int main(int argc, char** argv) {
                             100.0 * r.per_step * r.p50 / step_ref.p50);
             };
             split_row("measure gradient (ActiveStrategy::begin_step, ZOH)", gradient);
-            split_row("controller dynamics (kinematics, A, b + g, dJ/dt qd)", dynamics);
+            split_row("controller dynamics (kinematics, A, dJ/dt qd)", dynamics);
             split_row("controller recursion + rhs glue (rhs - dynamics)", recursion);
             split_row("odeint DP5 stepper alone", odeint_overhead);
             split_row("RealtimeStep velocity setting + projection", realtime);

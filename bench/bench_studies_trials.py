@@ -34,14 +34,14 @@ def workspace(method: str, poses: int) -> dict:
         t0 = time.perf_counter()
         result = run_workspace(config, pool, progress=False)
         wall = time.perf_counter() - t0
-    t = result.summary["timing"]
+    t = result.summary["timing"]  # the jobs' own timing (studies/runner.py)
     return {
         "poses": poses,
         "optimizations": t["optimizations"],
         "wall_s": wall,
-        "workers": t["workers"],
+        "concurrency": t["concurrency"],
         "wall_per_optimization_ms": 1e3 * wall / t["optimizations"],
-        "core_per_optimization_ms": 1e3 * wall * t["workers"] / t["optimizations"],
+        "cpu_per_optimization_ms": t["cpu_per_optimization_ms"],
     }
 
 
@@ -92,7 +92,7 @@ def main() -> None:
         r = results[key]
         print(
             f"{key:22s} {r['poses']:5d} poses, {r['optimizations']:5d} optimizations in {r['wall_s']:7.1f} s "
-            f"on {r['workers']} cores: {r['core_per_optimization_ms']:8.2f} ms of one core per optimization"
+            f"(jobs running {r['concurrency']:.2f} at a time): {r['cpu_per_optimization_ms']:8.2f} ms of CPU per optimization"
             + (f" -> 1000 poses in {r['wall_s'] * 1000 / r['poses']:.0f} s" if r["poses"] != 1000 else "")
         )
     for plant, key in (("native", "trial_loop"), ("mujoco", "trial_loop_mujoco")):

@@ -1,5 +1,7 @@
 #pragma once
-//! Forward kinematics, Jacobian and joint-space dynamics of the tool point, computed with KDL.
+//! Forward kinematics, Jacobian and joint-space dynamics of the tool point, on the model's KDL chain
+//! (kinematics, CRBA and the articulated-body algorithm are natmotion's own, on the chain's joint
+//! axes, segment poses and inertias; b + g is KDL's Newton-Euler; KDL's solvers are the tests' reference).
 //! All functions are real-time safe: noexcept, no allocation. q and qd must have model.dof() entries.
 
 #include <Eigen/Core>
@@ -10,7 +12,8 @@ namespace natmotion {
 
 //! Forward kinematics at q -> data.q, data.body_frames, data.joint_axes, data.tool_pose and
 //! J = [Jv; Jw] of the tool point in the base frame (column i = [v_i + w_i x p; w_i] from the
-//! joint twist S_i = (v_i, w_i) at the base origin), in one pass over the KDL segments.
+//! joint twist S_i = (v_i, w_i) at the base origin), in one pass over the chain's joints
+//! (Data::chain_joints: each segment's pose by Rodrigues' formula about its joint axis).
 void compute_kinematics(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
 
 //! A(q) by the composite-rigid-body algorithm, its Cholesky factor and its inverse -> data.mass_matrix,

@@ -752,7 +752,8 @@ int main(int argc, char** argv) {
         part(
             "step_split_controller_dynamics",
             "the controller's dynamics per stage: compute_kinematics + compute_mass_matrix + "
-            "compute_jacobian_dot_qdot (no b + g: the simulation cancels the controller's compensation with the plant's)",
+            "compute_jacobian_dot_qdot (no b + g: the simulation cancels the controller's compensation with the "
+            "plant's)",
             load_state,
             [&] {
                 compute_kinematics(m, data, q);

@@ -99,7 +99,7 @@ TEST_CASE("under (22) the tool is a free body: xdd = Lambda^-1 w for a wrench w 
         compute_bias_torque(*model, reference, q, qd);
         compute_operational_space(*model, reference, q);
         const Eigen::VectorXd qdd = reference.mass_matrix.llt().solve(controller->torque() - reference.bias_torque +
-                                                             reference.jacobian.transpose() * wrench);
+                                                                      reference.jacobian.transpose() * wrench);
         compute_jacobian_dot_qdot(*model, reference, qd);
         const Eigen::Matrix<double, 6, 1> xdd = reference.jacobian * qdd + reference.jdot_qdot;
         const Eigen::Matrix<double, 6, 1> expected = reference.lambda_inv * wrench;

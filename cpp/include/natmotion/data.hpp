@@ -42,8 +42,8 @@ struct Data {
     //! (revolute, R = R(axis, q) by Rodrigues' formula) or [R0, p0 + axis q] (prismatic); axis and
     //! origin in the segment's root frame, as KDL::Joint holds them.
     struct ChainJoint {
-        Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();        //!< unit
-        Eigen::Vector3d origin = Eigen::Vector3d::Zero();       //!< in [m]
+        Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();             //!< unit
+        Eigen::Vector3d origin = Eigen::Vector3d::Zero();            //!< in [m]
         Eigen::Matrix3d tip_rotation = Eigen::Matrix3d::Identity();  //!< R0
         Eigen::Vector3d tip_position = Eigen::Vector3d::Zero();      //!< p0, in [m]
         bool prismatic = false;
@@ -51,7 +51,7 @@ struct Data {
     };
 
     // --- kinematics and dynamics (dynamics.hpp) -------------------------------------------------
-    std::vector<ChainJoint> chain_joints;  //!< chain: per joint
+    std::vector<ChainJoint> chain_joints;    //!< chain: per joint
     Eigen::VectorXd q;                       //!< configuration the kinematic results belong to, in [rad]
     Eigen::VectorXd mass_q;                  //!< configuration the mass matrix (and composites) belong to
     const RobotModel* mass_model = nullptr;  //!< the model whose inertias the mass matrix was computed with
@@ -64,7 +64,7 @@ struct Data {
     std::vector<KDL::Twist> joint_axes;   //!< chain: unit twist S_i of each joint, base frame, at the base origin
     Matrix6Xd jacobian;                   //!< J = [Jv; Jw], tool point, base frame (6 x n)
     Eigen::MatrixXd mass_matrix;          //!< A(q), in [kg m^2]
-    Eigen::MatrixXd mass_factor;  //!< L of A = L L^T, lower triangle (cholesky_inverse, damped_inverse.hpp)
+    Eigen::MatrixXd mass_factor;          //!< L of A = L L^T, lower triangle (cholesky_inverse, damped_inverse.hpp)
     //! false when A(q) is not positive definite (or not finite); mass_inverse is then zero, so
     //! everything computed from it stays finite. Callers report it (Python: ValueError).
     bool mass_matrix_invertible = true;

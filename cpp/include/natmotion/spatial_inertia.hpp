@@ -53,7 +53,8 @@ struct SpatialInertia {
         const Eigen::Map<const Eigen::Vector3d> v(s.vel.data), w(s.rot.data);
         const Eigen::Vector3d force = mass * v - first_moment.cross(w);
         const Eigen::Vector3d moment = rotational * w + first_moment.cross(v);
-        return KDL::Wrench(KDL::Vector(force.x(), force.y(), force.z()), KDL::Vector(moment.x(), moment.y(), moment.z()));
+        return KDL::Wrench(KDL::Vector(force.x(), force.y(), force.z()),
+                           KDL::Vector(moment.x(), moment.y(), moment.z()));
     }
 };
 

@@ -115,14 +115,16 @@ def test_workspace_writes_summary_rows_and_figures(tmp_path, threads):
 
 def test_workspace_regression():
     """A fixed small study; the numbers were recorded from this implementation (not the paper) and
-    guard against unintended changes."""
+    guard against unintended changes. Tolerance 1e-5 relative: most runs end by no_descent, where the
+    rounding of c stops the descent (|N grad c| about 1e-7 here), so a change of the gradient's rounding
+    alone (the reverse-mode gradient) moves an end point's reductions by about 1e-6 relative."""
     result = run_workspace(
         StudyConfig(trials=3, seed=123, method="kinematic"), concurrent.futures.ThreadPoolExecutor(1), progress=False
     )
     mass = [r["mass_reduction_pct"] for r in result.rows]
     friction = [r["friction_reduction_pct"] for r in result.rows]
-    assert mass == pytest.approx(REGRESSION_MASS, rel=1e-6, abs=1e-6)
-    assert friction == pytest.approx(REGRESSION_FRICTION, rel=1e-6, abs=1e-6)
+    assert mass == pytest.approx(REGRESSION_MASS, rel=1e-5, abs=1e-6)
+    assert friction == pytest.approx(REGRESSION_FRICTION, rel=1e-5, abs=1e-6)
 
 
 REGRESSION_MASS = [51.696971350070584, 19.110662494758103, 2.3070928630091916]
@@ -145,7 +147,7 @@ def test_tradeoff_small(tmp_path, threads):
     sweep = result.extra["sweep"]
     assert len(sweep["joint_value"]) >= 10
     robot = natmotion.models.lwr4plus()
-    pose = robot.forward_kinematics(result.rows[0]["q0"])
+    pose = robot.forward_kinematics(result.rows[s["sweep"]["pose_trial"]]["q0"])  # the sweep's own start pose
     for q in sweep["q"][:: max(1, len(sweep["q"]) // 5)]:
         assert np.allclose(robot.forward_kinematics(q), pose, atol=1e-8)
     files = result.write(str(tmp_path))

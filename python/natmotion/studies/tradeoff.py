@@ -188,15 +188,22 @@ def run_tradeoff(
 SWEEP_CANDIDATES = 50
 
 
+#: Two measure values closer than this, relative, are a tie (their difference is rounding).
+TIE_RELATIVE = 1e-9
+
+
 def _sweep_candidates(outputs, pure_mass: str, pure_friction: str):
     """Trials in the order the paper's choice for Fig. 5b prefers them, each with its reason: those whose
     friction measure is lower at the mass optimum than at the friction optimum, neither optimum at a
     joint limit (so that the difference comes from another local optimum, not from a limit); then such
-    trials with an optimum at a limit; then the others."""
+    trials with an optimum at a limit; then the others. Lower means lower by more than TIE_RELATIVE of
+    the value: when both runs end in the same posture (the same joint limit, say) their values differ
+    by rounding alone, which is a tie, not a reason."""
     what = "the friction measure is lower at the mass optimum than at the friction optimum"
     groups = ([], [], [])
     for o in outputs:
-        better = o[pure_mass]["c_friction"] < o[pure_friction]["c_friction"]
+        at_friction_optimum = o[pure_friction]["c_friction"]
+        better = o[pure_mass]["c_friction"] < at_friction_optimum - TIE_RELATIVE * abs(at_friction_optimum)
         at_limit = o[pure_mass]["at_joint_limit"] or o[pure_friction]["at_joint_limit"]
         groups[0 if better and not at_limit else 1 if better else 2].append(o["index"])
     reasons = (

@@ -5,38 +5,10 @@
 
 #include "natmotion/dynamics.hpp"
 #include "natmotion/pose.hpp"
+#include "internal/task_inverse.hpp"
 #include "validation.hpp"
 
 namespace natmotion {
-namespace {
-
-//! The level's A^-1 J^T, Lambda^-1 = J A^-1 J^T, its damped inverse Lambda and J_bar = A^-1 J^T Lambda, for
-//! a task of M rows on N joints (Eigen::Dynamic: any), through maps of the level's storage.
-template <int M, int N, class Level>
-void restrict_to_nullspace(const Eigen::MatrixXd& mass_inverse_storage, Level& level) noexcept {
-    const Eigen::Index m = level.jacobian.rows(), n = level.jacobian.cols();
-    const Eigen::Map<const Eigen::Matrix<double, N, N>> mass_inverse(mass_inverse_storage.data(), n, n);
-    const Eigen::Map<const Eigen::Matrix<double, M, N>> jacobian(level.jacobian.data(), m, n);
-    Eigen::Map<Eigen::Matrix<double, N, M>> minv_jt(level.minv_jt.data(), n, m);
-    Eigen::Map<Eigen::Matrix<double, M, M>> lambda_inv(level.lambda_inv.data(), m, m);
-    minv_jt.noalias() = mass_inverse.lazyProduct(jacobian.transpose());
-    lambda_inv.noalias() = jacobian.lazyProduct(minv_jt);
-    level.lambda.compute(level.lambda_inv);
-    const Eigen::Map<const Eigen::Matrix<double, M, M>> lambda(level.lambda.inverse().data(), m, m);
-    Eigen::Map<Eigen::Matrix<double, N, M>>(level.jacobian_bar.data(), n, m).noalias() = minv_jt.lazyProduct(lambda);
-}
-
-//! N -= J_bar J for a task of M rows on N joints.
-template <int M, int N, class Level>
-void remove_from_nullspace(const Level& level, Eigen::MatrixXd& nullspace_storage) noexcept {
-    const Eigen::Index m = level.jacobian.rows(), n = level.jacobian.cols();
-    const Eigen::Map<const Eigen::Matrix<double, M, N>> jacobian(level.jacobian.data(), m, n);
-    const Eigen::Map<const Eigen::Matrix<double, N, M>> jacobian_bar(level.jacobian_bar.data(), n, m);
-    Eigen::Map<Eigen::Matrix<double, N, N>> nullspace(nullspace_storage.data(), n, n);
-    nullspace.noalias() -= jacobian_bar.lazyProduct(jacobian);
-}
-
-}  // namespace
 
 void ToolTask::jacobian(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>&,
                         Eigen::Ref<Eigen::MatrixXd> jacobian) noexcept {
@@ -170,7 +142,9 @@ void NullSpaceController::compute(Data& data, const Eigen::Ref<const Eigen::Vect
 
     // Products below are small (n x 6 and n x n): lazyProduct keeps Eigen off its blocked GEMM path,
     // which costs several times more at these sizes.
-    nullspace_.setIdentity();
+    // setZero and a diagonal: Eigen's setIdentity tests every entry for i == j.
+    nullspace_.setZero();
+    nullspace_.diagonal().setOnes();
     torque_.setZero();
     const std::size_t last = tasks_.size() - 1;
     for (std::size_t k = 0; k < tasks_.size(); ++k) {
@@ -186,33 +160,15 @@ void NullSpaceController::compute(Data& data, const Eigen::Ref<const Eigen::Vect
                 level.jacobian.noalias() = level.task_jacobian.lazyProduct(nullspace_);
             }
         }
-        const bool restricted_needed = k < last || task.needs_lambda();
-        // A 6-row task (the tool), on a 7-joint arm or any, with the sizes fixed at compile time where they
-        // are known: Eigen then unrolls the products (about 3x fewer instructions at 6 x 7).
-        const Eigen::Index rows = level.jacobian.rows(), joints = level.jacobian.cols();
-        const int shape = rows != 6 ? 0 : joints == 7 ? 2 : 1;
-        if (restricted_needed) {
-            if (shape == 2) {
-                restrict_to_nullspace<6, 7>(data.mass_inverse, level);
-            } else if (shape == 1) {
-                restrict_to_nullspace<6, Eigen::Dynamic>(data.mass_inverse, level);
-            } else {
-                restrict_to_nullspace<Eigen::Dynamic, Eigen::Dynamic>(data.mass_inverse, level);
-            }
+        if (k < last || task.needs_lambda()) {
+            internal::task_inverse(data.mass_inverse, level.jacobian, level.minv_jt, level.lambda_inv, level.lambda,
+                                   level.jacobian_bar);
         }
         const TaskContext context{model, data, q_, qd_, level.jacobian, level.lambda.inverse(), level.jacobian_bar};
         task.force(context, level.force);
         level.torque.noalias() = level.jacobian.transpose().lazyProduct(level.force);
         torque_ += level.torque;
-        if (k < last) {
-            if (shape == 2) {
-                remove_from_nullspace<6, 7>(level, nullspace_);
-            } else if (shape == 1) {
-                remove_from_nullspace<6, Eigen::Dynamic>(level, nullspace_);
-            } else {
-                remove_from_nullspace<Eigen::Dynamic, Eigen::Dynamic>(level, nullspace_);
-            }
-        }
+        if (k < last) internal::remove_from_nullspace(level.jacobian, level.jacobian_bar, nullspace_);
         level.nullspace_after = nullspace_;
     }
 }

@@ -13,25 +13,27 @@ template <int N>
 bool factor_and_invert(int n_runtime, const double* m, Eigen::Index stride, double* __restrict l,
                        double* __restrict x) noexcept {
     const int n = N > 0 ? N : n_runtime;
+    // Divisions only on the diagonal (2n of them, not n^2): the rest multiplies by the reciprocals.
     for (int j = 0; j < n; ++j) {
         double pivot = m[j + j * stride];
         for (int k = 0; k < j; ++k) pivot -= l[j + k * n] * l[j + k * n];
         if (!(pivot > 0.0) || !std::isfinite(pivot)) return false;
-        const double diagonal = std::sqrt(pivot);
+        const double diagonal = std::sqrt(pivot), reciprocal = 1.0 / diagonal;
         l[j + j * n] = diagonal;
         for (int i = j + 1; i < n; ++i) {
             double sum = m[i + j * stride];
             for (int k = 0; k < j; ++k) sum -= l[i + k * n] * l[j + k * n];
-            l[i + j * n] = sum / diagonal;
+            l[i + j * n] = sum * reciprocal;
         }
     }
-    // Columns of L^-1 into the lower triangle of x (forward substitution).
+    // Columns of L^-1 into the lower triangle of x (forward substitution); its diagonal is 1 / L_ii.
+    for (int i = 0; i < n; ++i) x[i + i * n] = 1.0 / l[i + i * n];
     for (int j = 0; j < n; ++j) {
         double* column = x + j * n;
-        for (int i = j; i < n; ++i) {
-            double sum = i == j ? 1.0 : 0.0;
+        for (int i = j + 1; i < n; ++i) {
+            double sum = 0.0;
             for (int k = j; k < i; ++k) sum -= l[i + k * n] * column[k];
-            column[i] = sum / l[i + i * n];
+            column[i] = sum * x[i + i * n];
         }
     }
     // M^-1 = L^-T L^-1: (i, j) = sum_{k >= j} L^-1_ki L^-1_kj for j >= i, the dot product of columns

@@ -59,7 +59,6 @@ void simulate(const std::shared_ptr<const RobotModel>& model, const Measure& mea
     const long max_steps = static_cast<long>(std::ceil(options.max_time / options.dt));
     const long settle_steps = std::max(1L, static_cast<long>(std::ceil(options.settle_time / options.dt)));
     const bool test_gradient = std::isfinite(options.rest_gradient_tolerance);
-    Data data(model);  // the tool's J at the simulated q, for N
     Eigen::LDLT<Matrix6> jjt;
     Eigen::VectorXd projected(model->dof());
     long resting = 0, k = 0;
@@ -84,15 +83,15 @@ void simulate(const std::shared_ptr<const RobotModel>& model, const Measure& mea
             break;
         }
         was_limited = step.limited();
-        compute_kinematics(*model, data, step.q());
-        jjt.compute(data.jacobian.lazyProduct(data.jacobian.transpose()));
-        null_space_part(data.jacobian, jjt, step.qd(), projected);
+        const Matrix6Xd& jacobian = step.tool_jacobian();  // at step.q(), for N
+        jjt.compute(jacobian.lazyProduct(jacobian.transpose()));
+        null_space_part(jacobian, jjt, step.qd(), projected);
         const bool still = projected.norm() < options.speed_tolerance;
         const bool blocked = still && step.limited();  // the step dropped the self-motion at a joint limit
         bool small_gradient = true;
         if (still && !blocked && test_gradient) {
             // The gradient the strategy used in this step (at its start with zero-order hold, 1 ms ago).
-            null_space_part(data.jacobian, jjt, strategy->last_gradient(), projected);
+            null_space_part(jacobian, jjt, strategy->last_gradient(), projected);
             const double gradient = projected.norm();
             // Below the tolerance and not growing: near a maximum or a saddle of c (a start there, say)
             // |N grad c| grows as the arm drifts away, and the descent goes on.

@@ -59,7 +59,7 @@ void Simulation::operator()(const Eigen::VectorXd& x, Eigen::VectorXd& dxdt, dou
     const auto qd = x.tail(n_);
     controller_->compute(data_, q, qd, !cancel_bias_);  // fills data_ with A^-1, J, b + g (or 0) at (q, qd)
     torque_ = controller_->torque() - data_.bias_torque;
-    torque_.noalias() += data_.jacobian.transpose().lazyProduct(tool_wrench_);
+    if (!(tool_wrench_.array() == 0.0).all()) torque_.noalias() += data_.jacobian.transpose().lazyProduct(tool_wrench_);
     if (friction_) {
         for (int i = 0; i < n_; ++i) torque_[i] -= friction_->torque(i, qd[i]);
     }

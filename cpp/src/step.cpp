@@ -10,19 +10,10 @@
 #include "natmotion/dynamics.hpp"
 #include "natmotion/operational_space.hpp"
 #include "natmotion/pose.hpp"
+#include "internal/task_inverse.hpp"
 #include "validation.hpp"
 
 namespace natmotion {
-namespace {
-
-KDL::Frame tool_pose(const KDL::Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q) {
-    KDL::Frame pose = KDL::Frame::Identity();
-    for (int k = 0; k < q.size(); ++k) pose = pose * chain.getSegment(k).pose(q[k]);
-    return pose;
-}
-
-}  // namespace
-
 void SelfMotionLimits::validate(const std::string& owner) const {
     validation::positive_or_infinite(owner + ".joint_speed", joint_speed, "rad/s");
     validation::positive_or_infinite(owner + ".link_speed", link_speed, "m/s");
@@ -74,7 +65,6 @@ RealtimeStep::RealtimeStep(std::shared_ptr<Simulation> simulation, StepOptions o
       q_desired_(Eigen::VectorXd::Zero(n_)),
       saved_state_(Eigen::VectorXd::Zero(2 * n_)),
       measured_(Eigen::VectorXd::Zero(n_)),
-      measured_chain_(Eigen::VectorXd::Zero(data_.n_chain)),
       chain_velocity_(Eigen::VectorXd::Zero(data_.n_chain)),
       correction_(Eigen::VectorXd::Zero(n_)),
       self_motion_(Eigen::VectorXd::Zero(n_)),
@@ -107,8 +97,9 @@ void RealtimeStep::start_from(const Eigen::Ref<const Eigen::VectorXd>& q) noexce
     self_motion_.setZero();
     self_motion_link_speed_ = 0.0;
     self_motion_bounded_ = false;
-    compute_kinematics(model, data_, q_desired_);
-    last_pose_ = data_.tool_pose;
+    Data& work = workspace();
+    compute_kinematics(model, work, q_desired_);
+    last_pose_ = work.tool_pose;
     initialized_ = true;
     last_rejected_ = false;
     position_error_ = rotation_error_ = 0.0;
@@ -195,19 +186,17 @@ bool RealtimeStep::pose_from_input(const Eigen::Vector3d& position, const Eigen:
     return true;
 }
 
+Data& RealtimeStep::workspace() noexcept { return share_start_ ? simulation_->workspace() : data_; }
+
 void RealtimeStep::tool_task_space(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
-    const RobotModel& model = *simulation_->model();
-    compute_kinematics(model, data, q);
-    compute_mass_matrix(model, data, q);
-    data.minv_jt.noalias() = data.mass_inverse.lazyProduct(data.jacobian.transpose());
-    data.lambda_inv.noalias() = data.jacobian.lazyProduct(data.minv_jt);
-    lambda_.compute(data.lambda_inv);
-    j_bar_.noalias() = data.minv_jt.lazyProduct(lambda_.inverse());
+    compute_mass_matrix(*simulation_->model(), data, q);  // and the kinematics, unless data holds them at q
+    internal::task_inverse(data.mass_inverse, data.jacobian, data.minv_jt, data.lambda_inv, lambda_, j_bar_);
 }
 
 void RealtimeStep::remember_start(const Data& data) noexcept {
-    nullspace_.noalias() = -j_bar_.lazyProduct(data.jacobian);
-    nullspace_.diagonal().array() += 1.0;
+    nullspace_.setZero();
+    nullspace_.diagonal().setOnes();
+    internal::remove_from_nullspace(data.jacobian, j_bar_, nullspace_);
     for (int k = 0; k < data.n_chain; ++k) {
         start_link_positions_[k] = data.body_frames[k].p;
         start_joint_axes_[k] = data.joint_axes[k];
@@ -217,15 +206,17 @@ void RealtimeStep::remember_start(const Data& data) noexcept {
 bool RealtimeStep::project(const KDL::Frame& pose) noexcept {
     const RobotModel& model = *simulation_->model();
     Eigen::VectorXd& state = simulation_->state();
+    // In the workspace: the next step's start and the caller's tool_jacobian() read these kinematics at q.
+    Data& work = workspace();
     for (int iteration = 0;; ++iteration) {
-        compute_kinematics(model, data_, state.head(n_));
-        error_ = pose_error(data_.tool_pose, pose);
+        compute_kinematics(model, work, state.head(n_));
+        error_ = pose_error(work.tool_pose, pose);
         position_error_ = error_.head<3>().norm();
         rotation_error_ = error_.tail<3>().norm();
         if (position_error_ < options_.projection_tolerance && rotation_error_ < options_.projection_tolerance)
             return true;
         if (iteration == options_.projection_iterations) break;
-        tool_task_space(data_, state.head(n_));
+        tool_task_space(work, state.head(n_));
         correction_.noalias() = j_bar_.lazyProduct(error_);
         state.head(n_) += correction_;
     }
@@ -253,8 +244,8 @@ StepStatus RealtimeStep::step(const Eigen::Vector3d& position, const Eigen::Vect
         }
         if (!initialized_ || last_rejected_) {
             // Start or resync from the robot when its measured q agrees with the measured pose.
-            expand_configuration(model, measured_, measured_chain_);
-            const Eigen::Matrix<double, 6, 1> offset = pose_error(tool_pose(data_.chain, measured_chain_), pose_);
+            compute_kinematics(model, data_, measured_);
+            const Eigen::Matrix<double, 6, 1> offset = pose_error(data_.tool_pose, pose_);
             if (offset.head<3>().norm() < options_.resync_tolerance &&
                 offset.tail<3>().norm() < options_.resync_tolerance) {
                 start_from(measured_);
@@ -278,7 +269,7 @@ StepStatus RealtimeStep::step(const Eigen::Vector3d& position, const Eigen::Vect
         return reject(s);
     };
     // Give the simulated tool the hand's velocity, changing nothing in the null space.
-    Data& start = share_start_ ? simulation_->workspace() : data_;
+    Data& start = workspace();
     tool_task_space(start, state.head(n_));
     error_ = tool_twist_ - start.jacobian.lazyProduct(state.tail(n_));
     state.tail(n_).noalias() += j_bar_.lazyProduct(error_);
@@ -297,7 +288,7 @@ StepStatus RealtimeStep::step(const Eigen::Vector3d& position, const Eigen::Vect
         state = saved_state_;
         self_motion_.setZero();
         self_motion_link_speed_ = 0.0;
-        tool_task_space(data_, state.head(n_));
+        tool_task_space(start, state.head(n_));
         state.tail(n_).noalias() = j_bar_.lazyProduct(tool_twist_);
         if (!project(pose_) || !within_limits(state.head(n_))) {
             state = saved_state_;

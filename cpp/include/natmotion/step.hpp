@@ -116,6 +116,9 @@ public:
     double self_motion_link_speed() const { return self_motion_link_speed_; }
     //! True when the last step's self-motion was scaled down by a bound.
     bool self_motion_bounded() const { return self_motion_bounded_; }
+    //! Tool Jacobian J = [Jv; Jw] of the simulated arm at q(), after reset() and after a step that returned ok
+    //! (the kinematics of the step's last projection onto x_EE), base frame, 6 x dof().
+    const Matrix6Xd& tool_jacobian() const { return share_start_ ? simulation_->workspace().jacobian : data_.jacobian; }
     const std::shared_ptr<Simulation>& simulation() const { return simulation_; }
     const StepOptions& options() const { return options_; }
 
@@ -123,6 +126,9 @@ private:
     bool pose_from_input(const Eigen::Vector3d& position, const Eigen::Vector4d& quaternion,
                          StepStatus& status) noexcept;
     bool project(const KDL::Frame& pose) noexcept;
+    //! Where the step's kinematics and tool task space are computed: the simulation's Data when the controller
+    //! evaluates the simulation's own model (share_start_; its first stage reuses them), else data_.
+    Data& workspace() noexcept;
     //! J and J_bar = A^-1 J^T Lambda of the tool at q -> data.jacobian, j_bar_.
     void tool_task_space(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
     //! N = I - J_bar J, link origins and joint axes at the step's start (data at the start q), for bound_self_motion.
@@ -140,8 +146,8 @@ private:
     StepOptions options_;
     int n_;
     Data data_;
-    //! The controller evaluates the simulation's own model: the start-of-step tool task space is then
-    //! computed in the simulation's Data (Simulation::workspace), where the first stage reuses it.
+    //! The controller evaluates the simulation's own model: the step's kinematics and tool task space are then
+    //! computed in the simulation's Data (Simulation::workspace), where the first stage reuses them.
     bool share_start_ = false;
     std::vector<KDL::Vector> start_link_positions_;  // body frame origins at the step's start, base frame
     std::vector<KDL::Twist> start_joint_axes_;       // joint twists S_j at the step's start
@@ -152,7 +158,7 @@ private:
     Eigen::VectorXd q_desired_;
     Eigen::VectorXd saved_state_;
     Eigen::VectorXd measured_;
-    Eigen::VectorXd measured_chain_, chain_velocity_;  // chain-sized (coupling.hpp)
+    Eigen::VectorXd chain_velocity_;  // chain-sized (coupling.hpp)
     Eigen::VectorXd correction_;
     Eigen::VectorXd self_motion_, saved_self_motion_, raw_self_motion_, hand_motion_;
     Eigen::MatrixXd nullspace_;

@@ -55,4 +55,59 @@ void compute_derivatives(const RobotModel& model, Data& data, const Eigen::Ref<c
     }
 }
 
+void add_contracted_derivatives(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                const Eigen::Ref<const Eigen::MatrixXd>& adjoint_mass,
+                                const Eigen::Ref<const Eigen::MatrixXd>& adjoint_jacobian,
+                                Eigen::Ref<Eigen::VectorXd> gradient) noexcept {
+    if (model.coupled) {
+        // The chain's prefix sums would need the adjoints expanded to the chain joints (G G_A G^T,
+        // G_J G^T); mimic chains are rare, so they take the explicit contraction.
+        compute_derivatives(model, data, q);
+        for (int k = 0; k < data.n; ++k) {
+            gradient[k] += data.dmass_dq[k].cwiseProduct(adjoint_mass).sum() +
+                           data.djacobian_dq[k].cwiseProduct(adjoint_jacobian).sum();
+        }
+        return;
+    }
+    compute_mass_matrix(model, data, q);
+    const int n = data.n;
+    const std::vector<KDL::Twist>& s = data.joint_axes;
+    const std::vector<SpatialInertia>& composite = data.composite;
+    // <dA/dq_k, G> = sum_ij T_ij H_ij: T_ij = [i < k] (S_i x S_k) . (C_max(j,k) S_j), split at j = k.
+    const auto h = [&adjoint_mass](int i, int j) { return adjoint_mass(i, j) + adjoint_mass(j, i); };
+    // j <= k: C_k applied to P_ik = sum_{j<=k} H_ij S_j, which grows with k for each i.
+    for (int i = 0; i + 1 < n; ++i) {
+        KDL::Twist prefix = KDL::Twist::Zero();
+        for (int j = 0; j <= i; ++j) prefix += h(i, j) * s[j];
+        for (int k = i + 1; k < n; ++k) {
+            prefix += h(i, k) * s[k];
+            gradient[k] += KDL::dot(s[i] * s[k], composite[k].momentum(prefix));
+        }
+    }
+    // j > k: C_j S_j once per j, against Y_kj x S_k with Y_kj = sum_{i<k} H_ij S_i growing with k.
+    for (int j = 2; j < n; ++j) {
+        const KDL::Wrench force = composite[j].momentum(s[j]);
+        KDL::Twist prefix = KDL::Twist::Zero();
+        for (int k = 1; k < j; ++k) {
+            prefix += h(k - 1, j) * s[k - 1];
+            gradient[k] += KDL::dot(prefix * s[k], force);
+        }
+    }
+    // <dJ/dq_k, [a; b]>: column i is [v_i + w_i x p; w_i], so with [dv; dw] = dS_i/dq_k it gains
+    // a_i . (dv + dw x p) + b_i . dw = dS_i/dq_k . E_i, E_i = [a_i; b_i + p x a_i], and
+    // (S_k x S_i) . E_i = S_k . (S_i x* E_i); the moving tool point adds dp/dq_k . (a_i x w_i).
+    const KDL::Vector tool = data.tool_pose.p;
+    KDL::Wrench suffix = KDL::Wrench::Zero();  // sum_{i>k} S_i x* E_i
+    KDL::Vector lever = KDL::Vector::Zero();   // sum_i a_i x w_i
+    for (int k = n - 1; k >= 0; --k) {
+        const KDL::Twist& sk = s[k];
+        const KDL::Vector a(adjoint_jacobian(0, k), adjoint_jacobian(1, k), adjoint_jacobian(2, k));
+        const KDL::Vector b(adjoint_jacobian(3, k), adjoint_jacobian(4, k), adjoint_jacobian(5, k));
+        gradient[k] += KDL::dot(sk, suffix);
+        suffix += sk * KDL::Wrench(a, b + tool * a);
+        lever += a * sk.rot;
+    }
+    for (int k = 0; k < n; ++k) gradient[k] += KDL::dot(s[k].vel + s[k].rot * tool, lever);
+}
+
 }  // namespace natmotion

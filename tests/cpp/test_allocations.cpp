@@ -292,9 +292,7 @@ TEST_CASE("kinematics, dynamics, operational space and derivatives allocate noth
              }},
             {"compute_derivatives", [&](int i) { compute_derivatives(m, d, w.q[i]); }},
             {"add_contracted_derivatives",
-             [&](int i) {
-                 add_contracted_derivatives(m, d, w.q[i], d.adjoint_mass, d.adjoint_jacobian, contracted);
-             }},
+             [&](int i) { add_contracted_derivatives(m, d, w.q[i], d.adjoint_mass, d.adjoint_jacobian, contracted); }},
             {"RobotTorqueController::compute", [&](int i) { torque_controller.compute(d, w.q[i], w.qd[i], w.q[0]); }},
             {"RobotTorqueController::compute, both compensations",
              [&](int i) { compensating.compute(d, w.q[i], w.qd[i], w.q[0], w.qd[(i + 1) % w.qd.size()]); }},

@@ -113,8 +113,7 @@ TEST_CASE("contracted derivatives at the stretched LWR 4+ (q = 0, aligned axes) 
 
 TEST_CASE("contracted derivatives with a prismatic joint and tilted axes") {
     const Worst w = compare_on(load_urdf_string(kPrismaticArm), 100, 14, within_limits);
-    std::printf("  prismatic arm: worst |g - g_ref|/|g_ref| %.1e (2-norm), %.1e (max norm)\n", w.euclidean,
-                w.largest);
+    std::printf("  prismatic arm: worst |g - g_ref|/|g_ref| %.1e (2-norm), %.1e (max norm)\n", w.euclidean, w.largest);
     CHECK(w.euclidean < 1e-12);
     CHECK(w.largest < 1e-12);
 }
@@ -145,7 +144,8 @@ TEST_CASE("contracted derivatives are the gradient of <A(q), G_A> + <J(q), G_J> 
             const Eigen::MatrixXd g_j = random_matrix(6, n, rng);
             auto c = [&](const Eigen::VectorXd& x) {
                 compute_mass_matrix(*model, probe, x);
-                return probe.mass_matrix.cwiseProduct(g_a).sum() + Eigen::MatrixXd(probe.jacobian).cwiseProduct(g_j).sum();
+                return probe.mass_matrix.cwiseProduct(g_a).sum() +
+                       Eigen::MatrixXd(probe.jacobian).cwiseProduct(g_j).sum();
             };
             const Eigen::VectorXd fd = fixtures::central_difference(c, q, 1e-3);
             Eigen::VectorXd g = Eigen::VectorXd::Zero(n);

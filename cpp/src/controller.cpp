@@ -98,6 +98,8 @@ NullSpaceController::NullSpaceController(std::shared_ptr<const RobotModel> model
         }
         levels_.emplace_back(task->dimension(), n, singular_threshold);
     }
+    first_task_is_tool_ = dynamic_cast<const ToolTask*>(tasks_.front().get()) != nullptr;
+    first_level_q_ = Eigen::VectorXd::Zero(n);
     nullspace_ = Eigen::MatrixXd::Identity(n, n);
     q_ = Eigen::VectorXd::Zero(n);
     qd_ = Eigen::VectorXd::Zero(n);
@@ -120,6 +122,27 @@ void NullSpaceController::begin_step(const Eigen::Ref<const Eigen::VectorXd>& q,
 void NullSpaceController::begin_step(Data& workspace, const Eigen::Ref<const Eigen::VectorXd>& q,
                                      const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
     for (auto& task : tasks_) task->begin_step(workspace, q, qd);
+}
+
+void NullSpaceController::first_level_inverse(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+    // A pointer and a q identify the inputs: a Data's A and J at q are those of q (compute_mass_matrix keeps
+    // them for this model), and a ToolTask's Jacobian is data.jacobian.
+    if (first_level_data_ == &data && first_level_q_ == q) return;
+    Level& level = levels_.front();
+    tasks_.front()->jacobian(data, q, level.task_jacobian);
+    level.jacobian = level.task_jacobian;
+    internal::task_inverse(data.mass_inverse, level.jacobian, level.minv_jt, level.lambda_inv, level.lambda,
+                           level.jacobian_bar);
+    first_level_data_ = &data;
+    first_level_q_ = q;
+}
+
+const Eigen::MatrixXd* NullSpaceController::compute_tool_inverse(Data& data,
+                                                                  const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+    if (!first_task_is_tool_) return nullptr;
+    compute_mass_matrix(*model_, data, q);
+    first_level_inverse(data, q);
+    return &levels_.front().jacobian_bar;
 }
 
 bool NullSpaceController::compensates_bias() const {
@@ -150,19 +173,23 @@ void NullSpaceController::compute(Data& data, const Eigen::Ref<const Eigen::Vect
     for (std::size_t k = 0; k < tasks_.size(); ++k) {
         Task& task = *tasks_[k];
         Level& level = levels_[k];
-        if (task.jacobian_is_identity()) {
-            level.jacobian = nullspace_;  // I N_prec (N_prec = I for the first task)
+        if (k == 0 && first_task_is_tool_) {
+            first_level_inverse(data, q_);  // kept from compute_tool_inverse at this q, if it ran
         } else {
-            task.jacobian(data, q_, level.task_jacobian);
-            if (k == 0) {
-                level.jacobian = level.task_jacobian;
+            if (task.jacobian_is_identity()) {
+                level.jacobian = nullspace_;  // I N_prec (N_prec = I for the first task)
             } else {
-                level.jacobian.noalias() = level.task_jacobian.lazyProduct(nullspace_);
+                task.jacobian(data, q_, level.task_jacobian);
+                if (k == 0) {
+                    level.jacobian = level.task_jacobian;
+                } else {
+                    level.jacobian.noalias() = level.task_jacobian.lazyProduct(nullspace_);
+                }
             }
-        }
-        if (k < last || task.needs_lambda()) {
-            internal::task_inverse(data.mass_inverse, level.jacobian, level.minv_jt, level.lambda_inv, level.lambda,
-                                   level.jacobian_bar);
+            if (k < last || task.needs_lambda()) {
+                internal::task_inverse(data.mass_inverse, level.jacobian, level.minv_jt, level.lambda_inv,
+                                       level.lambda, level.jacobian_bar);
+            }
         }
         const TaskContext context{model, data, q_, qd_, level.jacobian, level.lambda.inverse(), level.jacobian_bar};
         task.force(context, level.force);

@@ -4,6 +4,8 @@
 #include <functional>
 #include <stdexcept>
 
+#include "natmotion/dynamics.hpp"
+
 #include "internal/dormand_prince.hpp"
 
 #include "validation.hpp"
@@ -38,8 +40,10 @@ Simulation::Simulation(std::shared_ptr<const RobotModel> model, std::shared_ptr<
     options_.validate();
     stepper_->rk.adjust_size(state_);  // size the stage buffers now, not in the first step
     // The controller's model is the plant's: its b + g compensation and the plant's b + g cancel exactly,
-    // so neither is computed (saves one Newton-Euler pass per stage). A different plant model keeps both.
+    // so neither is computed (saves one Newton-Euler pass per stage). A different plant model keeps both, and
+    // the controller evaluates its model in a Data of its own.
     cancel_bias_ = controller_->model() == model_ && controller_->compensates_bias();
+    if (controller_->model() != model_) controller_data_ = std::make_unique<Data>(controller_->model());
 }
 
 Simulation::~Simulation() = default;
@@ -57,7 +61,13 @@ void Simulation::operator()(const Eigen::VectorXd& x, Eigen::VectorXd& dxdt, dou
     ++evaluations_;
     const auto q = x.head(n_);
     const auto qd = x.tail(n_);
-    controller_->compute(data_, q, qd, !cancel_bias_);  // fills data_ with A^-1, J, b + g (or 0) at (q, qd)
+    if (controller_data_) {
+        controller_->compute(*controller_data_, q, qd);
+        compute_mass_matrix(*model_, data_, q);  // the plant's kinematics, A and A^-1
+        compute_bias_torque(*model_, data_, q, qd);
+    } else {
+        controller_->compute(data_, q, qd, !cancel_bias_);  // fills data_ with A^-1, J, b + g (or 0) at (q, qd)
+    }
     torque_ = controller_->torque() - data_.bias_torque;
     if (!(tool_wrench_.array() == 0.0).all()) torque_.noalias() += data_.jacobian.transpose().lazyProduct(tool_wrench_);
     if (friction_) {
@@ -70,7 +80,7 @@ void Simulation::operator()(const Eigen::VectorXd& x, Eigen::VectorXd& dxdt, dou
 void Simulation::step() noexcept {
     // The workspace may hold the kinematics and A at q (RealtimeStep's velocity setting): the gradient of a
     // zero-order-hold strategy and the first stage reuse them.
-    controller_->begin_step(data_, state_.head(n_), state_.tail(n_));
+    controller_->begin_step(controller_data_ ? *controller_data_ : data_, state_.head(n_), state_.tail(n_));
     const double h = options_.dt / options_.substeps;
     for (int s = 0; s < options_.substeps; ++s) {
         stepper_->rk.do_step(std::ref(*this), state_, time_, h);

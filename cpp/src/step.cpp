@@ -77,7 +77,11 @@ RealtimeStep::RealtimeStep(std::shared_ptr<Simulation> simulation, StepOptions o
     options_.validate();
     const SelfMotionLimits& m = options_.self_motion;
     bounds_active_ = std::isfinite(m.joint_speed) || std::isfinite(m.link_speed) || std::isfinite(m.joint_acceleration);
-    share_start_ = simulation_->controller()->model() == simulation_->model();
+    const NullSpaceController& controller = *simulation_->controller();
+    share_start_ = controller.model() == simulation_->model();
+    // The controller's tool level is this step's tool task space when it damps Lambda alike.
+    share_tool_inverse_ = share_start_ && dynamic_cast<const ToolTask*>(controller.tasks().front().get()) &&
+                          controller.singular_threshold() == lambda_.threshold();
     start_link_positions_.assign(static_cast<std::size_t>(data_.n_chain), KDL::Vector::Zero());
     start_joint_axes_.assign(static_cast<std::size_t>(data_.n_chain), KDL::Twist::Zero());
 }
@@ -188,15 +192,17 @@ bool RealtimeStep::pose_from_input(const Eigen::Vector3d& position, const Eigen:
 
 Data& RealtimeStep::workspace() noexcept { return share_start_ ? simulation_->workspace() : data_; }
 
-void RealtimeStep::tool_task_space(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+const Eigen::MatrixXd& RealtimeStep::tool_task_space(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+    if (share_tool_inverse_) return *simulation_->controller()->compute_tool_inverse(data, q);
     compute_mass_matrix(*simulation_->model(), data, q);  // and the kinematics, unless data holds them at q
     internal::task_inverse(data.mass_inverse, data.jacobian, data.minv_jt, data.lambda_inv, lambda_, j_bar_);
+    return j_bar_;
 }
 
-void RealtimeStep::remember_start(const Data& data) noexcept {
+void RealtimeStep::remember_start(const Data& data, const Eigen::MatrixXd& j_bar) noexcept {
     nullspace_.setZero();
     nullspace_.diagonal().setOnes();
-    internal::remove_from_nullspace(data.jacobian, j_bar_, nullspace_);
+    internal::remove_from_nullspace(data.jacobian, j_bar, nullspace_);
     for (int k = 0; k < data.n_chain; ++k) {
         start_link_positions_[k] = data.body_frames[k].p;
         start_joint_axes_[k] = data.joint_axes[k];
@@ -216,8 +222,7 @@ bool RealtimeStep::project(const KDL::Frame& pose) noexcept {
         if (position_error_ < options_.projection_tolerance && rotation_error_ < options_.projection_tolerance)
             return true;
         if (iteration == options_.projection_iterations) break;
-        tool_task_space(work, state.head(n_));
-        correction_.noalias() = j_bar_.lazyProduct(error_);
+        correction_.noalias() = tool_task_space(work, state.head(n_)).lazyProduct(error_);
         state.head(n_) += correction_;
     }
     // Not converged to the tolerance: acceptable while still within the resync tolerance.
@@ -270,10 +275,10 @@ StepStatus RealtimeStep::step(const Eigen::Vector3d& position, const Eigen::Vect
     };
     // Give the simulated tool the hand's velocity, changing nothing in the null space.
     Data& start = workspace();
-    tool_task_space(start, state.head(n_));
+    const Eigen::MatrixXd& j_bar = tool_task_space(start, state.head(n_));
     error_ = tool_twist_ - start.jacobian.lazyProduct(state.tail(n_));
-    state.tail(n_).noalias() += j_bar_.lazyProduct(error_);
-    if (bounds_active_) remember_start(start);
+    state.tail(n_).noalias() += j_bar.lazyProduct(error_);
+    if (bounds_active_) remember_start(start, j_bar);
     simulation_->step();
     if (!state.allFinite()) return restore(StepStatus::simulation_diverged);
     if (!project(pose_)) return restore(StepStatus::projection_failed);
@@ -288,8 +293,7 @@ StepStatus RealtimeStep::step(const Eigen::Vector3d& position, const Eigen::Vect
         state = saved_state_;
         self_motion_.setZero();
         self_motion_link_speed_ = 0.0;
-        tool_task_space(start, state.head(n_));
-        state.tail(n_).noalias() = j_bar_.lazyProduct(tool_twist_);
+        state.tail(n_).noalias() = tool_task_space(start, state.head(n_)).lazyProduct(tool_twist_);
         if (!project(pose_) || !within_limits(state.head(n_))) {
             state = saved_state_;
             state.tail(n_).setZero();

@@ -2,6 +2,11 @@
 #include "check.hpp"
 #include "fixtures.hpp"
 
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 using namespace natmotion;
@@ -224,6 +229,51 @@ TEST_CASE("Sentis saturation (20): |w_des| <= w_max and F_p = -kd (qd - v w_des)
     gradient *= 1e-3;  // |w_des| = 0.1146: not saturated
     sentis_force(gains, gradient, qd, f);
     CHECK((f + gains.kp * gradient).norm() < 1e-15);
+}
+
+TEST_CASE("a controller of another model: the plant moves by its own A and b + g under the controller's torque") {
+    // The controller's model has every link 20 % heavier than the plant's (a payload estimate off, say).
+    auto plant = fixtures::lwr();
+    std::ifstream file(fixtures::lwr_path());
+    std::ostringstream text;
+    text << file.rdbuf();
+    std::string urdf = text.str();
+    const std::string key = "<mass value=\"";
+    for (std::size_t at = urdf.find(key); at != std::string::npos; at = urdf.find(key, at + 1)) {
+        const std::size_t begin = at + key.size(), end = urdf.find('"', begin);
+        urdf.replace(begin, end - begin, std::to_string(1.2 * std::stod(urdf.substr(begin, end - begin))));
+    }
+    auto estimate = load_urdf_string(urdf);
+    const int n = plant->dof();
+    const Eigen::VectorXd target = Eigen::VectorXd::Constant(n, 0.2);
+    auto controller = NullSpaceController::two_task(estimate, std::make_shared<FixedPostureStrategy>(target));
+    auto reference = NullSpaceController::two_task(estimate, std::make_shared<FixedPostureStrategy>(target));
+    Simulation simulation(plant, controller);
+    Data plant_data(plant), estimate_data(estimate);
+    std::mt19937 rng(21);
+    double worst = 0.0, difference = 0.0;
+    for (int trial = 0; trial < 20; ++trial) {
+        const Eigen::VectorXd q = fixtures::random_configuration(*plant, rng);
+        const Eigen::VectorXd qd = random_velocity(n, rng, 0.5);
+        Eigen::VectorXd x(2 * n), dxdt(2 * n);
+        x << q, qd;
+        simulation(x, dxdt, 0.0);
+        reference->compute(estimate_data, q, qd);  // the controller's torque from its own model
+        compute_mass_matrix(*plant, plant_data, q);
+        compute_bias_torque(*plant, plant_data, q, qd);
+        const Eigen::VectorXd expected =
+            plant_data.mass_matrix.llt().solve(reference->torque() - plant_data.bias_torque);
+        worst = std::max(worst, (dxdt.tail(n) - expected).norm() / expected.norm());
+        // The same torque on the estimate's own dynamics accelerates differently: the test can tell them apart.
+        compute_mass_matrix(*estimate, estimate_data, q);
+        const Eigen::VectorXd on_estimate =
+            estimate_data.mass_matrix.llt().solve(reference->torque() - estimate_data.bias_torque);
+        difference = std::max(difference, (on_estimate - expected).norm() / expected.norm());
+    }
+    std::printf("  worst relative |qdd - A_plant^-1 (tau - b - g)_plant| = %.2e (the estimate's own: %.2e off)\n",
+                worst, difference);
+    CHECK(worst < 1e-10);
+    CHECK(difference > 1e-3);
 }
 
 TEST_MAIN()

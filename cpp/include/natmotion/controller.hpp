@@ -137,6 +137,14 @@ public:
     void compute(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                  bool with_bias = true) noexcept;
 
+    //! J_bar = A^-1 J^T Lambda of the first task at q, when it is a ToolTask (null otherwise), computed in `data`
+    //! (kinematics and A there unless it holds them at q) exactly as compute() forms it; the next compute() at
+    //! the same q in the same data reuses it (RealtimeStep's velocity setting, then the step's first stage).
+    //! Real-time safe.
+    const Eigen::MatrixXd* compute_tool_inverse(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+    //! Eigenvalue of each task's Lambda^-1 below which its Lambda is damped.
+    double singular_threshold() const { return levels_.front().lambda.threshold(); }
+
     //! True when Gamma = b + g + (terms without b + g): the tasks are [ToolTask, PostureTask], whose b + g
     //! shares J^T J_bar^T (b + g) + N^T (b + g) add up to b + g exactly.
     bool compensates_bias() const;
@@ -164,7 +172,14 @@ private:
     };
     std::shared_ptr<const RobotModel> model_;
     std::vector<std::shared_ptr<Task>> tasks_;
+    //! The first level's J and inverse at (first_level_data_, first_level_q_), for a ToolTask first task: they
+    //! depend on q alone (A and J at q), so compute() and compute_tool_inverse() at that q skip them.
+    void first_level_inverse(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+
     std::vector<Level> levels_;
+    bool first_task_is_tool_ = false;
+    const Data* first_level_data_ = nullptr;
+    Eigen::VectorXd first_level_q_;
     Eigen::MatrixXd nullspace_;
     Eigen::VectorXd q_, qd_;
     Eigen::VectorXd torque_;

@@ -24,6 +24,8 @@ struct SimulationOptions {
 
 class Simulation {
 public:
+    //! model: the simulated arm (the plant). The controller may hold another model of it (an estimate): it then
+    //! computes its torque from its own model, and the plant moves by its own A, b + g and J.
     //! friction: joint friction of the simulated arm (none by default). Throws std::invalid_argument.
     Simulation(std::shared_ptr<const RobotModel> model, std::shared_ptr<NullSpaceController> controller,
                std::shared_ptr<const FrictionModel> friction = nullptr, SimulationOptions options = {});
@@ -47,7 +49,7 @@ public:
     const SimulationOptions& options() const { return options_; }
     const std::shared_ptr<NullSpaceController>& controller() const { return controller_; }
     const std::shared_ptr<const RobotModel>& model() const { return model_; }
-    //! Dynamics and controller quantities at the last evaluated stage.
+    //! The plant's dynamics at the last evaluated stage (and the controller's quantities when it shares the model).
     const Data& data() const { return data_; }
     //! The same Data, writable: the real-time step computes the start-of-step kinematics and A in it,
     //! so that the first stage (at the same q, same model) finds them there instead of recomputing.
@@ -66,6 +68,8 @@ private:
     SimulationOptions options_;
     int n_;
     Data data_;
+    //! The controller's own workspace when its model is not the plant's (null when it is).
+    std::unique_ptr<Data> controller_data_;
     Eigen::VectorXd state_;
     Eigen::VectorXd torque_;
     Eigen::Matrix<double, 6, 1> tool_wrench_ = Eigen::Matrix<double, 6, 1>::Zero();

@@ -129,10 +129,11 @@ private:
     //! Where the step's kinematics and tool task space are computed: the simulation's Data when the controller
     //! evaluates the simulation's own model (share_start_; its first stage reuses them), else data_.
     Data& workspace() noexcept;
-    //! J and J_bar = A^-1 J^T Lambda of the tool at q -> data.jacobian, j_bar_.
-    void tool_task_space(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+    //! J of the tool at q -> data.jacobian; returns J_bar = A^-1 J^T Lambda (the controller's tool level when
+    //! share_tool_inverse_, else j_bar_).
+    const Eigen::MatrixXd& tool_task_space(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
     //! N = I - J_bar J, link origins and joint axes at the step's start (data at the start q), for bound_self_motion.
-    void remember_start(const Data& data) noexcept;
+    void remember_start(const Data& data, const Eigen::MatrixXd& j_bar) noexcept;
     void start_from(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
     bool within_limits(const Eigen::Ref<const Eigen::VectorXd>& q) const noexcept;
     //! Largest speed of a link frame origin at the step's start for joint velocity v, in [m/s].
@@ -149,6 +150,9 @@ private:
     //! The controller evaluates the simulation's own model: the step's kinematics and tool task space are then
     //! computed in the simulation's Data (Simulation::workspace), where the first stage reuses them.
     bool share_start_ = false;
+    //! ... and its first task is the tool, with this step's damping of Lambda: the step's J_bar at the start q is
+    //! the controller's (NullSpaceController::compute_tool_inverse), which the first stage then reuses.
+    bool share_tool_inverse_ = false;
     std::vector<KDL::Vector> start_link_positions_;  // body frame origins at the step's start, base frame
     std::vector<KDL::Twist> start_joint_axes_;       // joint twists S_j at the step's start
     DampedInverse lambda_;

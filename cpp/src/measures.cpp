@@ -241,8 +241,7 @@ double Measure::evaluate(const RobotModel& model, Data& data, const Eigen::Ref<c
     compute_mass_matrix(model, data, q);  // and the kinematics, unless data holds both at q already
     compute_operational_blocks(data, needs_linear_, needs_angular_, false);
     // Reverse mode: the terms add their adjoints dc/d Lambda_b^-1 and dc/d J_bar_b (weighted), which
-    // pull_back_block turns into dc/dA and dc/dJ once; then dc/dq_k = <dA/dq_k, dc/dA> + <dJ/dq_k, dc/dJ>,
-    // contracted by add_contracted_derivatives without forming dA/dq_k and dJ/dq_k.
+    // pull_back_block turns into dc/dA and dc/dJ once; then dc/dq_k = <dA/dq_k, dc/dA> + <dJ/dq_k, dc/dJ>.
     if (gradient) {
         gradient->setZero();
         data.adjoint_lambda_v_inv.setZero();
@@ -284,11 +283,15 @@ double Measure::evaluate(const RobotModel& model, Data& data, const Eigen::Ref<c
         total += factor * value;
     }
     if (gradient && (needs_linear_ || needs_angular_)) {
+        compute_derivatives(model, data, q);
         data.adjoint_mass.setZero();
         data.adjoint_jacobian.setZero();
         if (needs_linear_) pull_back_block(data, 0, data.lambda_v, data.adjoint_lambda_v_inv, data.adjoint_jv_bar);
         if (needs_angular_) pull_back_block(data, 3, data.lambda_w, data.adjoint_lambda_w_inv, data.adjoint_jw_bar);
-        add_contracted_derivatives(model, data, q, data.adjoint_mass, data.adjoint_jacobian, *gradient);
+        for (int k = 0; k < data.n; ++k) {
+            (*gradient)[k] += data.dmass_dq[k].cwiseProduct(data.adjoint_mass).sum() +
+                              data.djacobian_dq[k].cwiseProduct(data.adjoint_jacobian).sum();
+        }
     }
     return total;
 }

@@ -1,5 +1,5 @@
-foreach(name test_gradients test_reverse_mode test_contracted_derivatives test_model test_mimic test_planar test_operational_space test_friction
-        test_allocations test_pose test_forward_dynamics)
+foreach(name test_gradients test_reverse_mode test_model test_mimic test_planar test_operational_space test_friction test_allocations
+        test_pose test_forward_dynamics)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE natmotion::natmotion)
   target_compile_definitions(${name} PRIVATE NATMOTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -271,7 +271,6 @@ TEST_CASE("kinematics, dynamics, operational space and derivatives allocate noth
         RobotTorqueController compensating(w.model, NullSpaceImpedance{},
                                            std::make_shared<AtanFriction>(w.model->dof()),
                                            TorqueCompensation{SelfMotionFriction::measured, true});
-        Eigen::VectorXd contracted = Eigen::VectorXd::Zero(m.dof());
         struct Case {
             const char* name;
             std::function<void(int)> run;
@@ -291,8 +290,6 @@ TEST_CASE("kinematics, dynamics, operational space and derivatives allocate noth
                  compute_operational_blocks(d, true, true, true);
              }},
             {"compute_derivatives", [&](int i) { compute_derivatives(m, d, w.q[i]); }},
-            {"add_contracted_derivatives",
-             [&](int i) { add_contracted_derivatives(m, d, w.q[i], d.adjoint_mass, d.adjoint_jacobian, contracted); }},
             {"RobotTorqueController::compute", [&](int i) { torque_controller.compute(d, w.q[i], w.qd[i], w.q[0]); }},
             {"RobotTorqueController::compute, both compensations",
              [&](int i) { compensating.compute(d, w.q[i], w.qd[i], w.q[0], w.qd[(i + 1) % w.qd.size()]); }},

@@ -2,10 +2,9 @@
 //! The posture measures of docs/method.md, eqs. (8)-(18), plus a joint-limit barrier, and their exact
 //! gradients with respect to q, in reverse mode: the terms' adjoints dc/d Lambda_b^-1 and dc/d J_bar_b
 //! are summed and pulled back once through J_bar = X Lambda, Lambda^-1 = J_b X and X = A^-1 J_b^T to
-//! dc/dA and dc/dJ, then dc/dq_k = <dA/dq_k, dc/dA> + <dJ/dq_k, dc/dJ> (Frobenius products, contracted
-//! by derivatives.hpp's add_contracted_derivatives without forming dA/dq_k and dJ/dq_k).
-//! compute_operational_space_derivatives is the forward-mode counterpart (every d Lambda_b^-1/dq_k and
-//! d J_bar_b/dq_k, from compute_derivatives' dA/dq_k and dJ/dq_k), kept as a public reference.
+//! dc/dA and dc/dJ, then dc/dq_k = <dA/dq_k, dc/dA> + <dJ/dq_k, dc/dJ> (Frobenius products, dA/dq_k
+//! and dJ/dq_k from derivatives.hpp). compute_operational_space_derivatives is the forward-mode
+//! counterpart (every d Lambda_b^-1/dq_k and d J_bar_b/dq_k), kept as a public reference.
 //!
 //! A Measure is a weighted sum of terms, c = sum_t weight_t * value_t / scale_t. Every measure is
 //! to be minimised. Term values (SI units):
@@ -198,9 +197,7 @@ public:
                  double* term_values = nullptr) const noexcept;
 
     //! c(q) and its gradient dc/dq (model.dof() entries), in reverse mode (see the top of this file);
-    //! also leaves dc/dA and dc/dJ in data.adjoint_mass, data.adjoint_jacobian unless no term uses a block.
-    //! It does not form dA/dq_k and dJ/dq_k: data.dmass_dq and data.djacobian_dq hold them only after
-    //! compute_derivatives.
+    //! also leaves dA/dq_k and dJ/dq_k (compute_derivatives) in data unless no term uses a block.
     //! Real-time safe.
     double value_and_gradient(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                               Eigen::Ref<Eigen::VectorXd> gradient, double* term_values = nullptr) const noexcept;

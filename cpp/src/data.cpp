@@ -2,6 +2,8 @@
 
 #include "natmotion/operational_space.hpp"
 
+#include <cmath>
+
 namespace natmotion {
 
 namespace {
@@ -92,7 +94,18 @@ Data::Data(std::shared_ptr<const RobotModel> model_in)
         c.origin = Eigen::Vector3d(origin.x(), origin.y(), origin.z());
         const KDL::Frame tip = segment.pose(0.0);
         c.tip_rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(tip.M.data);
-        c.tip_position = Eigen::Vector3d(tip.p.x(), tip.p.y(), tip.p.z());
+        c.tip_rotated = c.tip_rotation != Eigen::Matrix3d::Identity();
+        c.body_axis = c.tip_rotation.transpose() * c.axis;
+        c.body_axis_index = -1;
+        for (int i = 0; i < 3; ++i) {
+            const bool others_zero = c.body_axis[(i + 1) % 3] == 0.0 && c.body_axis[(i + 2) % 3] == 0.0;
+            if (others_zero && std::abs(c.body_axis[i]) == 1.0) {
+                c.body_axis_index = i;
+                c.body_axis_sign = c.body_axis[i];
+            }
+        }
+        c.tip_offset = c.tip_rotation.transpose() * (Eigen::Vector3d(tip.p.x(), tip.p.y(), tip.p.z()) - c.origin);
+        c.tip_at_origin = c.tip_offset.isZero(0.0);
         c.prismatic = joint.getType() >= KDL::Joint::TransAxis && joint.getType() <= KDL::Joint::TransZ;
         c.inertia = SpatialInertia::from_kdl(segment.getInertia());
     }

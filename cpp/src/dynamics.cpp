@@ -5,8 +5,6 @@
 
 #include <cmath>
 
-#include <kdl/chainfksolverpos_recursive.hpp>
-
 namespace natmotion {
 
 namespace {
@@ -32,69 +30,114 @@ Vector6d cross_force(const Vector6d& v, const Vector6d& f) {
     return r;
 }
 
-//! The 6x6 spatial inertia [[m 1, -[h]x], [[h]x, I_o]] of a rigid body (mass m, first moment h = m c,
-//! rotational inertia I_o about the reference point), acting on [linear; angular] motions.
-void spatial_inertia(const KDL::RigidBodyInertia& body, Matrix6d& out) {
-    const double m = body.getMass();
-    const KDL::Vector h = body.getCOG() * m;
-    const KDL::RotationalInertia rotational = body.getRotationalInertia();
-    Eigen::Matrix3d hx;
-    hx << 0.0, -h.z(), h.y(), h.z(), 0.0, -h.x(), -h.y(), h.x(), 0.0;
-    out.topLeftCorner<3, 3>() = m * Eigen::Matrix3d::Identity();
-    out.topRightCorner<3, 3>() = -hx;
-    out.bottomLeftCorner<3, 3>() = hx;
-    out.bottomRightCorner<3, 3>() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotational.data);
+using RowMatrix3d = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+
+//! The base frame: the first joint's parent.
+const KDL::Frame kBaseFrame = KDL::Frame::Identity();
+
+//! Rodrigues' formula R(a, q) = c 1 + s [a]x + (1 - c) a a^T for a unit axis a, c = cos q, s = sin q.
+Eigen::Matrix3d axis_rotation(const Eigen::Vector3d& a, double c, double s) {
+    Eigen::Matrix3d r = (1.0 - c) * a * a.transpose();
+    r.diagonal().array() += c;
+    r(0, 1) -= s * a.z();
+    r(1, 0) += s * a.z();
+    r(0, 2) += s * a.y();
+    r(2, 0) -= s * a.y();
+    r(1, 2) -= s * a.x();
+    r(2, 1) += s * a.x();
+    return r;
 }
+
+//! Body k's inertia in the base frame at compute_kinematics' pose. The inertias are `model`'s: another
+//! model than data's may share its kinematics (a plant and its controller); data's own are cached.
+void body_inertia_in_base(const RobotModel& model, const Data& data, int k, SpatialInertia& out) {
+    if (&model == data.model.get()) {
+        data.chain_joints[k].inertia.transform_into(data.body_frames[k], out);
+    } else {
+        SpatialInertia::from_kdl(model.chain.getSegment(k).getInertia()).transform_into(data.body_frames[k], out);
+    }
+}
+
+//! About the coordinate axis b = +-e_I only the other two columns change: with J, K cyclic after I,
+//! a R(e_I, q) = [.., c a_J + s a_K, c a_K - s a_J] (signed_s = b_I sin q); the joint axis a b is +-a_I.
+template <int I, typename Rotation>
+void rotate_about_coordinate_axis(const Rotation& a, double c, double signed_s, double sign,
+                                  Eigen::Map<RowMatrix3d>& out, Eigen::Map<Eigen::Vector3d>& axis) {
+    constexpr int J = (I + 1) % 3, K = (I + 2) % 3;
+    out.col(I) = a.col(I);
+    out.col(J) = c * a.col(J) + signed_s * a.col(K);
+    out.col(K) = c * a.col(K) - signed_s * a.col(J);
+    axis = sign * a.col(I);
+}
+
+//! out = a R(b, q) and axis = a b for the joint's body axis b (Data::ChainJoint), c = cos q, s = sin q.
+template <typename Rotation>
+void rotate_about_body_axis(const Rotation& a, const Data::ChainJoint& joint, double c, double s,
+                            Eigen::Map<RowMatrix3d>& out, Eigen::Map<Eigen::Vector3d>& axis) {
+    const double sign = joint.body_axis_sign;
+    switch (joint.body_axis_index) {
+        case 0: rotate_about_coordinate_axis<0>(a, c, sign * s, sign, out, axis); return;
+        case 1: rotate_about_coordinate_axis<1>(a, c, sign * s, sign, out, axis); return;
+        case 2: rotate_about_coordinate_axis<2>(a, c, sign * s, sign, out, axis); return;
+        default: out.noalias() = a * axis_rotation(joint.body_axis, c, s); axis.noalias() = a * joint.body_axis;
+    }
+}
+
+//! Every entry finite: x * 0 is 0 for a finite x and NaN for an infinite or NaN one, and a sum of zeros
+//! is exactly 0 (a vectorised sum; Eigen's allFinite compares entry by entry, about 8x the instructions).
+bool all_finite(const Eigen::MatrixXd& m) { return (m.array() * 0.0).sum() == 0.0; }
 }  // namespace
 
 void compute_kinematics(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
     data.q = q;
     expand_configuration(model, q, data.q_chain);
     const Eigen::VectorXd& q_chain = data.q_chain;
-    // The running body frame [rotation, position] in fixed-size Eigen; KDL's per-call Frame products cost more.
-    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+    // Each body frame [W, x] from its parent's [W', x'] in place in body_frames (Data::ChainJoint).
+    const KDL::Frame* parent = &kBaseFrame;
     for (int k = 0; k < data.n_chain; ++k) {
         const Data::ChainJoint& joint = data.chain_joints[k];
-        const Eigen::Vector3d axis = rotation * joint.axis;
-        const KDL::Vector axis_base(axis.x(), axis.y(), axis.z());
-        if (joint.prismatic) {
-            data.joint_axes[k] = KDL::Twist(axis_base, KDL::Vector::Zero());
-            position.noalias() += rotation * (joint.tip_position + joint.axis * q_chain[k]);
-            rotation = rotation * joint.tip_rotation;
-        } else {
-            const Eigen::Vector3d origin = rotation * joint.origin + position;
-            data.joint_axes[k] = KDL::Twist(KDL::Vector(origin.x(), origin.y(), origin.z()) * axis_base, axis_base);
-            // Rodrigues: R = cos 1 + sin [a]x + (1 - cos) a a^T, about the axis through `origin`.
-            const double s = std::sin(q_chain[k]), c = std::cos(q_chain[k]);
-            const Eigen::Vector3d& a = joint.axis;
-            Eigen::Matrix3d r = (1.0 - c) * a * a.transpose();
-            r.diagonal().array() += c;
-            r(0, 1) -= s * a.z();
-            r(1, 0) += s * a.z();
-            r(0, 2) += s * a.y();
-            r(2, 0) -= s * a.y();
-            r(1, 2) -= s * a.x();
-            r(2, 1) += s * a.x();
-            const Eigen::Matrix3d turned = rotation * r;
-            position = origin + turned * (joint.tip_position - joint.origin);
-            rotation.noalias() = turned * joint.tip_rotation;
-        }
         KDL::Frame& frame = data.body_frames[k];
-        Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(frame.M.data) = rotation;
-        frame.p = KDL::Vector(position.x(), position.y(), position.z());
+        const Eigen::Map<const RowMatrix3d> parent_rotation(parent->M.data);
+        const Eigen::Map<const Eigen::Vector3d> parent_position(parent->p.data);
+        Eigen::Map<RowMatrix3d> rotation(frame.M.data);
+        Eigen::Map<Eigen::Vector3d> position(frame.p.data);
+        // The joint's unit twist at the base origin: [o x w; w] (revolute) or [w; 0] (prismatic).
+        KDL::Twist& twist = data.joint_axes[k];
+        Eigen::Map<Eigen::Vector3d> linear(twist.vel.data), angular(twist.rot.data);
+        const Eigen::Vector3d origin = parent_position + parent_rotation * joint.origin;
+        position = origin;
+        if (joint.prismatic) {
+            linear.noalias() = parent_rotation * joint.axis;
+            angular.setZero();
+            position += linear * q_chain[k];
+            if (joint.tip_rotated) {
+                rotation.noalias() = parent_rotation * joint.tip_rotation;
+            } else {
+                rotation = parent_rotation;
+            }
+        } else {
+            const double s = std::sin(q_chain[k]), c = std::cos(q_chain[k]);
+            if (joint.tip_rotated) {
+                const Eigen::Matrix3d tipped = parent_rotation * joint.tip_rotation;
+                rotate_about_body_axis(tipped, joint, c, s, rotation, angular);
+            } else {
+                rotate_about_body_axis(parent_rotation, joint, c, s, rotation, angular);
+            }
+            linear = origin.cross(angular);
+        }
+        if (!joint.tip_at_origin) position.noalias() += rotation * joint.tip_offset;
+        parent = &frame;
     }
-    const KDL::Frame& frame = data.n_chain > 0 ? data.body_frames[data.n_chain - 1] : KDL::Frame::Identity();
+    const KDL::Frame& frame = *parent;
     data.tool_pose = frame;
     data.has_kinematics = true;
     Matrix6Xd& jacobian = model.coupled ? data.chain_jacobian : data.jacobian;
+    const Eigen::Map<const Eigen::Vector3d> tool_position(frame.p.data);
     for (int i = 0; i < data.n_chain; ++i) {
-        const KDL::Twist& s = data.joint_axes[i];
-        const KDL::Vector linear = s.vel + s.rot * frame.p;
-        for (int r = 0; r < 3; ++r) {
-            jacobian(r, i) = linear[r];
-            jacobian(r + 3, i) = s.rot[r];
-        }
+        const KDL::Twist& twist = data.joint_axes[i];
+        const Eigen::Map<const Eigen::Vector3d> linear(twist.vel.data), angular(twist.rot.data);
+        jacobian.col(i).head<3>() = linear + angular.cross(tool_position);
+        jacobian.col(i).tail<3>() = angular;
     }
     if (model.coupled) {
         data.jacobian.setZero();
@@ -110,13 +153,7 @@ void compute_mass_matrix(const RobotModel& model, Data& data, const Eigen::Ref<c
     if (kinematics_current && data.has_mass_matrix && data.mass_model == &model && data.mass_q == q) return;
     if (!kinematics_current) compute_kinematics(model, data, q);
     Eigen::MatrixXd& mass = model.coupled ? data.chain_mass_matrix : data.mass_matrix;
-    // The inertias of `model` (another model than data's may share its kinematics: a plant and its controller).
-    const bool own_model = &model == data.model.get();
-    for (int k = 0; k < n; ++k) {
-        const SpatialInertia body =
-            own_model ? data.chain_joints[k].inertia : SpatialInertia::from_kdl(model.chain.getSegment(k).getInertia());
-        body.transform_into(data.body_frames[k], data.composite[k]);
-    }
+    for (int k = 0; k < n; ++k) body_inertia_in_base(model, data, k, data.composite[k]);
     for (int k = n - 2; k >= 0; --k) data.composite[k] += data.composite[k + 1];
     // C_i is symmetric, so for j <= i A_ij = S_i . C_i S_j = S_j . (C_i S_i): one spatial force per joint.
     for (int i = 0; i < n; ++i) {
@@ -132,7 +169,7 @@ void compute_mass_matrix(const RobotModel& model, Data& data, const Eigen::Ref<c
         add_contracted_matrix(model, 1.0, data.chain_mass_matrix, data.mass_matrix);
     }
     data.mass_matrix_invertible =
-        data.mass_matrix.allFinite() && cholesky_inverse(data.mass_matrix, data.mass_factor, data.mass_inverse);
+        all_finite(data.mass_matrix) && cholesky_inverse(data.mass_matrix, data.mass_factor, data.mass_inverse);
     if (!data.mass_matrix_invertible) data.mass_inverse.setZero();  // no acceleration from any torque, rather than NaN
     data.mass_q = q;
     data.mass_model = &model;
@@ -188,12 +225,14 @@ void compute_forward_dynamics(const RobotModel& model, Data& data, const Eigen::
     const int n = data.n;
     if (!data.has_kinematics || data.q != q) compute_kinematics(model, data, q);
     Vector6d velocity = Vector6d::Zero();
+    SpatialInertia body;
     for (int i = 0; i < n; ++i) {
         const Vector6d joint_velocity = to_vector(data.joint_axes[i]) * qd[i];
         data.velocity_product[i] = cross_motion(velocity, joint_velocity);
         velocity += joint_velocity;
         Matrix6d& inertia = data.articulated_inertia[i];
-        spatial_inertia(data.body_frames[i] * model.chain.getSegment(i).getInertia(), inertia);
+        body_inertia_in_base(model, data, i, body);
+        body.to_matrix(inertia);
         data.articulated_bias[i] = cross_force(velocity, inertia * velocity);
     }
     bool valid = true;

@@ -6,6 +6,8 @@
 #include <random>
 #include <string>
 
+#include <Eigen/Cholesky>
+#include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/jntspaceinertiamatrix.hpp>
 
 #include "check.hpp"
@@ -106,6 +108,61 @@ double relative_error(const Eigen::VectorXd& value, const Eigen::VectorXd& refer
 }
 
 }  // namespace
+
+TEST_CASE("compute_kinematics and compute_mass_matrix equal KDL's body frames, J and A on three robots") {
+    // The general arm's tilted axes and rotated joint origins take the general Rodrigues path, the
+    // LWR's and the 2R arm's coordinate axes the two-column one (Data::ChainJoint); a second model
+    // with another mass on the same chain takes the inertias from its own segments.
+    std::mt19937 rng(7);
+    std::string heavier_arm = kGeneralArm;
+    const std::string l2_mass = "<mass value=\"2.0\"/>";
+    heavier_arm.replace(heavier_arm.find(l2_mass), l2_mass.size(), "<mass value=\"2.7\"/>");
+    const auto heavier = load_urdf_string(heavier_arm);
+    for (const Robot& robot : robots()) {
+        const RobotModel& m = *robot.model;
+        Data d(robot.model);
+        KDL::ChainFkSolverPos_recursive pose_solver(d.chain);
+        KDL::Frame reference_frame;
+        double worst_frame = 0.0, worst_j = 0.0, worst_a = 0.0;
+        for (int s = 0; s < kStates; ++s) {
+            const Eigen::VectorXd q = bounded_configuration(m, rng);
+            compute_mass_matrix(m, d, q);
+            d.kdl_q.data = q;
+            for (int k = 0; k < m.chain_dof(); ++k) {
+                pose_solver.JntToCart(d.kdl_q, reference_frame, k + 1);
+                const KDL::Twist difference = KDL::diff(reference_frame, d.body_frames[k]);
+                worst_frame = std::max({worst_frame, difference.vel.Norm(), difference.rot.Norm()});
+            }
+            d.jacobian_solver.JntToJac(d.kdl_q, d.kdl_jacobian);
+            worst_j = std::max(worst_j, (d.jacobian - d.kdl_jacobian.data).norm() / d.kdl_jacobian.data.norm());
+            d.dynamics_solver.JntToMass(d.kdl_q, d.kdl_mass);
+            worst_a = std::max(worst_a, (d.mass_matrix - d.kdl_mass.data).norm() / d.kdl_mass.data.norm());
+        }
+        std::printf("  %-14s worst |frame - KDL| %.2e, relative |J - J_kdl| %.2e, |A - A_kdl| %.2e\n", robot.name,
+                    worst_frame, worst_j, worst_a);
+        CHECK_MSG(worst_frame <= 1e-14, robot.name);
+        CHECK_MSG(worst_j <= 1e-14, robot.name);
+        CHECK_MSG(worst_a <= 1e-13, robot.name);
+    }
+    Data d(load_urdf_string(kGeneralArm)), reference(heavier);
+    double worst = 0.0, smallest_change = 1.0;
+    for (int s = 0; s < kStates; ++s) {
+        const Eigen::VectorXd q = bounded_configuration(*heavier, rng);
+        compute_mass_matrix(*heavier, d, q);
+        reference.kdl_q.data = q;
+        reference.dynamics_solver.JntToMass(reference.kdl_q, reference.kdl_mass);
+        worst = std::max(worst, (d.mass_matrix - reference.kdl_mass.data).norm() / reference.kdl_mass.data.norm());
+        d.kdl_q.data = q;
+        d.dynamics_solver.JntToMass(d.kdl_q, d.kdl_mass);  // the lighter arm of d's own model
+        smallest_change = std::min(smallest_change, (d.mass_matrix - d.kdl_mass.data).norm() / d.kdl_mass.data.norm());
+    }
+    std::printf(
+        "  another model's inertias on the general arm's Data: worst relative |A - A_kdl| %.2e "
+        "(%.2e from data's own)\n",
+        worst, smallest_change);
+    CHECK(worst <= 1e-13);
+    CHECK(smallest_change > 1e-3);
+}
 
 TEST_CASE("compute_forward_dynamics equals KDL's A^-1 (tau - b - g) to 1e-10 relative on three robots") {
     std::mt19937 rng(2026);

@@ -1,6 +1,8 @@
 // The 1 ms real-time step (Fig. 7): tracking of a moving tool, holding a pose for 10 s, bad input.
 #include <limits>
 
+#include <Eigen/Cholesky>
+
 #include "check.hpp"
 #include "fixtures.hpp"
 

@@ -5,7 +5,6 @@
 #include <memory>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
@@ -37,15 +36,23 @@ struct Data {
     int n;        //!< model->dof(): the coordinates q, and every result below unless marked "chain"
     int n_chain;  //!< model->chain_dof(): the chain's joints (n unless mimic followers are coupled)
 
-    //! One chain joint's constants, read once from `chain` (compute_kinematics, compute_mass_matrix):
-    //! with [R0, p0] the segment's pose at q = 0, its pose at q is [R R0, R (p0 - origin) + origin]
-    //! (revolute, R = R(axis, q) by Rodrigues' formula) or [R0, p0 + axis q] (prismatic); axis and
-    //! origin in the segment's root frame, as KDL::Joint holds them.
+    //! One chain joint's constants, read once from `chain` (compute_kinematics, compute_mass_matrix,
+    //! compute_forward_dynamics). With a, o the joint's axis and origin and [R0, p0] the segment's pose
+    //! at q = 0 (all in the segment's root frame, as KDL::Joint and KDL::Segment hold them), its pose at
+    //! q is [R R0, R (p0 - o) + o] (revolute, R = R(a, q)) or [R0, p0 + a q] (prismatic). As
+    //! R(a, q) R0 = R0 R(b, q) with b = R0^T a, a body frame [W, x] follows from its parent's [W', x'] as
+    //! W = (W' R0) R(b, q), x = x' + W' o + W e (+ W' a q if prismatic) with e = R0^T (p0 - o): one
+    //! rotation about an axis fixed in the body, two columns mixed when b is a coordinate axis.
     struct ChainJoint {
-        Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();             //!< unit
-        Eigen::Vector3d origin = Eigen::Vector3d::Zero();            //!< in [m]
+        Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();             //!< a, unit
+        Eigen::Vector3d origin = Eigen::Vector3d::Zero();            //!< o, in [m]
         Eigen::Matrix3d tip_rotation = Eigen::Matrix3d::Identity();  //!< R0
-        Eigen::Vector3d tip_position = Eigen::Vector3d::Zero();      //!< p0, in [m]
+        bool tip_rotated = false;                                    //!< R0 != 1 (else W' R0 = W')
+        Eigen::Vector3d body_axis = Eigen::Vector3d::UnitZ();        //!< b = R0^T a, unit
+        int body_axis_index = 2;                                     //!< i if b = +-e_i, else -1
+        double body_axis_sign = 1.0;                                 //!< b_i if b = +-e_i
+        Eigen::Vector3d tip_offset = Eigen::Vector3d::Zero();        //!< e = R0^T (p0 - o), in [m]
+        bool tip_at_origin = true;                                   //!< e = 0 (the body frame at the joint)
         bool prismatic = false;
         SpatialInertia inertia;  //!< the body's inertia in its own (tip) frame
     };

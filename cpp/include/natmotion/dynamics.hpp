@@ -13,7 +13,8 @@ namespace natmotion {
 //! Forward kinematics at q -> data.q, data.body_frames, data.joint_axes, data.tool_pose and
 //! J = [Jv; Jw] of the tool point in the base frame (column i = [v_i + w_i x p; w_i] from the
 //! joint twist S_i = (v_i, w_i) at the base origin), in one pass over the chain's joints
-//! (Data::chain_joints: each segment's pose by Rodrigues' formula about its joint axis).
+//! (Data::chain_joints: each body frame from its parent's by one rotation about the joint axis fixed
+//! in the body, two columns mixed when it is a coordinate axis).
 void compute_kinematics(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
 
 //! A(q) by the composite-rigid-body algorithm, its Cholesky factor and its inverse -> data.mass_matrix,

@@ -15,6 +15,7 @@
 
 #include <memory>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "natmotion/data.hpp"

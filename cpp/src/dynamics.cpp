@@ -74,12 +74,19 @@ void rotate_about_coordinate_axis(const Rotation& a, double c, double signed_s, 
 template <typename Rotation>
 void rotate_about_body_axis(const Rotation& a, const Data::ChainJoint& joint, double c, double s,
                             Eigen::Map<RowMatrix3d>& out, Eigen::Map<Eigen::Vector3d>& axis) {
+    const int i = joint.body_axis_index;
+    if (i < 0) {
+        out.noalias() = a * axis_rotation(joint.body_axis, c, s);
+        axis.noalias() = a * joint.body_axis;
+        return;
+    }
     const double sign = joint.body_axis_sign;
-    switch (joint.body_axis_index) {
-        case 0: rotate_about_coordinate_axis<0>(a, c, sign * s, sign, out, axis); return;
-        case 1: rotate_about_coordinate_axis<1>(a, c, sign * s, sign, out, axis); return;
-        case 2: rotate_about_coordinate_axis<2>(a, c, sign * s, sign, out, axis); return;
-        default: out.noalias() = a * axis_rotation(joint.body_axis, c, s); axis.noalias() = a * joint.body_axis;
+    if (i == 0) {
+        rotate_about_coordinate_axis<0>(a, c, sign * s, sign, out, axis);
+    } else if (i == 1) {
+        rotate_about_coordinate_axis<1>(a, c, sign * s, sign, out, axis);
+    } else {
+        rotate_about_coordinate_axis<2>(a, c, sign * s, sign, out, axis);
     }
 }
 

@@ -1194,7 +1194,9 @@ class Simulation:
     period of dt seconds (substeps integrator steps).
     
     Simulation(robot, controller, friction=None, dt=1e-3, substeps=1)
-    robot: the Robot. controller: a NullSpaceController for robot.dof joints.
+    robot: the simulated Robot (the plant). controller: a NullSpaceController for robot.dof joints; its robot may
+    be another model of the arm (an estimate): the controller then computes its torque from its own model, and
+    the plant moves by the robot's own dynamics.
     friction: joint friction of the simulated arm (a FrictionModel with robot.dof joints), or None.
     dt: control period in [s] (finite, > 0). substeps: integrator steps per period (>= 1).
     The state starts at q = 0, qd = 0, time 0; use reset().

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "internal/task_inverse.hpp"
 #include "natmotion/dynamics.hpp"
 #include "natmotion/pose.hpp"
-#include "internal/task_inverse.hpp"
 #include "validation.hpp"
 
 namespace natmotion {
@@ -138,7 +138,7 @@ void NullSpaceController::first_level_inverse(Data& data, const Eigen::Ref<const
 }
 
 const Eigen::MatrixXd* NullSpaceController::compute_tool_inverse(Data& data,
-                                                                  const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+                                                                 const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
     if (!first_task_is_tool_) return nullptr;
     compute_mass_matrix(*model_, data, q);
     first_level_inverse(data, q);
@@ -187,8 +187,8 @@ void NullSpaceController::compute(Data& data, const Eigen::Ref<const Eigen::Vect
                 }
             }
             if (k < last || task.needs_lambda()) {
-                internal::task_inverse(data.mass_inverse, level.jacobian, level.minv_jt, level.lambda_inv,
-                                       level.lambda, level.jacobian_bar);
+                internal::task_inverse(data.mass_inverse, level.jacobian, level.minv_jt, level.lambda_inv, level.lambda,
+                                       level.jacobian_bar);
             }
         }
         const TaskContext context{model, data, q_, qd_, level.jacobian, level.lambda.inverse(), level.jacobian_bar};

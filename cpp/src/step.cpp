@@ -6,11 +6,11 @@
 #include <string>
 #include <utility>
 
+#include "internal/task_inverse.hpp"
 #include "natmotion/coupling.hpp"
 #include "natmotion/dynamics.hpp"
 #include "natmotion/operational_space.hpp"
 #include "natmotion/pose.hpp"
-#include "internal/task_inverse.hpp"
 #include "validation.hpp"
 
 namespace natmotion {

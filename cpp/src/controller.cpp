@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <typeinfo>
 
 #include "internal/task_inverse.hpp"
 #include "natmotion/dynamics.hpp"
@@ -9,6 +10,8 @@
 #include "validation.hpp"
 
 namespace natmotion {
+
+bool is_tool_task(const Task& task) { return typeid(task) == typeid(ToolTask); }
 
 void ToolTask::jacobian(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>&,
                         Eigen::Ref<Eigen::MatrixXd> jacobian) noexcept {
@@ -98,7 +101,7 @@ NullSpaceController::NullSpaceController(std::shared_ptr<const RobotModel> model
         }
         levels_.emplace_back(task->dimension(), n, singular_threshold);
     }
-    first_task_is_tool_ = dynamic_cast<const ToolTask*>(tasks_.front().get()) != nullptr;
+    first_task_is_tool_ = is_tool_task(*tasks_.front());
     first_level_q_ = Eigen::VectorXd::Zero(n);
     nullspace_ = Eigen::MatrixXd::Identity(n, n);
     q_ = Eigen::VectorXd::Zero(n);
@@ -125,15 +128,16 @@ void NullSpaceController::begin_step(Data& workspace, const Eigen::Ref<const Eig
 }
 
 void NullSpaceController::first_level_inverse(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
-    // A pointer and a q identify the inputs: a Data's A and J at q are those of q (compute_mass_matrix keeps
-    // them for this model), and a ToolTask's Jacobian is data.jacobian.
-    if (first_level_data_ == &data && first_level_q_ == q) return;
+    // The Data, its model and q identify the inputs: A and J at q are those of q (compute_mass_matrix keeps them
+    // for this controller's model), and a ToolTask's Jacobian is data.jacobian.
+    if (first_level_data_ == &data && first_level_data_model_ == data.model.get() && first_level_q_ == q) return;
     Level& level = levels_.front();
     tasks_.front()->jacobian(data, q, level.task_jacobian);
     level.jacobian = level.task_jacobian;
     internal::task_inverse(data.mass_inverse, level.jacobian, level.minv_jt, level.lambda_inv, level.lambda,
                            level.jacobian_bar);
     first_level_data_ = &data;
+    first_level_data_model_ = data.model.get();
     first_level_q_ = q;
 }
 
@@ -163,12 +167,12 @@ void NullSpaceController::compute(Data& data, const Eigen::Ref<const Eigen::Vect
     }
     compute_jacobian_dot_qdot(model, data, qd);
 
-    // Products below are small (n x 6 and n x n): lazyProduct keeps Eigen off its blocked GEMM path,
-    // which costs several times more at these sizes.
     // setZero and a diagonal: Eigen's setIdentity tests every entry for i == j.
     nullspace_.setZero();
     nullspace_.diagonal().setOnes();
     torque_.setZero();
+    // Products below are small (n x 6 and n x n): lazyProduct keeps Eigen off its blocked GEMM path,
+    // which costs several times more at these sizes.
     const std::size_t last = tasks_.size() - 1;
     for (std::size_t k = 0; k < tasks_.size(); ++k) {
         Task& task = *tasks_[k];

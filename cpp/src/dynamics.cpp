@@ -32,9 +32,6 @@ Vector6d cross_force(const Vector6d& v, const Vector6d& f) {
 
 using RowMatrix3d = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 
-//! The base frame: the first joint's parent.
-const KDL::Frame kBaseFrame = KDL::Frame::Identity();
-
 //! Rodrigues' formula R(a, q) = c 1 + s [a]x + (1 - c) a a^T for a unit axis a, c = cos q, s = sin q.
 Eigen::Matrix3d axis_rotation(const Eigen::Vector3d& a, double c, double s) {
     Eigen::Matrix3d r = (1.0 - c) * a * a.transpose();
@@ -100,7 +97,8 @@ void compute_kinematics(const RobotModel& model, Data& data, const Eigen::Ref<co
     expand_configuration(model, q, data.q_chain);
     const Eigen::VectorXd& q_chain = data.q_chain;
     // Each body frame [W, x] from its parent's [W', x'] in place in body_frames (Data::ChainJoint).
-    const KDL::Frame* parent = &kBaseFrame;
+    static const KDL::Frame base = KDL::Frame::Identity();  // the first joint's parent (local: no init order)
+    const KDL::Frame* parent = &base;
     for (int k = 0; k < data.n_chain; ++k) {
         const Data::ChainJoint& joint = data.chain_joints[k];
         KDL::Frame& frame = data.body_frames[k];

@@ -80,7 +80,7 @@ RealtimeStep::RealtimeStep(std::shared_ptr<Simulation> simulation, StepOptions o
     const NullSpaceController& controller = *simulation_->controller();
     share_start_ = controller.model() == simulation_->model();
     // The controller's tool level is this step's tool task space when it damps Lambda alike.
-    share_tool_inverse_ = share_start_ && dynamic_cast<const ToolTask*>(controller.tasks().front().get()) &&
+    share_tool_inverse_ = share_start_ && is_tool_task(*controller.tasks().front()) &&
                           controller.singular_threshold() == lambda_.threshold();
     start_link_positions_.assign(static_cast<std::size_t>(data_.n_chain), KDL::Vector::Zero());
     start_joint_axes_.assign(static_cast<std::size_t>(data_.n_chain), KDL::Twist::Zero());

@@ -466,5 +466,51 @@ TEST_CASE("the controller, every strategy, the simulation and 10,000 real-time s
     }
 }
 
+TEST_CASE("the step's other paths allocate nothing: its own tool inverse, and a controller of another model") {
+    auto model = fixtures::lwr();
+    auto copy = fixtures::lwr();  // the same arm, a second model: the controller gets its own Data
+    const int n = model->dof();
+    Eigen::VectorXd q0(n);
+    q0 << 0.3, -0.6, 0.2, 1.2, -0.4, 0.8, 0.1;
+    Data d(model);
+    compute_kinematics(*model, d, q0);
+    const KDL::Frame start = d.tool_pose;
+    auto strategy_for = [&](const std::shared_ptr<const RobotModel>& m) {
+        Measure measure(*m, {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5)},
+                        std::make_shared<AtanFriction>(n));
+        measure.normalize_at(*m, d, q0);
+        return std::make_shared<ActiveStrategy>(m, measure);
+    };
+    const std::vector<std::shared_ptr<Task> > tasks{std::make_shared<ToolTask>(),
+                                                    std::make_shared<PostureTask>(n, strategy_for(model))};
+    const std::vector<std::pair<const char*, std::shared_ptr<NullSpaceController> > > controllers = {
+        {"own tool inverse (threshold 2e-6)", std::make_shared<NullSpaceController>(model, tasks, 2e-6)},
+        {"controller of another model", NullSpaceController::two_task(copy, strategy_for(copy))},
+    };
+    const int steps = 2000;
+    std::vector<Eigen::Vector3d> positions(steps);
+    std::vector<Eigen::Vector4d> quaternions(steps);
+    double x, y, z, qw;
+    start.M.GetQuaternion(x, y, z, qw);
+    for (int k = 0; k < steps; ++k) {
+        const double phase = 2.0 * M_PI * 0.2 * 1e-3 * k;
+        positions[k] = Eigen::Vector3d(start.p.x() + 0.05 * (std::cos(phase) - 1.0),
+                                       start.p.y() + 0.05 * std::sin(phase), start.p.z());
+        quaternions[k] = Eigen::Vector4d(qw, x, y, z);
+    }
+    for (const auto& [name, controller] : controllers) {
+        RealtimeStep step(std::make_shared<Simulation>(model, controller));
+        step.reset(q0);
+        int ok = 0;
+        const counter::Counts counts = counter::count([&] {
+            for (int k = 0; k < steps; ++k) ok += step.step(positions[k], quaternions[k]) == StepStatus::ok ? 1 : 0;
+        });
+        std::printf("  %s: %d of %d steps ok, %ld allocations / %ld releases\n", name, ok, steps, counts.allocations,
+                    counts.releases);
+        CHECK(ok == steps);
+        CHECK_MSG(counts.total() == 0, std::string(name) + ": the step allocated");
+    }
+}
+
 TEST_MAIN()
 #endif  // __SANITIZE_ADDRESS__

@@ -18,16 +18,20 @@ struct Rig {
 };
 
 //! The default active strategy: 50/50 mass/friction normalised at q0, plus the joint-limit barrier.
+std::shared_ptr<ActiveStrategy> default_strategy(const std::shared_ptr<const RobotModel>& model,
+                                                 const Eigen::VectorXd& q0, GradientTiming timing) {
+    Data data(model);
+    Measure measure(
+        *model, {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5), MeasureTerm::joint_limits(0.1, 1.0)},
+        std::make_shared<AtanFriction>(model->dof()));
+    measure.normalize_at(*model, data, q0);
+    return std::make_shared<ActiveStrategy>(model, measure, SentisGains{}, timing);
+}
+
 Rig make_rig(const Eigen::VectorXd& q0, GradientTiming timing = GradientTiming::zero_order_hold) {
     Rig rig;
     rig.model = fixtures::lwr();
-    Data data(rig.model);
-    Measure measure(
-        *rig.model,
-        {MeasureTerm::mass(0.5), MeasureTerm::friction_force(0.05, 0.5), MeasureTerm::joint_limits(0.1, 1.0)},
-        std::make_shared<AtanFriction>(rig.model->dof()));
-    measure.normalize_at(*rig.model, data, q0);
-    rig.strategy = std::make_shared<ActiveStrategy>(rig.model, measure, SentisGains{}, timing);
+    rig.strategy = default_strategy(rig.model, q0, timing);
     rig.simulation = std::make_shared<Simulation>(rig.model, NullSpaceController::two_task(rig.model, rig.strategy));
     rig.step = std::make_unique<RealtimeStep>(rig.simulation);
     rig.step->reset(q0);
@@ -87,6 +91,62 @@ TEST_CASE("a tool moving at 5 cm/s: the simulated tool stays within 0.1 mm and 1
         CHECK(worst_position < 1e-4);
         CHECK(worst_rotation < 1e-3);
     }
+}
+
+TEST_CASE("the step's tool inverse, shared with the controller or its own, gives the same steps; tool_jacobian()") {
+    // Three ways to build the same step: the default (the controller's tool level serves the velocity setting),
+    // a controller that damps Lambda at another threshold (the step forms its own), and a controller on a second
+    // copy of the model (its own Data; the plant computes its own dynamics). Far from singular the threshold
+    // changes nothing, so all three follow the same trajectory.
+    auto model = fixtures::lwr();
+    auto copy = fixtures::lwr();
+    const int n = model->dof();
+    Eigen::VectorXd q0(n);
+    q0 << 0.3, -0.6, 0.2, 1.2, -0.4, 0.8, 0.1;  // the tool can circle 5 cm around its pose from here
+    std::vector<std::unique_ptr<RealtimeStep>> steps;
+    steps.push_back(std::make_unique<RealtimeStep>(std::make_shared<Simulation>(
+        model, NullSpaceController::two_task(model, default_strategy(model, q0, GradientTiming::zero_order_hold)))));
+    const std::vector<std::shared_ptr<Task>> tasks{
+        std::make_shared<ToolTask>(),
+        std::make_shared<PostureTask>(n, default_strategy(model, q0, GradientTiming::zero_order_hold))};
+    steps.push_back(std::make_unique<RealtimeStep>(
+        std::make_shared<Simulation>(model, std::make_shared<NullSpaceController>(model, tasks, 2e-6))));
+    steps.push_back(std::make_unique<RealtimeStep>(std::make_shared<Simulation>(
+        model, NullSpaceController::two_task(copy, default_strategy(copy, q0, GradientTiming::zero_order_hold)))));
+    for (auto& step : steps) step->reset(q0);
+    const KDL::Frame start = tool_pose(*model, q0);
+    Data data(model);
+    double jacobian_mismatch = 0.0, own_inverse = 0.0, other_model = 0.0;
+    int ok = 0;
+    for (int k = 1; k <= 1500; ++k) {
+        KDL::Frame target = start;  // 2 cm circle at 0.5 Hz
+        const double phase = 2.0 * M_PI * 0.5 * 1e-3 * k;
+        target.p = start.p + KDL::Vector(0.02 * (std::cos(phase) - 1.0), 0.02 * std::sin(phase), 0.0);
+        const Pose input = pose_of(target);
+        bool all_ok = true;
+        for (auto& step : steps) {
+            if (step->step(input.position, input.quaternion) != StepStatus::ok) {
+                all_ok = false;
+                continue;
+            }
+            compute_kinematics(*model, data, step->q());
+            jacobian_mismatch =
+                std::max(jacobian_mismatch, (step->tool_jacobian() - data.jacobian).cwiseAbs().maxCoeff());
+        }
+        if (!all_ok) break;
+        ++ok;
+        own_inverse = std::max(own_inverse, (steps[1]->q_desired() - steps[0]->q_desired()).norm());
+        other_model = std::max(other_model, (steps[2]->q_desired() - steps[0]->q_desired()).norm());
+    }
+    std::printf(
+        "  %d ok steps; |q own inverse - q shared| <= %.2e, |q other model copy - q shared| <= %.2e rad; "
+        "tool_jacobian() vs J at q(): %.2e\n",
+        ok, own_inverse, other_model, jacobian_mismatch);
+    CHECK(ok == 1500);
+    CHECK(jacobian_mismatch == 0.0);
+    CHECK(own_inverse < 1e-12);
+    CHECK(other_model < 1e-9);
+    CHECK((steps[0]->q_desired() - q0).norm() > 1e-3);  // the posture moved: the comparison means something
 }
 
 TEST_CASE("holding x_EE for 10 s: the measure falls to a local optimum, the tool stays, limits and w_max hold") {

@@ -87,6 +87,9 @@ private:
     Eigen::Matrix<double, 6, 1> target_twist_ = Eigen::Matrix<double, 6, 1>::Zero();
 };
 
+//! True for a ToolTask itself (not a subclass, whose Jacobian may depend on more than q).
+bool is_tool_task(const Task& task);
+
 //! Task 2 of (22): a joint-space posture (J_p = I), F = F_p + b + g with F_p from a redundancy strategy.
 class PostureTask : public Task {
 public:
@@ -137,9 +140,9 @@ public:
     void compute(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                  bool with_bias = true) noexcept;
 
-    //! J_bar = A^-1 J^T Lambda of the first task at q, when it is a ToolTask (null otherwise), computed in `data`
-    //! (kinematics and A there unless it holds them at q) exactly as compute() forms it; the next compute() at
-    //! the same q in the same data reuses it (RealtimeStep's velocity setting, then the step's first stage).
+    //! J_bar = A^-1 J^T Lambda of the first task at q, when it is a ToolTask (is_tool_task; null otherwise), computed
+    //! in `data` (kinematics and A there unless it holds them at q) exactly as compute() forms it; the next compute()
+    //! at the same q in the same data reuses it (RealtimeStep's velocity setting, then the step's first stage).
     //! Real-time safe.
     const Eigen::MatrixXd* compute_tool_inverse(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
     //! Eigenvalue of each task's Lambda^-1 below which its Lambda is damped.
@@ -179,6 +182,7 @@ private:
     std::vector<Level> levels_;
     bool first_task_is_tool_ = false;
     const Data* first_level_data_ = nullptr;
+    const RobotModel* first_level_data_model_ = nullptr;
     Eigen::VectorXd first_level_q_;
     Eigen::MatrixXd nullspace_;
     Eigen::VectorXd q_, qd_;

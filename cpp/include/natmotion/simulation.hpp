@@ -49,10 +49,12 @@ public:
     const SimulationOptions& options() const { return options_; }
     const std::shared_ptr<NullSpaceController>& controller() const { return controller_; }
     const std::shared_ptr<const RobotModel>& model() const { return model_; }
-    //! The plant's dynamics at the last evaluated stage (and the controller's quantities when it shares the model).
+    //! The plant's dynamics at the last evaluated stage (and the controller's quantities when it shares the model);
+    //! after a RealtimeStep::step that shares it, its kinematics are those of the projected q instead.
     const Data& data() const { return data_; }
-    //! The same Data, writable: the real-time step computes the start-of-step kinematics and A in it,
-    //! so that the first stage (at the same q, same model) finds them there instead of recomputing.
+    //! The same Data, writable: a RealtimeStep whose controller shares the plant's model computes its
+    //! kinematics, A and tool task space in it, so that the first stage (at the same q, same model)
+    //! finds them there instead of recomputing.
     Data& workspace() noexcept { return data_; }
     //! Number of right-hand-side evaluations so far.
     long evaluations() const { return evaluations_; }

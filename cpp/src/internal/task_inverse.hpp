@@ -3,8 +3,8 @@
 //! null space it leaves, shared by the null-space controller's levels and the real-time step's tool task.
 //! For an m-row task Jacobian J on n joints: X = A^-1 J^T (n x m), Lambda^-1 = J X (m x m), Lambda its damped
 //! inverse (DampedInverse), J_bar = X Lambda (n x m), and N -= J_bar J. The sizes are fixed at compile time for
-//! the 6-row tool on 7 joints and on any n: Eigen then unrolls the products (about 3x fewer instructions at
-//! 6 x 7 than its run-time-sized kernels); other tasks take the run-time path.
+//! the 6-row tool on 7 joints (Eigen then unrolls the products: about 3x fewer instructions than its run-time
+//! sized kernels), the 6 rows alone on any other n; other tasks take the run-time path.
 
 #include <Eigen/Core>
 

@@ -188,6 +188,21 @@ struct Workload {
     }
 };
 
+//! 1 ms inputs of a tool circling 5 cm at 0.2 Hz from `start` (drawn before counting).
+void circle_inputs(const KDL::Frame& start, int steps, std::vector<Eigen::Vector3d>& positions,
+                   std::vector<Eigen::Vector4d>& quaternions) {
+    positions.resize(steps);
+    quaternions.resize(steps);
+    double x, y, z, qw;
+    start.M.GetQuaternion(x, y, z, qw);
+    for (int k = 0; k < steps; ++k) {
+        const double phase = 2.0 * M_PI * 0.2 * 1e-3 * k;
+        positions[k] = Eigen::Vector3d(start.p.x() + 0.05 * (std::cos(phase) - 1.0),
+                                       start.p.y() + 0.05 * std::sin(phase), start.p.z());
+        quaternions[k] = Eigen::Vector4d(qw, x, y, z);
+    }
+}
+
 }  // namespace
 
 TEST_CASE("the counter sees allocations: C allocator, operator new, and from inside natmotion and KDL") {
@@ -410,16 +425,9 @@ TEST_CASE("the controller, every strategy, the simulation and 10,000 real-time s
             step.reset(q0);
             // Inputs drawn before counting: the tool circles 5 cm at 0.2 Hz, with bad input mixed in.
             const int steps = 10000;
-            std::vector<Eigen::Vector3d> positions(steps);
-            std::vector<Eigen::Vector4d> quaternions(steps);
-            double x, y, z, qw;
-            start.M.GetQuaternion(x, y, z, qw);
-            for (int k = 0; k < steps; ++k) {
-                const double phase = 2.0 * M_PI * 0.2 * 1e-3 * k;
-                positions[k] = Eigen::Vector3d(start.p.x() + 0.05 * (std::cos(phase) - 1.0),
-                                               start.p.y() + 0.05 * std::sin(phase), start.p.z());
-                quaternions[k] = Eigen::Vector4d(qw, x, y, z);
-            }
+            std::vector<Eigen::Vector3d> positions;
+            std::vector<Eigen::Vector4d> quaternions;
+            circle_inputs(start, steps, positions, quaternions);
             positions[5000].x() = std::numeric_limits<double>::quiet_NaN();  // rejected: invalid_pose
             quaternions[6000] *= 1.5;                                        // rejected: non_unit_quaternion
             const Eigen::VectorXd qd = Eigen::VectorXd::Constant(n, 0.1);
@@ -488,16 +496,9 @@ TEST_CASE("the step's other paths allocate nothing: its own tool inverse, and a 
         {"controller of another model", NullSpaceController::two_task(copy, strategy_for(copy))},
     };
     const int steps = 2000;
-    std::vector<Eigen::Vector3d> positions(steps);
-    std::vector<Eigen::Vector4d> quaternions(steps);
-    double x, y, z, qw;
-    start.M.GetQuaternion(x, y, z, qw);
-    for (int k = 0; k < steps; ++k) {
-        const double phase = 2.0 * M_PI * 0.2 * 1e-3 * k;
-        positions[k] = Eigen::Vector3d(start.p.x() + 0.05 * (std::cos(phase) - 1.0),
-                                       start.p.y() + 0.05 * std::sin(phase), start.p.z());
-        quaternions[k] = Eigen::Vector4d(qw, x, y, z);
-    }
+    std::vector<Eigen::Vector3d> positions;
+    std::vector<Eigen::Vector4d> quaternions;
+    circle_inputs(start, steps, positions, quaternions);
     for (const auto& [name, controller] : controllers) {
         RealtimeStep step(std::make_shared<Simulation>(model, controller));
         step.reset(q0);

@@ -127,15 +127,31 @@ void NullSpaceController::begin_step(Data& workspace, const Eigen::Ref<const Eig
     for (auto& task : tasks_) task->begin_step(workspace, q, qd);
 }
 
+void NullSpaceController::restrict_level(std::size_t k, Data& data,
+                                         const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+    Task& task = *tasks_[k];
+    Level& level = levels_[k];
+    if (task.jacobian_is_identity()) {
+        level.jacobian = nullspace_;  // I N_prec (N_prec = I for the first task)
+    } else {
+        task.jacobian(data, q, level.task_jacobian);
+        if (k == 0) {
+            level.jacobian = level.task_jacobian;
+        } else {
+            level.jacobian.noalias() = level.task_jacobian.lazyProduct(nullspace_);
+        }
+    }
+    if (k + 1 < tasks_.size() || task.needs_lambda()) {
+        internal::task_inverse(data.mass_inverse, level.jacobian, level.minv_jt, level.lambda_inv, level.lambda,
+                               level.jacobian_bar);
+    }
+}
+
 void NullSpaceController::first_level_inverse(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
     // The Data, its model and q identify the inputs: A and J at q are those of q (compute_mass_matrix keeps them
     // for this controller's model), and a ToolTask's Jacobian is data.jacobian.
     if (first_level_data_ == &data && first_level_data_model_ == data.model.get() && first_level_q_ == q) return;
-    Level& level = levels_.front();
-    tasks_.front()->jacobian(data, q, level.task_jacobian);
-    level.jacobian = level.task_jacobian;
-    internal::task_inverse(data.mass_inverse, level.jacobian, level.minv_jt, level.lambda_inv, level.lambda,
-                           level.jacobian_bar);
+    restrict_level(0, data, q);
     first_level_data_ = &data;
     first_level_data_model_ = data.model.get();
     first_level_q_ = q;
@@ -180,20 +196,7 @@ void NullSpaceController::compute(Data& data, const Eigen::Ref<const Eigen::Vect
         if (k == 0 && first_task_is_tool_) {
             first_level_inverse(data, q_);  // kept from compute_tool_inverse at this q, if it ran
         } else {
-            if (task.jacobian_is_identity()) {
-                level.jacobian = nullspace_;  // I N_prec (N_prec = I for the first task)
-            } else {
-                task.jacobian(data, q_, level.task_jacobian);
-                if (k == 0) {
-                    level.jacobian = level.task_jacobian;
-                } else {
-                    level.jacobian.noalias() = level.task_jacobian.lazyProduct(nullspace_);
-                }
-            }
-            if (k < last || task.needs_lambda()) {
-                internal::task_inverse(data.mass_inverse, level.jacobian, level.minv_jt, level.lambda_inv, level.lambda,
-                                       level.jacobian_bar);
-            }
+            restrict_level(k, data, q_);
         }
         const TaskContext context{model, data, q_, qd_, level.jacobian, level.lambda.inverse(), level.jacobian_bar};
         task.force(context, level.force);

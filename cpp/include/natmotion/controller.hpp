@@ -175,6 +175,9 @@ private:
     };
     std::shared_ptr<const RobotModel> model_;
     std::vector<std::shared_ptr<Task>> tasks_;
+    //! Level k's J_{k|prec} = J_k N_prec (N_prec: nullspace_ after the levels above it) and, unless it is the last
+    //! and needs no Lambda, its dynamically consistent inverse, from data's A at q.
+    void restrict_level(std::size_t k, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
     //! The first level's J and inverse at (first_level_data_, first_level_q_), for a ToolTask first task: they
     //! depend on q alone (A and J at q), so compute() and compute_tool_inverse() at that q skip them.
     void first_level_inverse(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;

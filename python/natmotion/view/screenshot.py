@@ -13,7 +13,9 @@ from __future__ import annotations
 
 import base64
 import json
+import os
 import shutil
+import signal
 import subprocess
 import tempfile
 import time
@@ -25,6 +27,8 @@ from typing import Any, Callable, Dict, Optional, Union
 CHROMIUM_NAMES = ("chromium", "chromium-browser", "google-chrome")
 #: Real time the page renders after it is ready, before the screenshot, in [s].
 SETTLE_SECONDS = 3.0
+#: Real time Chromium's processes get to exit after SIGTERM before SIGKILL, in [s].
+EXIT_SECONDS = 10.0
 
 
 def find_chromium() -> Optional[str]:
@@ -102,55 +106,86 @@ def capture(
     def left() -> float:
         return max(0.0, deadline - time.monotonic())
 
-    with tempfile.TemporaryDirectory(prefix="natmotion-chromium-") as profile_dir:
-        profile = Path(profile_dir)
-        command = [
-            chromium,
-            "--headless",
-            "--no-sandbox",
-            "--no-first-run",
-            "--hide-scrollbars",
-            "--use-gl=angle",
-            "--use-angle=swiftshader",
-            "--enable-unsafe-swiftshader",
-            "--ignore-gpu-blocklist",
-            f"--window-size={width},{height}",
-            f"--user-data-dir={profile}",
-            "--remote-debugging-port=0",
-            "about:blank",
-        ]
-        with open(profile / "stderr.txt", "w") as log:
-            process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=log)
-        devtools = None
-        try:
-            port = wait_until(
-                lambda: process.poll() is None and _devtools_port(profile), left(), "chromium's DevTools port"
-            )
+    profile = Path(tempfile.mkdtemp(prefix="natmotion-chromium-"))
+    command = [
+        chromium,
+        "--headless",
+        "--no-sandbox",
+        "--no-first-run",
+        "--hide-scrollbars",
+        "--use-gl=angle",
+        "--use-angle=swiftshader",
+        "--enable-unsafe-swiftshader",
+        "--ignore-gpu-blocklist",
+        f"--window-size={width},{height}",
+        f"--user-data-dir={profile}",
+        "--remote-debugging-port=0",
+        "about:blank",
+    ]
+    # A session of its own: Chromium's helpers (GPU, renderer, crash handler) share its process
+    # group and are stopped with it, so none still writes into the profile when it is removed.
+    with open(profile / "stderr.txt", "w") as log:
+        process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=log, start_new_session=True)
+    devtools = None
+    try:
+        port = wait_until(
+            lambda: process.poll() is None and _devtools_port(profile), left(), "chromium's DevTools port"
+        )
 
-            def page_target() -> Optional[str]:
-                with urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list", timeout=10) as response:
-                    targets = json.load(response)
-                pages = [t["webSocketDebuggerUrl"] for t in targets if t.get("type") == "page"]
-                return pages[0] if pages else None
+        def page_target() -> Optional[str]:
+            with urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list", timeout=10) as response:
+                targets = json.load(response)
+            pages = [t["webSocketDebuggerUrl"] for t in targets if t.get("type") == "page"]
+            return pages[0] if pages else None
 
-            devtools = _DevTools(wait_until(page_target, left(), "a chromium page target"))
-            devtools.call("Page.enable")
-            devtools.call(
-                "Emulation.setDeviceMetricsOverride", width=width, height=height, deviceScaleFactor=1, mobile=False
-            )
-            devtools.call("Page.navigate", url=url)
-            if ready is not None:
-                wait_until(ready, left(), "the page to be ready")
-            time.sleep(settle_s)
-            data = devtools.call("Page.captureScreenshot", timeout=max(1.0, left()), format="png")["data"]
-            out_png.write_bytes(base64.b64decode(data))
-        finally:
-            if devtools is not None:
-                devtools.close()
-            process.terminate()
-            try:
-                process.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                process.kill()
-                process.wait()
+        devtools = _DevTools(wait_until(page_target, left(), "a chromium page target"))
+        devtools.call("Page.enable")
+        devtools.call(
+            "Emulation.setDeviceMetricsOverride", width=width, height=height, deviceScaleFactor=1, mobile=False
+        )
+        devtools.call("Page.navigate", url=url)
+        if ready is not None:
+            wait_until(ready, left(), "the page to be ready")
+        time.sleep(settle_s)
+        data = devtools.call("Page.captureScreenshot", timeout=max(1.0, left()), format="png")["data"]
+        out_png.write_bytes(base64.b64decode(data))
+    finally:
+        if devtools is not None:
+            devtools.close()
+        _stop_process_group(process)
+        _remove_profile(profile)
     return out_png
+
+
+def _stop_process_group(process: subprocess.Popen) -> None:
+    """SIGTERM to Chromium's process group, SIGKILL to what is left after EXIT_SECONDS."""
+    group = process.pid  # start_new_session: the leader's pid is the group id
+    _signal_group(group, signal.SIGTERM)
+    try:
+        process.wait(timeout=EXIT_SECONDS)
+    except subprocess.TimeoutExpired:
+        pass
+    _signal_group(group, signal.SIGKILL)  # helpers that outlived the browser process
+    process.wait()
+
+
+def _signal_group(group: int, signum: int) -> None:
+    try:
+        os.killpg(group, signum)
+    except ProcessLookupError:  # the group has exited already
+        pass
+
+
+def _remove_profile(profile: Path) -> None:
+    """Remove the temporary profile. A helper killed a moment ago may still be flushing a file,
+    so the removal is retried for up to a second; a profile that cannot be removed then is left
+    in the temporary directory rather than failing a screenshot that was taken."""
+    for _ in range(10):
+        try:
+            shutil.rmtree(profile)
+            return
+        except FileNotFoundError:
+            return
+        except OSError:
+            time.sleep(0.1)
+    shutil.rmtree(profile, ignore_errors=True)

@@ -13,6 +13,11 @@ namespace natmotion {
 
 bool is_tool_task(const Task& task) { return typeid(task) == typeid(ToolTask); }
 
+namespace {
+//! A PostureTask itself, not a subclass (whose force might read the context's J).
+bool is_posture_task(const Task& task) { return typeid(task) == typeid(PostureTask); }
+}  // namespace
+
 void ToolTask::jacobian(const Data& dynamics, const Eigen::Ref<const Eigen::VectorXd>&,
                         Eigen::Ref<Eigen::MatrixXd> jacobian) noexcept {
     jacobian = dynamics.jacobian;
@@ -102,6 +107,10 @@ NullSpaceController::NullSpaceController(std::shared_ptr<const RobotModel> model
         levels_.emplace_back(task->dimension(), n, singular_threshold);
     }
     first_task_is_tool_ = is_tool_task(*tasks_.front());
+    defer_last_nullspace_ = tasks_.size() >= 2 && is_posture_task(*tasks_.back());
+    Eigen::Index widest = 0;
+    for (const auto& task : tasks_) widest = std::max<Eigen::Index>(widest, task->dimension());
+    projected_force_ = Eigen::VectorXd::Zero(widest);
     first_level_q_ = Eigen::VectorXd::Zero(n);
     nullspace_ = Eigen::MatrixXd::Identity(n, n);
     q_ = Eigen::VectorXd::Zero(n);
@@ -133,13 +142,11 @@ void NullSpaceController::restrict_level(std::size_t k, Data& data,
     Level& level = levels_[k];
     if (task.jacobian_is_identity()) {
         level.jacobian = nullspace_;  // I N_prec (N_prec = I for the first task)
+    } else if (k == 0) {
+        task.jacobian(data, q, level.jacobian);  // N_prec = I
     } else {
         task.jacobian(data, q, level.task_jacobian);
-        if (k == 0) {
-            level.jacobian = level.task_jacobian;
-        } else {
-            level.jacobian.noalias() = level.task_jacobian.lazyProduct(nullspace_);
-        }
+        level.jacobian.noalias() = level.task_jacobian.lazyProduct(nullspace_);
     }
     if (k + 1 < tasks_.size() || task.needs_lambda()) {
         internal::task_inverse(data.mass_inverse, level.jacobian, level.minv_jt, level.lambda_inv, level.lambda,
@@ -187,12 +194,28 @@ void NullSpaceController::compute(Data& data, const Eigen::Ref<const Eigen::Vect
     nullspace_.setZero();
     nullspace_.diagonal().setOnes();
     torque_.setZero();
+    nullspace_pending_ = false;
     // Products below are small (n x 6 and n x n): lazyProduct keeps Eigen off its blocked GEMM path,
     // which costs several times more at these sizes.
     const std::size_t last = tasks_.size() - 1;
     for (std::size_t k = 0; k < tasks_.size(); ++k) {
         Task& task = *tasks_[k];
         Level& level = levels_[k];
+        if (k == last && defer_last_nullspace_) {
+            // A PostureTask's force reads neither its J (= N_prec, left unformed) nor its Lambda.
+            const TaskContext context{model, data, q_, qd_, level.jacobian, level.lambda.inverse(), level.jacobian_bar};
+            task.force(context, level.force);
+            level.torque = level.force;
+            for (std::size_t l = 0; l < last; ++l) {
+                const Level& above = levels_[l];
+                auto projected = projected_force_.head(above.jacobian.rows());
+                projected.noalias() = above.jacobian_bar.transpose().lazyProduct(level.force);
+                level.torque.noalias() -= above.jacobian.transpose().lazyProduct(projected);
+            }
+            torque_ += level.torque;
+            nullspace_pending_ = true;
+            continue;  // k == last
+        }
         if (k == 0 && first_task_is_tool_) {
             first_level_inverse(data, q_);  // kept from compute_tool_inverse at this q, if it ran
         } else {
@@ -202,9 +225,25 @@ void NullSpaceController::compute(Data& data, const Eigen::Ref<const Eigen::Vect
         task.force(context, level.force);
         level.torque.noalias() = level.jacobian.transpose().lazyProduct(level.force);
         torque_ += level.torque;
+        if (k + 1 == last && defer_last_nullspace_) continue;  // the last level's N_prec: on demand
         if (k < last) internal::remove_from_nullspace(level.jacobian, level.jacobian_bar, nullspace_);
         level.nullspace_after = nullspace_;
     }
+}
+
+void NullSpaceController::form_deferred_nullspace() const noexcept {
+    // nullspace_ holds N_prec of level last - 1 (I, or what compute() left after the levels above it).
+    const std::size_t last = tasks_.size() - 1;
+    const Level& above = levels_[last - 1];
+    internal::remove_from_nullspace(above.jacobian, above.jacobian_bar, nullspace_);
+    above.nullspace_after = nullspace_;
+    levels_[last].nullspace_after = nullspace_;
+    nullspace_pending_ = false;
+}
+
+const Eigen::MatrixXd& NullSpaceController::nullspace_after(int k) const {
+    if (nullspace_pending_ && static_cast<std::size_t>(k) + 2 >= tasks_.size()) form_deferred_nullspace();
+    return levels_[k].nullspace_after;
 }
 
 }  // namespace natmotion

@@ -184,6 +184,49 @@ TEST_CASE("a third task slots into the recursion (21) without touching the contr
     }
 }
 
+TEST_CASE("a last PostureTask: its torque N_prec^T F without N_prec formed, nullspace_after() formed when asked") {
+    // compute() skips N_prec of a last PostureTask (N_prec^T F = F - sum_l J_l^T J_bar_l^T F); nullspace_after()
+    // forms it then. Two levels (tool, posture) and three (two joint holds, posture), two configurations in a row
+    // (a stale N_prec would show).
+    auto model = fixtures::lwr();
+    std::mt19937 rng(15);
+    Data data(model);
+    const int n = model->dof();
+    for (int levels : {2, 3}) {
+        // Three: hold joints 0 and 2 (the tool's six rows and one more would leave no room for the posture).
+        std::vector<std::shared_ptr<Task>> tasks;
+        if (levels == 2) tasks.push_back(std::make_shared<ToolTask>());
+        if (levels == 3) {
+            tasks.push_back(std::make_shared<JointHoldTask>(n, 0, 0.1));
+            tasks.push_back(std::make_shared<JointHoldTask>(n, 2, -0.1));
+        }
+        const Eigen::VectorXd q_normalize = fixtures::random_configuration(*model, rng);
+        auto posture = std::make_shared<PostureTask>(n, mass_friction_strategy(model, q_normalize));
+        tasks.push_back(posture);
+        NullSpaceController controller(model, tasks);
+        for (int trial = 0; trial < 2; ++trial) {
+            const Eigen::VectorXd q = fixtures::random_configuration(*model, rng);
+            const Eigen::VectorXd qd = random_velocity(n, rng, 0.5);
+            controller.begin_step(q, qd);
+            controller.compute(data, q, qd);
+            const int last = levels - 1;
+            const Eigen::VectorXd force = posture->posture_force() + data.bias_torque;
+            // N_prec by its recursion: I - J_bar_0 J_0 (- J_bar_1 J_1), from the levels' own J and J_bar.
+            const Eigen::MatrixXd nullspace = controller.nullspace_after(last - 1);
+            const Eigen::VectorXd expected = nullspace.transpose() * force;
+            CHECK((controller.task_torque(last) - expected).norm() < 1e-12 * expected.norm());
+            CHECK((controller.nullspace_after(last) - nullspace).norm() == 0.0);
+            CHECK(expected.norm() > 1e-3);
+            if (levels == 2) CHECK((data.jacobian * nullspace).norm() < 1e-10);  // J_t N = 0
+            // A controller that has not been asked before gives the same N_prec.
+            NullSpaceController fresh(model, tasks);
+            fresh.begin_step(q, qd);
+            fresh.compute(data, q, qd);
+            CHECK((fresh.nullspace_after(last) - nullspace).norm() == 0.0);
+        }
+    }
+}
+
 TEST_CASE("strategies: fixed posture pulls towards q*, damped only damps, elbow_up raises the elbow") {
     auto model = fixtures::lwr();
     std::mt19937 rng(15);

@@ -155,8 +155,10 @@ public:
     const Eigen::VectorXd& torque() const { return torque_; }
     //! The projected torque of task k alone, J_{k|prec}^T F_{k|prec}, from the last compute().
     const Eigen::VectorXd& task_torque(int k) const { return levels_[k].torque; }
-    //! N_prec after task k (the null space left for the tasks below it).
-    const Eigen::MatrixXd& nullspace_after(int k) const { return levels_[k].nullspace_after; }
+    //! N_prec after task k (the null space left for the tasks below it). Real-time safe. With a PostureTask last,
+    //! compute() does not need the last two (the posture's torque is formed without them): the first call after
+    //! compute() forms them, so calls must not overlap one another or compute() (no more than compute() itself).
+    const Eigen::MatrixXd& nullspace_after(int k) const;
     const std::vector<std::shared_ptr<Task>>& tasks() const { return tasks_; }
     const std::shared_ptr<const RobotModel>& model() const { return model_; }
 
@@ -164,14 +166,14 @@ private:
     struct Level {
         Level(int m, int n, double threshold);
         Eigen::MatrixXd task_jacobian;  // J_k
-        Eigen::MatrixXd jacobian;       // J_k N_prec
+        Eigen::MatrixXd jacobian;       // J_k N_prec (not formed for a deferred last PostureTask)
         Eigen::MatrixXd minv_jt;        // A^-1 J^T
         Eigen::MatrixXd lambda_inv;
         DampedInverse lambda;
         Eigen::MatrixXd jacobian_bar;
         Eigen::VectorXd force;
         Eigen::VectorXd torque;
-        Eigen::MatrixXd nullspace_after;
+        mutable Eigen::MatrixXd nullspace_after;  // formed on demand after the levels a deferral skipped
     };
     std::shared_ptr<const RobotModel> model_;
     std::vector<std::shared_ptr<Task>> tasks_;
@@ -181,13 +183,22 @@ private:
     //! The first level's J and inverse at (first_level_data_, first_level_q_), for a ToolTask first task: they
     //! depend on q alone (A and J at q), so compute() and compute_tool_inverse() at that q skip them.
     void first_level_inverse(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+    //! The null space after the level above a deferred last PostureTask, formed when it is first asked for.
+    void form_deferred_nullspace() const noexcept;
 
     std::vector<Level> levels_;
     bool first_task_is_tool_ = false;
+    //! The last task is a PostureTask (exactly: is_posture_task) below at least one other: its J_{k|prec} is N_prec
+    //! itself, which its force does not read, and its torque N_prec^T F = F - sum_l J_l^T (J_bar_l^T F) over the
+    //! levels l above it (N_prec = I - sum_l J_bar_l J_l). compute() then forms neither that N_prec nor the
+    //! level's J (n x n each); nullspace_after() forms N_prec when asked.
+    bool defer_last_nullspace_ = false;
+    mutable bool nullspace_pending_ = false;
     const Data* first_level_data_ = nullptr;
     const RobotModel* first_level_data_model_ = nullptr;
     Eigen::VectorXd first_level_q_;
-    Eigen::MatrixXd nullspace_;
+    mutable Eigen::MatrixXd nullspace_;
+    Eigen::VectorXd projected_force_;  // J_bar_l^T F of the deferred last level (m_l entries, the largest m_l)
     Eigen::VectorXd q_, qd_;
     Eigen::VectorXd torque_;
 };

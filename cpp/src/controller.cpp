@@ -158,6 +158,9 @@ void NullSpaceController::first_level_inverse(Data& data, const Eigen::Ref<const
     // The Data, its model and q identify the inputs: A and J at q are those of q (compute_mass_matrix keeps them
     // for this controller's model), and a ToolTask's Jacobian is data.jacobian.
     if (first_level_data_ == &data && first_level_data_model_ == data.model.get() && first_level_q_ == q) return;
+    // A deferred N_prec of two levels is formed from this level's J and J_bar: form it before they change q
+    // (compute_tool_inverse after compute(): RealtimeStep's projection).
+    if (nullspace_pending_) form_deferred_nullspace();
     restrict_level(0, data, q);
     first_level_data_ = &data;
     first_level_data_model_ = data.model.get();

@@ -184,45 +184,45 @@ TEST_CASE("a third task slots into the recursion (21) without touching the contr
     }
 }
 
-TEST_CASE("a last PostureTask: its torque N_prec^T F without N_prec formed, nullspace_after() formed when asked") {
-    // compute() skips N_prec of a last PostureTask (N_prec^T F = F - sum_l J_l^T J_bar_l^T F); nullspace_after()
-    // forms it then. Two levels (tool, posture) and three (two joint holds, posture), two configurations in a row
-    // (a stale N_prec would show).
+TEST_CASE("a last PostureTask: its torque without N_prec formed, and N_prec formed when asked, equal the eager path") {
+    // compute() skips N_prec of a last PostureTask (N_prec^T F = F - sum_l J_l^T J_bar_l^T F) and nullspace_after()
+    // forms it when asked; a subclass of PostureTask takes the eager path (N_prec formed in compute()), the reference.
+    struct EagerPostureTask : PostureTask {
+        using PostureTask::PostureTask;
+    };
     auto model = fixtures::lwr();
     std::mt19937 rng(15);
-    Data data(model);
+    Data data(model), eager_data(model);
     const int n = model->dof();
-    for (int levels : {2, 3}) {
-        // Three: hold joints 0 and 2 (the tool's six rows and one more would leave no room for the posture).
-        std::vector<std::shared_ptr<Task>> tasks;
-        if (levels == 2) tasks.push_back(std::make_shared<ToolTask>());
-        if (levels == 3) {
-            tasks.push_back(std::make_shared<JointHoldTask>(n, 0, 0.1));
-            tasks.push_back(std::make_shared<JointHoldTask>(n, 2, -0.1));
-        }
-        const Eigen::VectorXd q_normalize = fixtures::random_configuration(*model, rng);
+    const Eigen::VectorXd q_normalize = fixtures::random_configuration(*model, rng);
+    // Tool + posture (the paper's); two joint holds + posture; tool + a joint hold + posture (no room left).
+    for (int layout = 0; layout < 3; ++layout) {
+        std::vector<std::shared_ptr<Task>> upper;
+        if (layout != 1) upper.push_back(std::make_shared<ToolTask>());
+        if (layout >= 1) upper.push_back(std::make_shared<JointHoldTask>(n, 0, 0.1));
+        if (layout == 1) upper.push_back(std::make_shared<JointHoldTask>(n, 2, -0.1));
         auto posture = std::make_shared<PostureTask>(n, mass_friction_strategy(model, q_normalize));
+        auto eager_posture = std::make_shared<EagerPostureTask>(n, mass_friction_strategy(model, q_normalize));
+        std::vector<std::shared_ptr<Task>> tasks = upper, eager_tasks = upper;
         tasks.push_back(posture);
-        NullSpaceController controller(model, tasks);
-        for (int trial = 0; trial < 2; ++trial) {
+        eager_tasks.push_back(eager_posture);
+        NullSpaceController controller(model, tasks), eager(model, eager_tasks);
+        const int last = static_cast<int>(tasks.size()) - 1;
+        for (int trial = 0; trial < 3; ++trial) {  // in a row: a stale N_prec would show
             const Eigen::VectorXd q = fixtures::random_configuration(*model, rng);
             const Eigen::VectorXd qd = random_velocity(n, rng, 0.5);
             controller.begin_step(q, qd);
             controller.compute(data, q, qd);
-            const int last = levels - 1;
-            const Eigen::VectorXd force = posture->posture_force() + data.bias_torque;
-            // N_prec by its recursion: I - J_bar_0 J_0 (- J_bar_1 J_1), from the levels' own J and J_bar.
-            const Eigen::MatrixXd nullspace = controller.nullspace_after(last - 1);
-            const Eigen::VectorXd expected = nullspace.transpose() * force;
-            CHECK((controller.task_torque(last) - expected).norm() < 1e-12 * expected.norm());
-            CHECK((controller.nullspace_after(last) - nullspace).norm() == 0.0);
-            CHECK(expected.norm() > 1e-3);
-            if (levels == 2) CHECK((data.jacobian * nullspace).norm() < 1e-10);  // J_t N = 0
-            // A controller that has not been asked before gives the same N_prec.
-            NullSpaceController fresh(model, tasks);
-            fresh.begin_step(q, qd);
-            fresh.compute(data, q, qd);
-            CHECK((fresh.nullspace_after(last) - nullspace).norm() == 0.0);
+            eager.begin_step(q, qd);
+            eager.compute(eager_data, q, qd);
+            // RealtimeStep's projection asks for the tool level's inverse at another q before N_prec is read.
+            if (trial == 2) controller.compute_tool_inverse(data, fixtures::random_configuration(*model, rng));
+            const double force = (eager_posture->posture_force() + eager_data.bias_torque).norm();
+            if (layout != 2) CHECK(eager.task_torque(last).norm() > 1e-3 * force);
+            CHECK((controller.task_torque(last) - eager.task_torque(last)).norm() < 1e-13 * force);
+            CHECK((controller.torque() - eager.torque()).norm() < 1e-13 * (force + eager.torque().norm()));
+            for (int k = 0; k <= last; ++k)
+                CHECK((controller.nullspace_after(k) - eager.nullspace_after(k)).norm() == 0.0);
         }
     }
 }

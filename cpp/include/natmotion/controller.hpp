@@ -26,7 +26,7 @@ struct TaskContext {
     const Data& dynamics;  //!< A, A^-1, tool J, b + g, dJ/dt qd at (q, qd)
     const Eigen::VectorXd& q;
     const Eigen::VectorXd& qd;
-    const Eigen::MatrixXd& jacobian;      //!< J_{k|prec(k)} (m x n)
+    const Eigen::MatrixXd& jacobian;      //!< J_{k|prec(k)} (m x n); not formed for a last PostureTask (N_prec)
     const Eigen::MatrixXd& lambda;        //!< Lambda_{k|prec(k)} (m x m), damped at singularities
     const Eigen::MatrixXd& jacobian_bar;  //!< J_bar_{k|prec(k)} = A^-1 J^T Lambda (n x m)
 };
@@ -157,7 +157,7 @@ public:
     const Eigen::VectorXd& task_torque(int k) const { return levels_[k].torque; }
     //! N_prec after task k (the null space left for the tasks below it). Real-time safe. With a PostureTask last,
     //! compute() does not need the last two (the posture's torque is formed without them): the first call after
-    //! compute() forms them, so calls must not overlap one another or compute() (no more than compute() itself).
+    //! compute() forms them. This const call may therefore write: not from two threads at once.
     const Eigen::MatrixXd& nullspace_after(int k) const;
     const std::vector<std::shared_ptr<Task>>& tasks() const { return tasks_; }
     const std::shared_ptr<const RobotModel>& model() const { return model_; }

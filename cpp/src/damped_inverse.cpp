@@ -2,17 +2,11 @@
 
 #include <cmath>
 
+#include "internal/unroll.hpp"
+
 namespace natmotion {
 
 namespace {
-
-// Every loop below runs at most n times; at n = 6 and 7 (N fixed) GCC unrolls them fully only when told to, and
-// then the factor and inverse take about 2.4x fewer instructions (same operations, same order: same bits).
-#if defined(__GNUC__) && !defined(__clang__)
-#define NATMOTION_UNROLL _Pragma("GCC unroll 8")
-#else
-#define NATMOTION_UNROLL
-#endif
 
 //! L (lower triangle of l, column-major) with M = L L^T, then x = M^-1, for an n x n M read from m with
 //! column stride `stride`. N > 0 fixes n at compile time, so that the compiler unrolls the short loops;
@@ -73,8 +67,6 @@ bool factor_and_invert(int n_runtime, const double* m, Eigen::Index stride, doub
     }
     return true;
 }
-
-#undef NATMOTION_UNROLL
 
 }  // namespace
 

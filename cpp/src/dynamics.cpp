@@ -1,5 +1,6 @@
 #include "natmotion/dynamics.hpp"
 
+#include "internal/unroll.hpp"
 #include "natmotion/coupling.hpp"
 #include "natmotion/damped_inverse.hpp"
 
@@ -90,6 +91,26 @@ void rotate_about_body_axis(const Rotation& a, const Data::ChainJoint& joint, do
 //! Every entry finite: x * 0 is 0 for a finite x and NaN for an infinite or NaN one, and a sum of zeros
 //! is exactly 0 (a vectorised sum; Eigen's allFinite compares entry by entry, about 8x the instructions).
 bool all_finite(const Eigen::MatrixXd& m) { return (m.array() * 0.0).sum() == 0.0; }
+//! The CRBA's sums, n fixed at compile time (N > 0) or at run time (N = 0; the same operations in the same order):
+//! C_k += C_{k+1}, then A_ij = A_ji = S_j . (C_i S_i) for j <= i (C_i is symmetric, so S_i . C_i S_j = S_j . C_i S_i:
+//! one spatial force per joint) into the column-major n x n `mass`.
+template <int N>
+void composite_mass_matrix(int n_runtime, Data& data, double* mass) noexcept {
+    const int n = N > 0 ? N : n_runtime;
+    NATMOTION_UNROLL
+    for (int k = n - 2; k >= 0; --k) data.composite[k] += data.composite[k + 1];
+    NATMOTION_UNROLL
+    for (int i = 0; i < n; ++i) {
+        const KDL::Wrench force = data.composite[i].momentum(data.joint_axes[i]);
+        NATMOTION_UNROLL
+        for (int j = 0; j <= i; ++j) {
+            const double a = KDL::dot(data.joint_axes[j], force);
+            mass[i + j * n] = a;
+            mass[j + i * n] = a;
+        }
+    }
+}
+
 }  // namespace
 
 void compute_kinematics(const RobotModel& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
@@ -159,15 +180,10 @@ void compute_mass_matrix(const RobotModel& model, Data& data, const Eigen::Ref<c
     if (!kinematics_current) compute_kinematics(model, data, q);
     Eigen::MatrixXd& mass = model.coupled ? data.chain_mass_matrix : data.mass_matrix;
     for (int k = 0; k < n; ++k) body_inertia_in_base(model, data, k, data.composite[k]);
-    for (int k = n - 2; k >= 0; --k) data.composite[k] += data.composite[k + 1];
-    // C_i is symmetric, so for j <= i A_ij = S_i . C_i S_j = S_j . (C_i S_i): one spatial force per joint.
-    for (int i = 0; i < n; ++i) {
-        const KDL::Wrench force = data.composite[i].momentum(data.joint_axes[i]);
-        for (int j = 0; j <= i; ++j) {
-            const double a = KDL::dot(data.joint_axes[j], force);
-            mass(i, j) = a;
-            mass(j, i) = a;
-        }
+    if (n == 7) {
+        composite_mass_matrix<7>(n, data, mass.data());
+    } else {
+        composite_mass_matrix<0>(n, data, mass.data());
     }
     if (model.coupled) {
         data.mass_matrix.setZero();

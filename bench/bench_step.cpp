@@ -828,7 +828,9 @@ int main(int argc, char** argv) {
         }
         Result rest = derived("step_split_unattributed",
                               "derived: step_split_step - the parts (state copies, input and limit checks, cache "
-                              "misses between the parts; negative: the parts cost more alone than inside the step)",
+                              "misses between the parts; negative: the parts cost more alone than inside the step, "
+                              "where the first stage reuses the velocity setting's kinematics, A and tool inverse, "
+                              "which the parts count twice: once in tool_task_space, once in a stage)",
                               step_ref.p50 - attributed, step_ref.mean - attributed_mean);
         rest.per_step = 1.0;
         std::vector<Result> split = timed;

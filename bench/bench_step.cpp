@@ -75,11 +75,11 @@ using bench::percentile;
 constexpr double kDt = 1e-3;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Goals (bench/README.md): default step p50 < 40 us, p99.9 < 80 us, p50 within 2x of
-// step_dynamics_only; the paper's budget: worst case under 0.8 ms, taken as p99 < 800 us.
+// Goals (bench/README.md): default step p50 < 40 us, p99.9 < 80 us; the paper's budget: worst case under
+// 0.8 ms, taken as p99 < 800 us. The step's multiple of step_dynamics_only is a figure (the peer goals below
+// replaced its former goal).
 constexpr double kGoalP50 = 40.0;
 constexpr double kGoalP999 = 80.0;
-constexpr double kGoalRatio = 2.0;
 constexpr double kBudgetP99 = 800.0;
 // Goals against the peer of the same run (issue 14): step p50 <= 1.5x and p99.9 <= 3x the peer's
 // DP5 dynamics-only step (p50 vs p50, p99.9 vs p99.9), our dynamics-only p50 <= 1.2x the peer's.
@@ -890,8 +890,10 @@ int main(int argc, char** argv) {
         std::printf("  p99.9 %.2f us < %g us: %s\n", step_zoh.p999, kGoalP999, verdict(step_zoh.p999 < kGoalP999));
         const double ratio = step_zoh.p50 / dynamics_only.p50;
         if (std::isfinite(ratio)) {
-            std::printf("  p50 / step_dynamics_only p50 = %.2f / %.2f = x%.2f < x%g: %s\n", step_zoh.p50,
-                        dynamics_only.p50, ratio, kGoalRatio, verdict(ratio < kGoalRatio));
+            std::printf(
+                "  p50 / step_dynamics_only p50 = %.2f / %.2f = x%.2f (a figure; the peer goals below judge "
+                "the dynamics)\n",
+                step_zoh.p50, dynamics_only.p50, ratio);
         }
         std::printf("  paper budget: p99 %.2f us < %g us: %s\n", step_zoh.p99, kBudgetP99,
                     verdict(step_zoh.p99 < kBudgetP99));

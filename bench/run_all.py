@@ -47,7 +47,6 @@ REFERENCE = {
 # Goals of the real-time step (default strategy, step_active_zoh), in us, and the paper's budget.
 STEP_GOAL_P50 = 40.0
 STEP_GOAL_P999 = 80.0
-STEP_GOAL_RATIO = 2.0  # p50 within 2x of step_dynamics_only of the same run
 STEP_BUDGET_P99 = 800.0  # Petersen 2015: worst case 0.8 ms of the 1 ms period
 # Goals against the peer of the same run (issue 14): step p50 and p99.9 within these multiples of the
 # peer's p50 and p99.9, our dynamics-only p50 within PEER_GOAL_DYNAMICS of the peer's.
@@ -344,7 +343,7 @@ def print_step(entries: dict, fresh: set) -> None:
         ]
         if dynamics:
             ratio = p50 / dynamics
-            goals.append(f"x{ratio:.2f} of dynamics-only < x{STEP_GOAL_RATIO:g} {verdict(ratio < STEP_GOAL_RATIO)}")
+            goals.append(f"x{ratio:.2f} of dynamics-only (a figure)")
         goals.append(f"paper p99 {p99:.1f} < {STEP_BUDGET_P99:g} {verdict(p99 < STEP_BUDGET_P99)}")
         print("goals (step_active_zoh): " + " | ".join(goals))
     if peer and default and not default.get("failed"):

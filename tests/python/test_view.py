@@ -110,6 +110,23 @@ def test_hand_target_speed_is_bounded():
     assert angles[-1] == pytest.approx(1.0, abs=1e-9)
 
 
+def test_the_gizmo_pose_is_read_as_a_copy():
+    """viser writes a drag (and move_hand) into the gizmo handle's own arrays in place, from another
+    thread: the step loop's goal must be a copy, or a move between the two reads of the goal inside
+    one HandTarget.advance puts the hand target at the new pose at once (a pose_jump)."""
+    s = server.new_server("127.0.0.1", None)
+    try:
+        gizmo = s.scene.add_transform_controls("/hand", position=(0.5, 0.0, 0.5), wxyz=(1.0, 0.0, 0.0, 0.0))
+        position, wxyz = server.gizmo_pose(gizmo)
+        gizmo.position = (0.38, 0.0, 0.5)
+        gizmo.wxyz = (0.0, 1.0, 0.0, 0.0)
+        assert np.array_equal(np.asarray(gizmo.position), [0.38, 0.0, 0.5])  # the handle did change
+        np.testing.assert_array_equal(position, [0.5, 0.0, 0.5])
+        np.testing.assert_array_equal(wxyz, [1.0, 0.0, 0.0, 0.0])
+    finally:
+        s.stop()
+
+
 # --- the live server ---------------------------------------------------------------------------
 
 
@@ -167,7 +184,7 @@ def test_a_gizmo_jump_is_followed_at_the_bounded_speed(viewer):
         if t1 > t0:
             assert np.linalg.norm(p1 - p0) <= server.HAND_SPEED * (t1 - t0) + 1e-9
     after = viewer.snapshot()
-    assert after["statuses"]["pose_jump"] == before["statuses"]["pose_jump"]
+    assert after["statuses"]["pose_jump"] == before["statuses"]["pose_jump"], after["last_problem"]
     assert np.linalg.norm(after["tool_pose"][:3, 3] - goal) < 1e-6
 
 

@@ -177,6 +177,13 @@ def quaternion_angle(a: np.ndarray, b: np.ndarray) -> float:
     return 2.0 * math.acos(min(1.0, abs(float(np.dot(a, b)))))
 
 
+def gizmo_pose(gizmo: Any) -> Tuple[np.ndarray, np.ndarray]:
+    """Copies of the gizmo's position [m] and wxyz. viser writes a drag (or move_hand) into the
+    handle's own arrays in place, from another thread: a view of them could change in the middle of
+    HandTarget.advance and put the hand target at the new gizmo pose at once (a pose_jump)."""
+    return np.array(gizmo.position, dtype=float), np.array(gizmo.wxyz, dtype=float)
+
+
 class HandTarget:
     """The pose fed to the step: it follows the gizmo at bounded linear and angular speed."""
 
@@ -399,8 +406,7 @@ class HandsOnViewer:
                 behind += due - MAX_CATCH_UP
                 origin += (due - MAX_CATCH_UP) * dt
                 due = MAX_CATCH_UP
-            goal_position = np.asarray(self.gizmo.position, dtype=float)
-            goal_wxyz = np.asarray(self.gizmo.wxyz, dtype=float)
+            goal_position, goal_wxyz = gizmo_pose(self.gizmo)
             for _ in range(due):
                 self._hand.advance(goal_position, goal_wxyz, dt)
                 status = self._step.step(self._hand.position, self._hand.wxyz)

@@ -76,8 +76,8 @@ void PostureTask::force(const TaskContext& c, Eigen::Ref<Eigen::VectorXd> force)
     force = posture_force_ + c.dynamics.bias_torque;  // F_p + u_p + p_p with J_p = I
 }
 
-NullSpaceController::Level::Level(int m, int n, double threshold)
-    : task_jacobian(Eigen::MatrixXd::Zero(m, n)),
+NullSpaceController::Level::Level(int m, int n, double threshold, bool first)
+    : task_jacobian(first ? Eigen::MatrixXd() : Eigen::MatrixXd::Zero(m, n)),
       jacobian(Eigen::MatrixXd::Zero(m, n)),
       minv_jt(Eigen::MatrixXd::Zero(n, m)),
       lambda_inv(Eigen::MatrixXd::Zero(m, m)),
@@ -104,10 +104,15 @@ NullSpaceController::NullSpaceController(std::shared_ptr<const RobotModel> model
             throw std::invalid_argument(entry + " (" + kind + ") has dof " + std::to_string(task->dimension()) +
                                         ", but the robot has " + std::to_string(n) + " joints");
         }
-        levels_.emplace_back(task->dimension(), n, singular_threshold);
+        levels_.emplace_back(task->dimension(), n, singular_threshold, k == 0);
     }
     first_task_is_tool_ = is_tool_task(*tasks_.front());
     defer_last_nullspace_ = tasks_.size() >= 2 && is_posture_task(*tasks_.back());
+    if (defer_last_nullspace_ && tasks_.size() == 2) {
+        const Eigen::Index m = tasks_.front()->dimension();
+        kept_jacobian_ = Eigen::MatrixXd::Zero(m, n);
+        kept_jacobian_bar_ = Eigen::MatrixXd::Zero(n, m);
+    }
     Eigen::Index widest = 0;
     for (const auto& task : tasks_) widest = std::max<Eigen::Index>(widest, task->dimension());
     projected_force_ = Eigen::VectorXd::Zero(widest);
@@ -158,9 +163,14 @@ void NullSpaceController::first_level_inverse(Data& data, const Eigen::Ref<const
     // The Data, its model and q identify the inputs: A and J at q are those of q (compute_mass_matrix keeps them
     // for this controller's model), and a ToolTask's Jacobian is data.jacobian.
     if (first_level_data_ == &data && first_level_data_model_ == data.model.get() && first_level_q_ == q) return;
-    // A deferred N_prec of two levels is formed from this level's J and J_bar: form it before they change q
-    // (compute_tool_inverse after compute(): RealtimeStep's projection).
-    if (nullspace_pending_) form_deferred_nullspace();
+    // With two levels, the deferred N_prec is formed from this level's J and J_bar at compute()'s q: keep them
+    // (a swap of buffers) before they move to another q (compute_tool_inverse after compute(): RealtimeStep's
+    // projection). With more levels the one above the posture is not this one.
+    if (nullspace_pending_ && tasks_.size() == 2 && !first_level_kept_) {
+        levels_.front().jacobian.swap(kept_jacobian_);
+        levels_.front().jacobian_bar.swap(kept_jacobian_bar_);
+        first_level_kept_ = true;
+    }
     restrict_level(0, data, q);
     first_level_data_ = &data;
     first_level_data_model_ = data.model.get();
@@ -176,8 +186,7 @@ const Eigen::MatrixXd* NullSpaceController::compute_tool_inverse(Data& data,
 }
 
 bool NullSpaceController::compensates_bias() const {
-    return tasks_.size() == 2 && dynamic_cast<const ToolTask*>(tasks_[0].get()) &&
-           dynamic_cast<const PostureTask*>(tasks_[1].get());
+    return tasks_.size() == 2 && is_tool_task(*tasks_[0]) && is_posture_task(*tasks_[1]);
 }
 
 void NullSpaceController::compute(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -198,6 +207,7 @@ void NullSpaceController::compute(Data& data, const Eigen::Ref<const Eigen::Vect
     nullspace_.diagonal().setOnes();
     torque_.setZero();
     nullspace_pending_ = false;
+    first_level_kept_ = false;
     // Products below are small (n x 6 and n x n): lazyProduct keeps Eigen off its blocked GEMM path,
     // which costs several times more at these sizes.
     const std::size_t last = tasks_.size() - 1;
@@ -238,7 +248,8 @@ void NullSpaceController::form_deferred_nullspace() const noexcept {
     // nullspace_ holds N_prec of level last - 1 (I, or what compute() left after the levels above it).
     const std::size_t last = tasks_.size() - 1;
     const Level& above = levels_[last - 1];
-    internal::remove_from_nullspace(above.jacobian, above.jacobian_bar, nullspace_);
+    internal::remove_from_nullspace(first_level_kept_ ? kept_jacobian_ : above.jacobian,
+                                    first_level_kept_ ? kept_jacobian_bar_ : above.jacobian_bar, nullspace_);
     above.nullspace_after = nullspace_;
     levels_[last].nullspace_after = nullspace_;
     nullspace_pending_ = false;

@@ -75,11 +75,9 @@ bool cholesky_inverse(const Eigen::Ref<const Eigen::MatrixXd>& m, Eigen::MatrixX
     const int n = static_cast<int>(m.rows());
     // The 6 x 6 Lambda^-1 of a tool and the mass matrix of a 7-joint arm: every integrator stage. The
     // factorisation fails, if it does, before `inverse` is written.
-    switch (n) {
-        case 6: return factor_and_invert<6>(n, m.data(), m.outerStride(), factor.data(), inverse.data());
-        case 7: return factor_and_invert<7>(n, m.data(), m.outerStride(), factor.data(), inverse.data());
-        default: return factor_and_invert<0>(n, m.data(), m.outerStride(), factor.data(), inverse.data());
-    }
+    return internal::with_fixed_size<6, 7>(n, [&](auto size) {
+        return factor_and_invert<decltype(size)::value>(n, m.data(), m.outerStride(), factor.data(), inverse.data());
+    });
 }
 
 void DampedInverse::compute(const Eigen::Ref<const Eigen::MatrixXd>& m) noexcept {

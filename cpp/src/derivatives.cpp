@@ -61,11 +61,8 @@ void compute_derivatives(const RobotModel& model, Data& data, const Eigen::Ref<c
     // With coupled mimic followers: the chain's derivatives first, contracted below.
     std::vector<Eigen::MatrixXd>& dmass = model.coupled ? data.chain_dmass_dq : data.dmass_dq;
     std::vector<Matrix6Xd>& djacobian = model.coupled ? data.chain_djacobian_dq : data.djacobian_dq;
-    if (n == 7) {
-        chain_derivatives<7>(n, data, dmass, djacobian);
-    } else {
-        chain_derivatives<0>(n, data, dmass, djacobian);
-    }
+    internal::with_fixed_size<7>(
+        n, [&](auto size) { chain_derivatives<decltype(size)::value>(n, data, dmass, djacobian); });
     if (!model.coupled) return;
     // dX/dq_k = sum over the chain joints s of coordinate k of m_s dX_chain/dq_chain_s, contracted.
     for (int k = 0; k < data.n; ++k) {

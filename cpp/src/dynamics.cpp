@@ -91,6 +91,7 @@ void rotate_about_body_axis(const Rotation& a, const Data::ChainJoint& joint, do
 //! Every entry finite: x * 0 is 0 for a finite x and NaN for an infinite or NaN one, and a sum of zeros
 //! is exactly 0 (a vectorised sum; Eigen's allFinite compares entry by entry, about 8x the instructions).
 bool all_finite(const Eigen::MatrixXd& m) { return (m.array() * 0.0).sum() == 0.0; }
+
 //! The CRBA's sums, n fixed at compile time (N > 0) or at run time (N = 0; the same operations in the same order):
 //! C_k += C_{k+1}, then A_ij = A_ji = S_j . (C_i S_i) for j <= i (C_i is symmetric, so S_i . C_i S_j = S_j . C_i S_i:
 //! one spatial force per joint) into the column-major n x n `mass`.
@@ -180,11 +181,8 @@ void compute_mass_matrix(const RobotModel& model, Data& data, const Eigen::Ref<c
     if (!kinematics_current) compute_kinematics(model, data, q);
     Eigen::MatrixXd& mass = model.coupled ? data.chain_mass_matrix : data.mass_matrix;
     for (int k = 0; k < n; ++k) body_inertia_in_base(model, data, k, data.composite[k]);
-    if (n == 7) {
-        composite_mass_matrix<7>(n, data, mass.data());
-    } else {
-        composite_mass_matrix<0>(n, data, mass.data());
-    }
+    internal::with_fixed_size<7>(
+        n, [&](auto size) { composite_mass_matrix<decltype(size)::value>(n, data, mass.data()); });
     if (model.coupled) {
         data.mass_matrix.setZero();
         add_contracted_matrix(model, 1.0, data.chain_mass_matrix, data.mass_matrix);

@@ -207,6 +207,9 @@ TEST_CASE("a last PostureTask: its torque without N_prec formed, and N_prec form
         tasks.push_back(posture);
         eager_tasks.push_back(eager_posture);
         NullSpaceController controller(model, tasks), eager(model, eager_tasks);
+        // Exactly [ToolTask, PostureTask] compensates b + g; a subclass might not.
+        CHECK(controller.compensates_bias() == (layout == 0));
+        CHECK(!eager.compensates_bias());
         const int last = static_cast<int>(tasks.size()) - 1;
         for (int trial = 0; trial < 3; ++trial) {  // in a row: a stale N_prec would show
             const Eigen::VectorXd q = fixtures::random_configuration(*model, rng);
@@ -215,8 +218,15 @@ TEST_CASE("a last PostureTask: its torque without N_prec formed, and N_prec form
             controller.compute(data, q, qd);
             eager.begin_step(q, qd);
             eager.compute(eager_data, q, qd);
-            // RealtimeStep's projection asks for the tool level's inverse at another q before N_prec is read.
-            if (trial == 2) controller.compute_tool_inverse(data, fixtures::random_configuration(*model, rng));
+            // RealtimeStep's projection asks for the tool level's inverse at another q (twice: a projection
+            // iterates) before N_prec is read; the inverse is that of the new q.
+            for (int moves = 0; moves < (trial == 2 ? 2 : 0); ++moves) {
+                const Eigen::VectorXd q_moved = fixtures::random_configuration(*model, rng);
+                const Eigen::MatrixXd* moved = controller.compute_tool_inverse(data, q_moved);
+                const Eigen::MatrixXd* eager_moved = eager.compute_tool_inverse(eager_data, q_moved);
+                CHECK((moved != nullptr) == (layout != 1) && (eager_moved != nullptr) == (layout != 1));
+                if (moved && eager_moved) CHECK((*moved - *eager_moved).norm() == 0.0);
+            }
             const double force = (eager_posture->posture_force() + eager_data.bias_torque).norm();
             if (layout != 2) CHECK(eager.task_torque(last).norm() > 1e-3 * force);
             CHECK((controller.task_torque(last) - eager.task_torque(last)).norm() < 1e-13 * force);

@@ -148,8 +148,8 @@ public:
     //! Eigenvalue of each task's Lambda^-1 below which its Lambda is damped.
     double singular_threshold() const { return levels_.front().lambda.threshold(); }
 
-    //! True when Gamma = b + g + (terms without b + g): the tasks are [ToolTask, PostureTask], whose b + g
-    //! shares J^T J_bar^T (b + g) + N^T (b + g) add up to b + g exactly.
+    //! True when Gamma = b + g + (terms without b + g): the tasks are exactly [ToolTask, PostureTask] (not
+    //! subclasses, whose force() may differ), whose b + g shares J^T J_bar^T (b + g) + N^T (b + g) add up to b + g.
     bool compensates_bias() const;
 
     const Eigen::VectorXd& torque() const { return torque_; }
@@ -164,8 +164,8 @@ public:
 
 private:
     struct Level {
-        Level(int m, int n, double threshold);
-        Eigen::MatrixXd task_jacobian;  // J_k
+        Level(int m, int n, double threshold, bool first);
+        Eigen::MatrixXd task_jacobian;  // J_k, below the first level (the first writes J_k = J_k N_prec to jacobian)
         Eigen::MatrixXd jacobian;       // J_k N_prec (not formed for a deferred last PostureTask)
         Eigen::MatrixXd minv_jt;        // A^-1 J^T
         Eigen::MatrixXd lambda_inv;
@@ -194,6 +194,10 @@ private:
     //! level's J (n x n each); nullspace_after() forms N_prec when asked.
     bool defer_last_nullspace_ = false;
     mutable bool nullspace_pending_ = false;
+    //! Two levels, pending: the first level's J and J_bar at compute()'s q, swapped out of the Level when
+    //! compute_tool_inverse() moved it to another q before that N_prec was formed (sized only for two levels).
+    Eigen::MatrixXd kept_jacobian_, kept_jacobian_bar_;
+    bool first_level_kept_ = false;
     const Data* first_level_data_ = nullptr;
     const RobotModel* first_level_data_model_ = nullptr;
     Eigen::VectorXd first_level_q_;

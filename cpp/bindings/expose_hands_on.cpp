@@ -50,17 +50,20 @@ HandsOnSimulation(robot, *, friction=None, step=None, fixed_target=None, null_st
 null_damping_ratio=0.1, null_damping_stiffness=100 [Nm/rad], hand_stiffness=300 [N/m],
 hand_damping=15 [N s/m], hand_tilt_stiffness=2 [Nm/rad], hand_tilt_damping=0.1 [Nm s/rad],
 dt=1e-3 [s], substeps=2, record_every=10, tool_axis=(0, 0, 1), self_motion_friction="off",
-tool_acceleration_compensation=False).
+tool_acceleration_compensation=False, stop_at_speed_limit=True).
 self_motion_friction: the robot supplies the friction the arm's self-motion adds, its friction model
 being the plant's: "measured" (N qd), "commanded" (the step's self-motion velocity) or "off";
 tool_acceleration_compensation: it adds J^T (-Lambda dJ/dt qd) (robot_torque.hpp).
+stop_at_speed_limit: the robot's joint-speed monitor, as a real arm's safety stop: run() stops at the
+first period whose measured |qd_i| exceeds the robot's velocity limit of joint i (its 'stop_time').
 )doc");
     hands_on.def(
         py::init([](py::object robot, py::object friction, py::object step, py::object fixed_target,
                     double null_stiffness, double null_damping_ratio, double null_damping_stiffness,
                     double hand_stiffness, double hand_damping, double hand_tilt_stiffness, double hand_tilt_damping,
                     double dt, int substeps, int record_every, py::handle tool_axis,
-                    const std::string& self_motion_friction, bool tool_acceleration_compensation) {
+                    const std::string& self_motion_friction, bool tool_acceleration_compensation,
+                    bool stop_at_speed_limit) {
             const Robot& r = object_arg<Robot>(robot, "robot", "a Robot");
             auto f = shared_arg<nm::FrictionModel>(friction, "friction", "a FrictionModel or None", true);
             auto s = shared_arg<nm::RealtimeStep>(step, "step", "a RealtimeStep or None", true);
@@ -76,6 +79,7 @@ tool_acceleration_compensation: it adds J^T (-Lambda dJ/dt qd) (robot_torque.hpp
             o.tool_axis = to_vector(tool_axis, "tool_axis", 3);
             o.robot_compensation =
                 nm::TorqueCompensation{self_motion_friction_arg(self_motion_friction), tool_acceleration_compensation};
+            o.stop_at_speed_limit = stop_at_speed_limit;
             return std::make_shared<nm::HandsOnSimulation>(r.model, f, s, target, ns, hand, o);
         }),
         "robot"_a, py::kw_only(), "friction"_a = py::none(), "step"_a = py::none(), "fixed_target"_a = py::none(),
@@ -83,7 +87,8 @@ tool_acceleration_compensation: it adds J^T (-Lambda dJ/dt qd) (robot_torque.hpp
         "hand_stiffness"_a = 300.0, "hand_damping"_a = 15.0, "hand_tilt_stiffness"_a = 2.0, "hand_tilt_damping"_a = 0.1,
         "dt"_a = 1e-3, "substeps"_a = 2, "record_every"_a = 10, "tool_axis"_a = py::make_tuple(0.0, 0.0, 1.0),
         "self_motion_friction"_a = self_motion_friction_name(nm::TorqueCompensation{}.self_motion_friction),
-        "tool_acceleration_compensation"_a = nm::TorqueCompensation{}.tool_acceleration);
+        "tool_acceleration_compensation"_a = nm::TorqueCompensation{}.tool_acceleration,
+        "stop_at_speed_limit"_a = nm::HandsOnOptions{}.stop_at_speed_limit);
     hands_on.def(
         "reset", [](nm::HandsOnSimulation& h, py::handle q) { h.reset(to_vector(q, "q", h.q().size())); }, "q"_a,
         "The arm at rest at q [rad] (the step reset there).");
@@ -118,6 +123,8 @@ tool_acceleration_compensation: it adds J^T (-Lambda dJ/dt qd) (robot_torque.hpp
             out["max_commanded_self_motion_speed"] = record.max_commanded_self_motion_speed;
             out["friction_power"] = record.friction_power;
             out["self_motion_friction_power"] = record.self_motion_friction_power;
+            out["stop_time"] = record.stop_time;
+            out["stop_joint"] = record.stop_joint;
             return out;
         },
         "hand_position"_a, "hand_velocity"_a, "normal"_a,
@@ -127,7 +134,8 @@ tool_acceleration_compensation: it adds J^T (-Lambda dJ/dt qd) (robot_torque.hpp
         "'max_tool_speed' [m/s], 'mean_joint_speed' [rad/s], the self-motion qd_s = N qd of the arm: "
         "'mean_self_motion_speed', 'max_self_motion_speed' [rad/s], the step's commanded one: "
         "'mean_commanded_self_motion_speed', 'max_commanded_self_motion_speed' [rad/s], and the mean joint friction "
-        "power 'friction_power' = tau_f . qd and 'self_motion_friction_power' = tau_f . qd_s [W]}. Releases the GIL "
+        "power 'friction_power' = tau_f . qd and 'self_motion_friction_power' = tau_f . qd_s [W]; 'stop_time' [s] and "
+        "'stop_joint' of the joint-speed stop (nan and -1: none; the samples and means end there)}. Releases the GIL "
         "while it runs: meanwhile no other thread may use this HandsOnSimulation or its step.");
     hands_on.def_property_readonly(
         "q", [](const nm::HandsOnSimulation& h) { return vector_out(h.q()); }, "Arm q [rad].");

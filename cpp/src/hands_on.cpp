@@ -151,6 +151,13 @@ void HandsOnSimulation::record_self_motion(HandsOnRecord& record, double periods
     }
 }
 
+int HandsOnSimulation::joint_beyond_speed_limit() const noexcept {
+    for (int i = 0; i < n_; ++i) {
+        if (std::abs(qd_[i]) > model_->velocity_limits[i]) return i;  // +inf: no limit
+    }
+    return -1;
+}
+
 HandsOnRecord HandsOnSimulation::run(const Eigen::MatrixXd& hand_position, const Eigen::MatrixXd& hand_velocity,
                                      const Eigen::Vector3d& normal) {
     require(hand_position.cols() == 3 && hand_velocity.cols() == 3 && hand_position.rows() == hand_velocity.rows() &&
@@ -167,20 +174,34 @@ HandsOnRecord HandsOnSimulation::run(const Eigen::MatrixXd& hand_position, const
     Eigen::Vector4d quaternion;
     for (long k = 0; k < periods; ++k) {
         const Eigen::Vector3d hp = hand_position.row(k).transpose(), hv = hand_velocity.row(k).transpose();
+        const int over = options_.stop_at_speed_limit ? joint_beyond_speed_limit() : -1;
         compute_kinematics(*model_, data_, q_);
         const KDL::Frame pose = data_.tool_pose;
         double x, y, z, w;
         pose.M.GetQuaternion(x, y, z, w);
         position << pose.p.x(), pose.p.y(), pose.p.z();
         quaternion << w, x, y, z;
-        record.max_tool_speed = std::max(record.max_tool_speed, (data_.jacobian.topRows<3>() * qd_).norm());
-        record.mean_joint_speed += qd_.norm() / static_cast<double>(periods);
-        if (k % options_.record_every == 0 || k == periods - 1) {
+        if (k % options_.record_every == 0 || k == periods - 1 || over >= 0) {
             hand_wrench(hp, hv, normal);
             record.samples.row(row) << k * options_.dt, position.transpose(), quaternion.transpose(),
                 wrench_.transpose();
             ++row;
         }
+        if (over >= 0) {
+            record.stop_time = k * options_.dt;
+            record.stop_joint = over;
+            // the means were summed over `periods`: make them means over the k periods run
+            const double scale = k > 0 ? static_cast<double>(periods) / static_cast<double>(k) : 0.0;
+            for (double* mean :
+                 {&record.mean_joint_speed, &record.mean_self_motion_speed, &record.mean_commanded_self_motion_speed,
+                  &record.friction_power, &record.self_motion_friction_power}) {
+                *mean *= scale;
+            }
+            record.samples.conservativeResize(row, Eigen::NoChange);
+            break;
+        }
+        record.max_tool_speed = std::max(record.max_tool_speed, (data_.jacobian.topRows<3>() * qd_).norm());
+        record.mean_joint_speed += qd_.norm() / static_cast<double>(periods);
         if (step_) {
             const StepStatus status = step_->step(position, quaternion, q_.data());
             if (status != StepStatus::ok) ++record.rejected_steps;

@@ -2092,12 +2092,14 @@ class HandsOnSimulation:
     null_damping_ratio=0.1, null_damping_stiffness=100 [Nm/rad], hand_stiffness=300 [N/m],
     hand_damping=15 [N s/m], hand_tilt_stiffness=2 [Nm/rad], hand_tilt_damping=0.1 [Nm s/rad],
     dt=1e-3 [s], substeps=2, record_every=10, tool_axis=(0, 0, 1), self_motion_friction="off",
-    tool_acceleration_compensation=False).
+    tool_acceleration_compensation=False, stop_at_speed_limit=True).
     self_motion_friction: the robot supplies the friction the arm's self-motion adds, its friction model
     being the plant's: "measured" (N qd), "commanded" (the step's self-motion velocity) or "off";
     tool_acceleration_compensation: it adds J^T (-Lambda dJ/dt qd) (robot_torque.hpp).
+    stop_at_speed_limit: the robot's joint-speed monitor, as a real arm's safety stop: run() stops at the
+    first period whose measured |qd_i| exceeds the robot's velocity limit of joint i (its 'stop_time').
     """
-    def __init__(self, robot: Robot, *, friction: FrictionModel | None = None, step: RealtimeStep | None = None, fixed_target: numpy.typing.ArrayLike | None = None, null_stiffness: typing.SupportsFloat | typing.SupportsIndex = 100.0, null_damping_ratio: typing.SupportsFloat | typing.SupportsIndex = 0.1, null_damping_stiffness: typing.SupportsFloat | typing.SupportsIndex = 100.0, hand_stiffness: typing.SupportsFloat | typing.SupportsIndex = 300.0, hand_damping: typing.SupportsFloat | typing.SupportsIndex = 15.0, hand_tilt_stiffness: typing.SupportsFloat | typing.SupportsIndex = 2.0, hand_tilt_damping: typing.SupportsFloat | typing.SupportsIndex = 0.1, dt: typing.SupportsFloat | typing.SupportsIndex = 0.001, substeps: typing.SupportsInt | typing.SupportsIndex = 2, record_every: typing.SupportsInt | typing.SupportsIndex = 10, tool_axis: numpy.typing.ArrayLike = (0.0, 0.0, 1.0), self_motion_friction: str = 'off', tool_acceleration_compensation: bool = False) -> None:
+    def __init__(self, robot: Robot, *, friction: FrictionModel | None = None, step: RealtimeStep | None = None, fixed_target: numpy.typing.ArrayLike | None = None, null_stiffness: typing.SupportsFloat | typing.SupportsIndex = 100.0, null_damping_ratio: typing.SupportsFloat | typing.SupportsIndex = 0.1, null_damping_stiffness: typing.SupportsFloat | typing.SupportsIndex = 100.0, hand_stiffness: typing.SupportsFloat | typing.SupportsIndex = 300.0, hand_damping: typing.SupportsFloat | typing.SupportsIndex = 15.0, hand_tilt_stiffness: typing.SupportsFloat | typing.SupportsIndex = 2.0, hand_tilt_damping: typing.SupportsFloat | typing.SupportsIndex = 0.1, dt: typing.SupportsFloat | typing.SupportsIndex = 0.001, substeps: typing.SupportsInt | typing.SupportsIndex = 2, record_every: typing.SupportsInt | typing.SupportsIndex = 10, tool_axis: numpy.typing.ArrayLike = (0.0, 0.0, 1.0), self_motion_friction: str = 'off', tool_acceleration_compensation: bool = False, stop_at_speed_limit: bool = True) -> None:
         ...
     def reset(self, q: numpy.typing.ArrayLike) -> None:
         """
@@ -2105,7 +2107,7 @@ class HandsOnSimulation:
         """
     def run(self, hand_position: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], hand_velocity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], normal: numpy.typing.ArrayLike) -> dict:
         """
-        Moves the hand along the reference (one row per period, (N, 3) in [m] and [m/s]) keeping the tool axis along normal (unit, base frame). Returns {'samples': (M, 14) rows t, p(3), quaternion wxyz, force(3), torque(3) of the hand on the tool (base frame, tool point), 'rejected_steps', 'limited_steps', 'max_tool_speed' [m/s], 'mean_joint_speed' [rad/s], the self-motion qd_s = N qd of the arm: 'mean_self_motion_speed', 'max_self_motion_speed' [rad/s], the step's commanded one: 'mean_commanded_self_motion_speed', 'max_commanded_self_motion_speed' [rad/s], and the mean joint friction power 'friction_power' = tau_f . qd and 'self_motion_friction_power' = tau_f . qd_s [W]}. Releases the GIL while it runs: meanwhile no other thread may use this HandsOnSimulation or its step.
+        Moves the hand along the reference (one row per period, (N, 3) in [m] and [m/s]) keeping the tool axis along normal (unit, base frame). Returns {'samples': (M, 14) rows t, p(3), quaternion wxyz, force(3), torque(3) of the hand on the tool (base frame, tool point), 'rejected_steps', 'limited_steps', 'max_tool_speed' [m/s], 'mean_joint_speed' [rad/s], the self-motion qd_s = N qd of the arm: 'mean_self_motion_speed', 'max_self_motion_speed' [rad/s], the step's commanded one: 'mean_commanded_self_motion_speed', 'max_commanded_self_motion_speed' [rad/s], and the mean joint friction power 'friction_power' = tau_f . qd and 'self_motion_friction_power' = tau_f . qd_s [W]; 'stop_time' [s] and 'stop_joint' of the joint-speed stop (nan and -1: none; the samples and means end there)}. Releases the GIL while it runs: meanwhile no other thread may use this HandsOnSimulation or its step.
         """
     @property
     def q(self) -> numpy.typing.NDArray[numpy.float64]:

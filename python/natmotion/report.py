@@ -484,6 +484,20 @@ def _trials(a: Dict[str, Any], protocol: Optional[Dict[str, Any]]) -> List[str]:
             + ", ".join(f"{c} {f:.1f}x" for c, f in protocol.get("real_time_factor_per_controller", {}).items())
             + "."
         )
+        stopped = {c: n for c, n in protocol.get("stopped_trials_per_controller", {}).items() if n}
+        if stopped:
+            lines.append(
+                "Stopped by the robot's joint-speed monitor (a joint beyond its velocity limit, the real arm's "
+                "safety stop; these trials are not in the statistics above, only in the simulation figures, up to "
+                "the stop): "
+                + ", ".join(
+                    f"{c} {n} of {protocol['trials'] // len(protocol['controllers'])}" for c, n in stopped.items()
+                )
+                + "; at joint "
+                + ", ".join(f"A{int(j) + 1} {n}" for j, n in protocol.get("stop_joints", {}).items())
+                + " (A1 at the base), {:.2f} to {:.2f} s into the trial".format(*protocol["stop_time_range_s"])
+                + " (simulation_metrics.csv has each)."
+            )
     return lines
 
 
@@ -562,22 +576,26 @@ def _sensitivity(results: str, folder: str, docs: str) -> List[str]:
         + (": " + ", ".join(c["cell"] for c in holds) if holds else "")
         + ".",
     ]
-    # Where a controller's simulated arm ran away, its ratio means nothing: say so from the cells' figures.
-    runaway = []
-    for c in s["cells"]:
-        simulation = (_load(os.path.join(results, folder, c["cell"], "analysis.json")) or {}).get("simulation") or {}
-        for controller, row in simulation.items():
-            speed = row["mean_joint_speed"]["median"]
-            if speed is not None and speed > 10.0:
-                runaway.append(f"{controller} in {c['cell']} ({speed:.0f} rad/s)")
-    if runaway:
+    # Where the robot's joint-speed monitor stopped trials, say which and why.
+    stopped = [
+        f"{controller} {count} of {c['trials'] // p['controllers']} in {c['cell']}"
+        for c in s["cells"]
+        for controller, count in c.get("stopped", {}).items()
+        if count
+    ]
+    if stopped:
         lines += [
             "",
-            "Median mean |qd| above 10 rad/s, i.e. the simulated arm ran away (with beta = 0.01 s/rad the "
-            "joint friction, the arm's damping besides zeta, almost vanishes and the fixed posture's null-space "
-            "spring swings the arm towards q* through the self-motion): "
-            + "; ".join(runaway)
-            + ". The ratios against that controller in those cells mean nothing.",
+            "Trials stopped by the robot's joint-speed monitor (a joint beyond its velocity limit, as the real "
+            "arm's safety stop; left out of the ratios): "
+            + "; ".join(stopped)
+            + ". With beta = 0.01 s/rad the joint friction, the arm's only damping besides zeta, almost "
+            "vanishes, and the null-space impedance N^T (K (q* - q) - D qd) is not passive (N changes with q, "
+            "and qd^T N^T D qd can be negative): a self-motion can then gain energy instead of losing it, the "
+            "most where the fixed posture pulls towards a q* far from the start postures. Without the monitor "
+            "the first such "
+            "trial ran away to a mean joint speed of 3.2e3 rad/s, and with 10 plant substeps per period "
+            "instead of 1 still to 250 rad/s: the closed loop, not only the integrator.",
         ]
     return lines
 

@@ -1,5 +1,8 @@
 // The 1 ms real-time step (Fig. 7): tracking of a moving tool, holding a pose for 10 s, bad input.
+#include <fstream>
+#include <iterator>
 #include <limits>
+#include <string>
 
 #include <Eigen/Cholesky>
 
@@ -381,6 +384,32 @@ TEST_CASE("hands-on simulation: no hand, no friction, at rest: the tool does not
     CHECK(moved.samples(0, 8) > 0.0);                 // first force along +x
     CHECK(moved.samples(last, 1) - start.x() > 0.0);  // the tool moved towards the hand
     CHECK(moved.samples.allFinite());
+    CHECK(rest.stop_joint == -1 && std::isnan(rest.stop_time) && moved.stop_joint == -1);  // within the limits
+    // The joint-speed monitor: the same pull on an arm whose velocity limits are 1/1000 of the LWR's stops at
+    // the first period a joint exceeds its limit; the record ends there. Without the monitor it runs on.
+    std::ifstream file(fixtures::lwr_path());
+    std::string urdf((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    for (std::size_t at = urdf.find("velocity=\""); at != std::string::npos; at = urdf.find("velocity=\"", at + 1)) {
+        const std::size_t start = at + 10, end = urdf.find('"', start);
+        urdf.replace(start, end - start, std::to_string(1e-3 * std::stod(urdf.substr(start, end - start))));
+    }
+    auto slow = load_urdf_string(urdf);
+    for (bool monitor : {true, false}) {
+        HandsOnOptions options;
+        options.stop_at_speed_limit = monitor;
+        HandsOnSimulation limited(slow, std::make_shared<AtanFriction>(slow->dof()), nullptr, q0, NullSpaceImpedance{},
+                                  HandImpedance{}, options);
+        limited.reset(q0);
+        const HandsOnRecord record = limited.run(hand, velocity, normal);
+        if (!monitor) {
+            CHECK(record.stop_joint == -1 && record.samples.rows() == moved.samples.rows());
+            continue;
+        }
+        CHECK(record.stop_joint >= 0 && record.stop_time > 0.0 && record.stop_time < periods * 1e-3);
+        CHECK(std::abs(limited.qd()[record.stop_joint]) > slow->velocity_limits[record.stop_joint]);
+        CHECK(record.samples.rows() >= 1 && record.samples(record.samples.rows() - 1, 0) == record.stop_time);
+        CHECK(record.samples.rows() < moved.samples.rows());
+    }
     bool threw = false;
     try {
         HandsOnSimulation bad(model, nullptr, nullptr, Eigen::VectorXd::Zero(3), NullSpaceImpedance{}, HandImpedance{});

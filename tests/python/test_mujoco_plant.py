@@ -160,6 +160,38 @@ def test_plant_holds_the_tool_at_rest_and_a_hand_pulls_it(robot, friction_law):
     assert record["max_tool_speed"] > 0 and record["mean_joint_speed"] > 0
 
 
+def test_both_plants_stop_at_the_joint_speed_limits():
+    """The robot's joint-speed monitor on both plants: the arm's URDF with velocity limits 1/1000 of the
+    LWR 4+'s, a hand 2 cm away: the run stops at the first period a joint exceeds its limit, the record
+    ends there; without the monitor it runs on."""
+    import re
+
+    slow_text = re.sub(r'velocity="([0-9.]+)"', lambda m: f'velocity="{1e-3 * float(m.group(1)):.9g}"', LWR_TEXT)
+    slow = natmotion.Robot.from_urdf_string(slow_text)
+    q0 = np.asarray(simulate.prepare().q_starts[0])
+    friction = natmotion.AtanFriction(slow.dof)
+    hand = np.repeat(slow.forward_kinematics(q0)[:3, 3][None, :] + [0.02, 0.0, 0.0], 500, axis=0)
+    plants_of = {
+        "native": lambda **kw: natmotion.HandsOnSimulation(slow, friction=friction, fixed_target=q0, **kw),
+        "mujoco": lambda **kw: mujoco_plant.MujocoHandsOnSimulation(
+            slow, friction=friction, fixed_target=q0, urdf=slow_text, **kw
+        ),
+    }
+    for name, make in plants_of.items():
+        for monitor in (True, False):
+            plant = make(stop_at_speed_limit=monitor)
+            plant.reset(q0)
+            record = plant.run(hand, np.zeros_like(hand), simulate.TOOL_NORMAL)
+            samples = record["samples"]
+            if not monitor:
+                assert record["stop_joint"] == -1 and len(samples) == 51, name
+                continue
+            joint = record["stop_joint"]
+            assert joint in range(slow.dof) and 0.0 < record["stop_time"] < 0.5, (name, record["stop_time"])
+            assert abs(plant.qd[joint]) > slow.velocity_limits[joint], name
+            assert samples[-1, 0] == pytest.approx(record["stop_time"], abs=1e-12) and len(samples) < 51, name
+
+
 def test_same_arm_on_both_plants_gives_the_same_trial(robot):
     """Armature off and the atan friction law: both plants model the same arm, so a 2 s hand motion
     must give the same tool path and hand force. Measured 1.4e-5 m over 26 mm of travel and 4e-3 N of

@@ -1,5 +1,8 @@
 """The simulated hands-on set-up (issue 5): conservation without a hand, bad input, a small full run."""
 
+import dataclasses
+import os
+
 import natmotion
 import numpy as np
 import pytest
@@ -163,6 +166,39 @@ def test_trial_reports_tool_path_lag_and_self_motion(setup, tmp_path):
     assert 0.0 < result["max_commanded_self_motion_speed"] <= joint_speed * (1 + 1e-9)
     assert result["mean_self_motion_speed"] < joint_speed
     assert result["friction_power"] > 0.0  # friction dissipates
+
+
+def test_trials_within_the_speed_limits_are_not_stopped(setup, tmp_path):
+    spec = next(s for s in simulate.protocol(1, 1, 1, seed=3) if s.controller == "fixed_posture")
+    result = simulate.run_trial({"setup": setup, "spec": spec, "out_dir": str(tmp_path)})
+    assert result["stop_joint"] == -1 and np.isnan(result["stop_time"])
+    assert result["simulated_s"] > 5.0 and result["file"].startswith(str(tmp_path))
+
+
+def test_the_joint_speed_monitor_stops_a_runaway_trial(lwr, tmp_path):
+    """beta = 0.01 s/rad: the joint friction, the arm's damping besides zeta, almost vanishes and the
+    fixed posture's null-space pull towards its distant q* runs the arm away. The robot's joint-speed
+    monitor stops the trial at a velocity limit (the trial is not analysed: no file in trials/); without
+    the monitor the arm runs far beyond the limits."""
+    low = simulate.prepare(beta=0.01)
+    spec = next(s for s in simulate.protocol(1, 1, 1) if s.controller == "fixed_posture")
+    trials = tmp_path / "trials"
+    trials.mkdir()
+    result = simulate.run_trial({"setup": low, "spec": spec, "out_dir": str(trials)})
+    assert result["stop_joint"] in range(7) and 0.0 <= result["stop_time"] < 10.0
+    assert not list(trials.iterdir())
+    if result["file"] is not None:  # stopped after the trial's path began: written up to the stop
+        assert (tmp_path / simulate.STOPPED_DIR / os.path.basename(result["file"])).is_file()
+        assert read_trials(str(tmp_path / simulate.STOPPED_DIR))
+    q0 = np.asarray(low.q_starts[spec.order[0]])
+    unmonitored = dataclasses.replace(low, plant_options={"stop_at_speed_limit": False})
+    free = simulate._simulation(lwr, unmonitored, spec, q0)  # the trial's own plant, hand and controller
+    free.reset(q0)
+    point = simulate.reference_points()[spec.order[0]]
+    hold = int(simulate.PRE_ROLL / simulate.DT)
+    record = free.run(np.repeat(point[None, :], hold, axis=0), np.zeros((hold, 3)), simulate.TOOL_NORMAL)
+    assert record["stop_joint"] == -1
+    assert record["mean_joint_speed"] > 10 * float(np.max(lwr.velocity_limits))
 
 
 def test_calibrated_descent_gains_have_their_time_constant(lwr, setup):

@@ -111,8 +111,8 @@ def test_hand_target_speed_is_bounded():
 
 
 def test_the_gizmo_pose_is_read_as_a_copy():
-    """viser writes a drag (and move_hand) into the gizmo handle's own arrays in place, from another
-    thread: the step loop's goal must be a copy, or a move between the two reads of the goal inside
+    """viser's setters (move_hand, from the caller's thread) write into the gizmo handle's own arrays
+    in place: the step loop's goal must be a copy, or a move between the two reads of the goal inside
     one HandTarget.advance puts the hand target at the new pose at once (a pose_jump)."""
     s = server.new_server("127.0.0.1", None)
     try:

@@ -13,6 +13,7 @@
 //!          a the tool axis, n the target normal the hand keeps it along: rotation about the tool
 //!          axis is free. The record holds this wrench, the F/T sensor's reading at the tool point.
 
+#include <limits>
 #include <memory>
 
 #include <Eigen/Cholesky>
@@ -51,6 +52,10 @@ struct HandsOnOptions {
     //! What the robot's torque law adds for the step's commanded self-motion (robot_torque.hpp); its
     //! friction model is the plant's (a perfectly identified robot).
     TorqueCompensation robot_compensation;
+    //! The robot's joint-speed monitor, as a real arm's safety stop: the run stops at the first period whose
+    //! measured |qd_i| exceeds the model's velocity limit of joint i (LWR 4+: 1.9 to 3.6 rad/s; no stop for a
+    //! joint without a limit). Off: the plant integrates whatever the torque law does (a runaway included).
+    bool stop_at_speed_limit = true;
     //! Throws std::invalid_argument naming the field, its value and the bound (HandsOnSimulation's constructor calls
     //! it).
     void validate() const;
@@ -73,6 +78,11 @@ struct HandsOnRecord {
     //! tau_f(qd) . qd_s, in [W] (0 without friction).
     double friction_power = 0.0;
     double self_motion_friction_power = 0.0;
+    //! The robot's joint-speed stop (HandsOnOptions::stop_at_speed_limit): the time [s] of the period at which a
+    //! joint's measured speed was beyond its velocity limit, and that joint; NaN and -1 when the run went to its
+    //! end. The samples end with that period; the means above are over the periods run.
+    double stop_time = std::numeric_limits<double>::quiet_NaN();
+    int stop_joint = -1;
 };
 
 class HandsOnSimulation {
@@ -102,6 +112,8 @@ private:
                      const Eigen::Vector3d& normal) noexcept;
     //! Adds this period's self-motion figures to the record (data_ holds N at (q, qd)).
     void record_self_motion(HandsOnRecord& record, double periods) noexcept;
+    //! The first joint whose |qd| exceeds its velocity limit, or -1.
+    int joint_beyond_speed_limit() const noexcept;
     void integrate(const Eigen::Vector3d& hand_position, const Eigen::Vector3d& hand_velocity,
                    const Eigen::Vector3d& normal) noexcept;
 

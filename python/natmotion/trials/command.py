@@ -282,7 +282,7 @@ def _run(args: argparse.Namespace) -> int:
         default_out = os.path.dirname(os.path.abspath(args.path.rstrip("/")))
         return _analyze(args.path, args.out or default_out, args.alpha, not args.no_plots, args.json)
     from ..studies.runner import executor_for
-    from .simulate import prepare, run_trials
+    from .simulate import prepare, run_trials, stopped_note
 
     controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
     plant = _plant_setup(args)
@@ -304,5 +304,6 @@ def _run(args: argparse.Namespace) -> int:
         + ", ".join(f"{c} {f:.1f}x" for c, f in summary["real_time_factor_per_controller"].items())
         + "); rejected steps "
         f"{summary['rejected_steps']}, max hand-tool lag {1000 * summary['max_hand_lag_m']:.1f} mm"
+        + stopped_note(summary)
     )
     return _analyze(os.path.join(args.out, "trials"), args.out, args.alpha, not args.no_plots, False)

@@ -222,6 +222,7 @@ class MujocoHandsOnSimulation:
         friction_law: str = "frictionloss",
         self_motion_friction: Optional[str] = None,
         tool_acceleration_compensation: Optional[bool] = None,
+        stop_at_speed_limit: bool = True,
     ):
         from .. import models
         from .._core import HandImpedance, RobotTorqueController
@@ -281,6 +282,8 @@ class MujocoHandsOnSimulation:
         )
         self.hand = HandImpedance(hand_stiffness, hand_damping, hand_tilt_stiffness, hand_tilt_damping)
         self.dt, self.substeps, self.record_every = dt, substeps, record_every
+        # the robot's joint-speed monitor (HandsOnSimulation's stop_at_speed_limit): +inf never stops
+        self._speed_limits = np.asarray(robot.velocity_limits, dtype=float) if stop_at_speed_limit else None
         self._jacobian = np.zeros((6, self.model.nv))
         self._q_desired = None if self.fixed_target is None else self.fixed_target.copy()
 
@@ -342,20 +345,28 @@ class MujocoHandsOnSimulation:
         samples = np.zeros((len(record_rows), 14))
         row = rejected = limited = 0
         max_tool_speed = joint_speed_sum = 0.0
+        limits, stop_time, stop_joint = self._speed_limits, math.nan, -1
         mujoco.mj_forward(model, data)
         for k in range(periods):
             # the measurement of this period: q, qd and the kinematics of the current state
+            if limits is not None:
+                over = np.flatnonzero(np.abs(qvel) > limits)
+                if over.size:
+                    stop_time, stop_joint = k * self.dt, int(over[0])
             jac_site(model, data, jac_linear, jac_angular, site)
             np.dot(jac, qvel, out=twist)
-            max_tool_speed = max(max_tool_speed, math.sqrt(twist[0] ** 2 + twist[1] ** 2 + twist[2] ** 2))
-            joint_speed_sum += math.sqrt(float(qvel @ qvel))
+            if stop_joint < 0:  # the means and maxima are over the periods run
+                max_tool_speed = max(max_tool_speed, math.sqrt(twist[0] ** 2 + twist[1] ** 2 + twist[2] ** 2))
+                joint_speed_sum += math.sqrt(float(qvel @ qvel))
             wrench = wrench_of(site_position, site_rotation @ axis_column, twist, positions[k], velocities[k], normal)
-            if k in record_rows:
+            if k in record_rows or stop_joint >= 0:
                 samples[row, 0] = k * self.dt
                 samples[row, 1:4] = site_position
                 samples[row, 4:8] = _quaternion_wxyz(site_rotation)
                 samples[row, 8:14] = wrench
                 row += 1
+            if stop_joint >= 0:
+                break
             if step is not None:
                 torque, status = controller.torque_from_step(step, qpos, qvel)
                 rejected += status != StepStatus.ok
@@ -379,12 +390,15 @@ class MujocoHandsOnSimulation:
                 step1(model, data)  # the kinematics of the next period's state
         if step is not None:
             self._q_desired = np.asarray(step.q_desired)
+        periods_run = periods if stop_joint < 0 else int(round(stop_time / self.dt))
         return {
-            "samples": samples,
+            "samples": samples[:row],
             "rejected_steps": int(rejected),
             "limited_steps": int(limited),
             "max_tool_speed": max_tool_speed,
-            "mean_joint_speed": joint_speed_sum / periods,
+            "mean_joint_speed": joint_speed_sum / periods_run if periods_run else 0.0,
+            "stop_time": stop_time,
+            "stop_joint": stop_joint,
         }
 
     @property

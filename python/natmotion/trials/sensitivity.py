@@ -96,6 +96,8 @@ def run_sensitivity(
             "null_damping_ratio": zeta,
             "beta": beta,
             "trials": protocol["trials"],
+            #: per controller, the trials the robot's joint-speed monitor stopped (left out of the ratios)
+            "stopped": protocol["stopped_trials_per_controller"],
             "active_over": {other: paired_work_ratio(table, other) for other in OTHERS},
             "median_relative_work": {c: g["median"] for c, g in work.get("groups", {}).items()},
             "kruskal_wallis_p": work.get("kruskal_wallis", {}).get("pvalue"),
@@ -164,17 +166,25 @@ def _json_default(value: Any) -> Any:
     raise TypeError(f"not JSON-serialisable: {type(value).__name__}")
 
 
+def _cell_value(cell: Dict[str, Any], other: str) -> str:
+    """The ratio against `other`, with the number of stopped trials of the pair (either controller)."""
+    ratio = cell["active_over"][other]
+    stopped = cell.get("stopped", {})
+    count = stopped.get(other, 0) + stopped.get("active", 0)
+    text = "n/a" if ratio is None else f"{ratio:.3f}"
+    return f"{text + (f' ({count} st.)' if count else ''):>13}"
+
+
 def format_sensitivity(result: Dict[str, Any]) -> str:
     """A short table: one line per cell, active's paired work ratio against the others and the pattern."""
     lines = [
         f"{len(result['cells'])} cells, {result['protocol_per_cell']['trials']} trials each; active's paired "
-        "work / the other's (median), * = the paper's Table I pattern holds",
+        "work / the other's (median), * = the paper's Table I pattern holds; (k st.): k trials of the pair "
+        "stopped by the robot's joint-speed monitor, left out",
         f"{'speed':>6} {'zeta':>5} {'beta':>6}  " + "  ".join(f"{o:>13}" for o in OTHERS),
     ]
     for c in result["cells"]:
-        values = "  ".join(
-            f"{c['active_over'][o]:>13.3f}" if c["active_over"][o] is not None else f"{'n/a':>13}" for o in OTHERS
-        )
+        values = "  ".join(_cell_value(c, o) for o in OTHERS)
         lines.append(
             f"{c['self_motion_speed']:>6g} {c['null_damping_ratio']:>5g} {c['beta']:>6g}  {values}"
             + ("  *" if c["pattern_holds"] else "")

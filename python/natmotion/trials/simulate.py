@@ -34,6 +34,7 @@ Set-up (all lengths in [m], base frame of the LWR 4+, z up):
 
 from __future__ import annotations
 
+import collections
 import dataclasses
 import functools
 import math
@@ -82,6 +83,8 @@ SIMULATION_COLUMNS = (
     "tool_path_length",
     "tool_path_ratio",
     "max_hand_lag",
+    "stop_time",
+    "stop_joint",
 ) + SELF_MOTION_RECORD
 DWELL = 0.3
 PRE_ROLL = 1.0
@@ -374,8 +377,16 @@ def _simulation(robot, setup: TrialSetup, spec: TrialSpec, q_start: np.ndarray):
     raise ValueError(f"controller: unknown '{spec.controller}' (choose from {', '.join(CONTROLLERS)})")
 
 
+#: folder, beside the trials folder, of the trials the robot's joint-speed monitor stopped (not analysed)
+STOPPED_DIR = "stopped"
+
+
 def run_trial(job: Dict[str, Any]) -> Dict[str, Any]:
-    """Simulate one trial and write its CSV (format.py); returns the file and the run's figures."""
+    """Simulate one trial and write its CSV (format.py); returns the file and the run's figures. A trial
+    the robot's joint-speed monitor stopped (a joint beyond its velocity limit, as a real arm's safety
+    stop: HandsOnSimulation's stop_at_speed_limit) is written up to the stop into STOPPED_DIR beside the
+    trials folder, where the analysis does not read it; its stop_time [s] and stop_joint say when and
+    which (a stop while the hand held the tool on its first point: stop_time 0, no file)."""
     from .format import write_trial
 
     setup: TrialSetup = job["setup"]
@@ -387,16 +398,23 @@ def run_trial(job: Dict[str, Any]) -> Dict[str, Any]:
     points = reference_points()[list(spec.order)]
     rng = np.random.default_rng(spec.seed)
     hold = int(round(PRE_ROLL / DT))
-    sim.run(np.repeat(points[:1], hold, axis=0), np.zeros((hold, 3)), TOOL_NORMAL)
+    held = sim.run(np.repeat(points[:1], hold, axis=0), np.zeros((hold, 3)), TOOL_NORMAL)
     position, velocity = minimum_jerk_path(points, spec.subject, rng)
     t0, c0 = time.perf_counter(), time.process_time()
-    record = sim.run(position, velocity, TOOL_NORMAL)
+    if held["stop_joint"] >= 0:
+        record = {**held, "samples": np.empty((0, 14)), "stop_time": 0.0}
+    else:
+        record = sim.run(position, velocity, TOOL_NORMAL)
     wall = time.perf_counter() - t0
     cpu = time.process_time() - c0  # this process's core time: on a loaded machine wall time also counts waiting
     samples = np.asarray(record["samples"])
-    path = os.path.join(
-        job["out_dir"], f"s{spec.subject.index:02d}_{spec.controller}_p{spec.path}_r{spec.repetition}.csv"
-    )
+    stop_joint = int(record["stop_joint"])
+    name = f"s{spec.subject.index:02d}_{spec.controller}_p{spec.path}_r{spec.repetition}.csv"
+    folder = job["out_dir"] if stop_joint < 0 else os.path.join(os.path.dirname(job["out_dir"]), STOPPED_DIR)
+    path = os.path.join(folder, name)
+    if len(samples) < 2:  # stopped before a second sample: nothing to write
+        return _trial_figures(spec, None, position[:1], samples, record, wall, cpu)
+    os.makedirs(folder, exist_ok=True)
     write_trial(
         path,
         samples[:, 0],
@@ -409,19 +427,28 @@ def run_trial(job: Dict[str, Any]) -> Dict[str, Any]:
         path_id=spec.path,
         repetition=spec.repetition,
     )
-    # The hand reference at the recorded periods (every record_every-th and the last), as the tool.
-    recorded = np.unique(np.r_[np.arange(0, len(position), setup.record_every), len(position) - 1])
-    hand, tool = position[recorded], samples[:, 1:4]
+    # The hand reference at the recorded periods (every record_every-th, the last, a stop's), as the tool.
+    recorded = np.rint(samples[:, 0] / DT).astype(int)
+    return _trial_figures(spec, path, position[recorded], samples, record, wall, cpu)
+
+
+def _trial_figures(spec: TrialSpec, path, hand, samples, record, wall: float, cpu: float) -> Dict[str, Any]:
+    """run_trial's result: the trial file (None: none written) and the run's figures; hand: the hand
+    reference at the recorded periods [m]."""
+    tool = samples[:, 1:4]
     hand_path = float(np.sum(np.linalg.norm(np.diff(hand, axis=0), axis=1)))
     tool_path = float(np.sum(np.linalg.norm(np.diff(tool, axis=0), axis=1)))
     figures = {name: float(record.get(name, math.nan)) for name in SELF_MOTION_RECORD}  # nan: not from this plant
+    stop_time = float(record["stop_time"])
+    # periods run: up to the stop, or to the last recorded one (the last period is always recorded)
+    simulated = stop_time if math.isfinite(stop_time) else float(samples[-1, 0]) + DT
     return {
         "file": path,
         "subject": spec.subject.index,
         "controller": spec.controller,
         "path": spec.path,
         "repetition": spec.repetition,
-        "simulated_s": len(position) * DT,
+        "simulated_s": simulated,
         "wall_s": wall,
         "cpu_s": cpu,
         "rejected_steps": record["rejected_steps"],
@@ -430,8 +457,10 @@ def run_trial(job: Dict[str, Any]) -> Dict[str, Any]:
         "mean_joint_speed": record["mean_joint_speed"],
         "hand_path_length": hand_path,
         "tool_path_length": tool_path,
-        "tool_path_ratio": tool_path / hand_path,
-        "max_hand_lag": float(np.max(np.linalg.norm(hand - tool, axis=1))),
+        "tool_path_ratio": tool_path / hand_path if hand_path > 0 else math.nan,
+        "max_hand_lag": float(np.max(np.linalg.norm(hand - tool, axis=1))) if len(tool) else math.nan,
+        "stop_time": stop_time,
+        "stop_joint": int(record["stop_joint"]),
         **figures,
     }
 
@@ -482,9 +511,11 @@ def run_trials(
     setup = setup or prepare()
     trial_dir = os.path.join(out_dir, "trials")
     os.makedirs(trial_dir, exist_ok=True)
-    for old in os.listdir(trial_dir):
-        if old.endswith(".csv"):
-            os.remove(os.path.join(trial_dir, old))
+    stopped_dir = os.path.join(out_dir, STOPPED_DIR)
+    for folder in (trial_dir, stopped_dir):
+        for old in os.listdir(folder) if os.path.isdir(folder) else ():
+            if old.endswith(".csv"):
+                os.remove(os.path.join(folder, old))
     jobs = [{"setup": setup, "spec": spec, "out_dir": trial_dir} for spec in specs]
     t0 = time.perf_counter()
     results = run_jobs(run_trial, jobs, executor, label="trials", progress=progress)
@@ -530,10 +561,25 @@ def run_trials(
             c: float(np.mean([r["mean_joint_speed"] for r, j in zip(results, jobs) if j["spec"].controller == c]))
             for c in controllers
         },
+        "stopped_trials_per_controller": {
+            c: sum(1 for r, j in zip(results, jobs) if j["spec"].controller == c and r["stop_joint"] >= 0)
+            for c in controllers
+        },
+        # the stops: how many at each joint (its index from the base, 0 = A1), and their earliest and latest time [s]
+        "stop_joints": {
+            str(joint): n
+            for joint, n in sorted(
+                collections.Counter(r["stop_joint"] for r in results if r["stop_joint"] >= 0).items()
+            )
+        },
+        "stop_time_range_s": [
+            min((r["stop_time"] for r in results if r["stop_joint"] >= 0), default=None),
+            max((r["stop_time"] for r in results if r["stop_joint"] >= 0), default=None),
+        ],
         "rejected_steps": sum(r["rejected_steps"] for r in results),
         "limited_steps": sum(r["limited_steps"] for r in results),
         "max_tool_speed": max(r["max_tool_speed"] for r in results),
-        "max_hand_lag_m": max(r["max_hand_lag"] for r in results),
+        "max_hand_lag_m": max((r["max_hand_lag"] for r in results if math.isfinite(r["max_hand_lag"])), default=0.0),
         "self_motion_limits": dict(zip(("joint_speed", "link_speed", "joint_acceleration"), setup.self_motion)),
         "time_constant": setup.time_constant,
         "descent_gains": {c: [list(g) for g in per_start] for c, per_start in setup.descent_gains},
@@ -541,6 +587,15 @@ def run_trials(
     write_json(os.path.join(out_dir, "protocol.json"), summary)
     write_simulation_metrics(os.path.join(out_dir, SIMULATION_METRICS), results)
     return summary
+
+
+def stopped_note(summary: Dict[str, Any]) -> str:
+    """'; stopped by the robot's joint-speed monitor: ...' from run_trials()'s summary, or ''."""
+    stopped = {c: n for c, n in summary.get("stopped_trials_per_controller", {}).items() if n}
+    if not stopped:
+        return ""
+    counts = ", ".join(f"{c} {n}" for c, n in stopped.items())
+    return f"; stopped by the robot's joint-speed monitor (not analysed, in {STOPPED_DIR}/): {counts}"
 
 
 #: file name, in the results folder, of the per-trial simulation figures

@@ -178,9 +178,10 @@ def quaternion_angle(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def gizmo_pose(gizmo: Any) -> Tuple[np.ndarray, np.ndarray]:
-    """Copies of the gizmo's position [m] and wxyz. viser writes a drag (or move_hand) into the
-    handle's own arrays in place, from another thread: a view of them could change in the middle of
-    HandTarget.advance and put the hand target at the new gizmo pose at once (a pose_jump)."""
+    """Copies of the gizmo's position [m] and wxyz. viser's setters (move_hand, from the caller's
+    thread) write into the handle's own arrays in place (a browser drag replaces them): a view of
+    them could change in the middle of HandTarget.advance and put the hand target at the new gizmo
+    pose at once (a pose_jump)."""
     return np.array(gizmo.position, dtype=float), np.array(gizmo.wxyz, dtype=float)
 
 

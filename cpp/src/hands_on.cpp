@@ -153,7 +153,7 @@ void HandsOnSimulation::record_self_motion(HandsOnRecord& record, double periods
 
 int HandsOnSimulation::joint_beyond_speed_limit() const noexcept {
     for (int i = 0; i < n_; ++i) {
-        if (std::abs(qd_[i]) > model_->velocity_limits[i]) return i;  // +inf: no limit
+        if (!(std::abs(qd_[i]) <= model_->velocity_limits[i])) return i;  // a NaN speed stops too; +inf: no limit
     }
     return -1;
 }

@@ -592,10 +592,8 @@ def _sensitivity(results: str, folder: str, docs: str) -> List[str]:
             + ". With beta = 0.01 s/rad the joint friction, the arm's only damping besides zeta, almost "
             "vanishes, and the null-space impedance N^T (K (q* - q) - D qd) is not passive (N changes with q, "
             "and qd^T N^T D qd can be negative): a self-motion can then gain energy instead of losing it, the "
-            "most where the fixed posture pulls towards a q* far from the start postures. Without the monitor "
-            "the first such "
-            "trial ran away to a mean joint speed of 3.2e3 rad/s, and with 10 plant substeps per period "
-            "instead of 1 still to 250 rad/s: the closed loop, not only the integrator.",
+            "most where the fixed posture pulls towards a q* far from the start postures "
+            '(docs/method.md, "Choices of this project", has the measurement without the monitor).',
         ]
     return lines
 

@@ -220,12 +220,17 @@ TEST_CASE("a last PostureTask: its torque without N_prec formed, and N_prec form
             eager.compute(eager_data, q, qd);
             // RealtimeStep's projection asks for the tool level's inverse at another q (twice: a projection
             // iterates) before N_prec is read; the inverse is that of the new q.
-            for (int moves = 0; moves < (trial == 2 ? 2 : 0); ++moves) {
+            for (int moves = 0; moves < (trial >= 1 ? 2 : 0); ++moves) {
                 const Eigen::VectorXd q_moved = fixtures::random_configuration(*model, rng);
                 const Eigen::MatrixXd* moved = controller.compute_tool_inverse(data, q_moved);
                 const Eigen::MatrixXd* eager_moved = eager.compute_tool_inverse(eager_data, q_moved);
                 CHECK((moved != nullptr) == (layout != 1) && (eager_moved != nullptr) == (layout != 1));
                 if (moved && eager_moved) CHECK((*moved - *eager_moved).norm() == 0.0);
+            }
+            if (trial == 1) {  // and back to compute()'s q: the cached level must be recomputed, not the kept one
+                const Eigen::MatrixXd* back = controller.compute_tool_inverse(data, q);
+                const Eigen::MatrixXd* eager_back = eager.compute_tool_inverse(eager_data, q);
+                if (back && eager_back) CHECK((*back - *eager_back).norm() == 0.0);
             }
             const double force = (eager_posture->posture_force() + eager_data.bias_torque).norm();
             if (layout != 2) CHECK(eager.task_torque(last).norm() > 1e-3 * force);

@@ -1,4 +1,5 @@
 // The 1 ms real-time step (Fig. 7): tracking of a moving tool, holding a pose for 10 s, bad input.
+#include <cmath>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -409,6 +410,17 @@ TEST_CASE("hands-on simulation: no hand, no friction, at rest: the tool does not
         CHECK(std::abs(limited.qd()[record.stop_joint]) > slow->velocity_limits[record.stop_joint]);
         CHECK(record.samples.rows() >= 1 && record.samples(record.samples.rows() - 1, 0) == record.stop_time);
         CHECK(record.samples.rows() < moved.samples.rows());
+        // the means are over the periods run: those of an unmonitored run of just those periods
+        const long run = std::lround(record.stop_time / 1e-3);
+        HandsOnOptions unmonitored;
+        unmonitored.stop_at_speed_limit = false;
+        HandsOnSimulation same(slow, std::make_shared<AtanFriction>(slow->dof()), nullptr, q0, NullSpaceImpedance{},
+                               HandImpedance{}, unmonitored);
+        same.reset(q0);
+        const HandsOnRecord part = same.run(hand.topRows(run), velocity.topRows(run), normal);
+        CHECK(std::abs(record.mean_joint_speed - part.mean_joint_speed) <= 1e-12 * part.mean_joint_speed);
+        CHECK(std::abs(record.friction_power - part.friction_power) <= 1e-12 * std::abs(part.friction_power));
+        CHECK(record.max_tool_speed == part.max_tool_speed);
     }
     bool threw = false;
     try {

@@ -450,6 +450,18 @@ def test_analyze_without_torque_reports_the_torque_statistics_unavailable(tmp_pa
     assert without_plots["files"]["figures"] == [] and not list((tmp_path / "no_plots").glob("*.png"))
 
 
+def test_analyze_leaves_out_a_controller_with_one_trial(tmp_path):
+    """One trial has no spread for the rank tests: that controller is left out and named, the others
+    are analysed (the trial runner leaves trials the joint-speed monitor stopped out of the folder)."""
+    write_synthetic_directory(tmp_path / "trials")
+    for file in sorted((tmp_path / "trials").glob("*_damped_*.csv"))[1:]:
+        file.unlink()
+    summary = analyze(tmp_path / "trials", tmp_path / "out", make_plots=False)
+    assert summary["controllers"] == ["active", "fixed_posture"]
+    assert summary["left_out"] == {"damped": "1 trial, too few for the statistics"}
+    assert "damped  " in format_table(summary) and "left out" in format_table(summary)
+
+
 def test_analyze_needs_two_controllers(tmp_path):
     write_synthetic_directory(tmp_path / "trials")
     for file in (tmp_path / "trials").glob("*_active_*.csv"):

@@ -341,7 +341,8 @@ def analyze(
     - ``metrics.csv``: one row per trial, trial_metrics() plus relative_work and
       relative_orthogonal_torque (normalize_per_subject);
     - ``cumulative_work.png`` (Fig. 9) and ``boxplots.png`` (Fig. 10) if ``make_plots``;
-    - ``analysis.json``: the returned summary: ``counts``, ``per_controller`` (describe() of
+    - ``analysis.json``: the returned summary: ``left_out`` (controllers with a single trial, left out of
+      everything below while two others remain: name -> why), ``counts``, ``per_controller`` (describe() of
       each SUMMARY_COLUMNS metric), ``statistics`` of relative_work and relative_orthogonal_torque
       (statistics(); for a column with undefined values, NaN in normalize_per_subject, a dict with
       the reason under ``unavailable`` instead), each with ``paper`` (paper_agreement()),
@@ -352,7 +353,16 @@ def analyze(
     ValueError for invalid trial files or too few controllers or trials for the statistics."""
     out_dir = Path(out_dir)
     trials = read_trials(path)
-    table = normalize_per_subject(metrics_table(trials))
+    table = metrics_table(trials)
+    # A controller with a single trial (the others stopped by the robot's joint-speed monitor, say) has no
+    # spread for the rank tests: leave it out and say so, as long as two controllers remain.
+    counts = table.groupby("controller").size()
+    left_out = {str(c): f"{int(n)} trial, too few for the statistics" for c, n in counts.items() if n < 2}
+    if left_out and len(counts) - len(left_out) >= 2:
+        table = table[~table["controller"].isin(list(left_out))].reset_index(drop=True)
+    else:
+        left_out = {}  # _check_groups names the problem
+    table = normalize_per_subject(table)
     controllers = _check_groups(table)
     statistics_by_column: Dict[str, Any] = {}
     for column, metric in RELATIVE_COLUMNS.items():
@@ -378,6 +388,7 @@ def analyze(
     summary = {
         "source": str(path),
         "controllers": controllers,
+        "left_out": left_out,
         "counts": {
             "trials": int(len(table)),
             "samples": int(len(trials)),
@@ -437,6 +448,8 @@ def format_table(summary: Dict[str, Any]) -> str:
             f"{c:<{width}}  {count:>4}  {quartiles(row['relative_work']):<24}  "
             f"{quartiles(row['relative_orthogonal_torque'])}"
         )
+    for c, why in summary.get("left_out", {}).items():
+        lines.append(f"{c:<{width}}  left out: {why}")
     for column, result in summary["statistics"].items():
         label = column.replace("_", " ")
         lines.append("")

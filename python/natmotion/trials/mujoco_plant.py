@@ -350,7 +350,7 @@ class MujocoHandsOnSimulation:
         for k in range(periods):
             # the measurement of this period: q, qd and the kinematics of the current state
             if limits is not None:
-                over = np.flatnonzero(np.abs(qvel) > limits)
+                over = np.flatnonzero(~(np.abs(qvel) <= limits))  # a NaN speed stops too
                 if over.size:
                     stop_time, stop_joint = k * self.dt, int(over[0])
             jac_site(model, data, jac_linear, jac_angular, site)

@@ -172,7 +172,7 @@ def _cell_value(cell: Dict[str, Any], other: str) -> str:
     stopped = cell.get("stopped", {})
     count = stopped.get(other, 0) + stopped.get("active", 0)
     text = "n/a" if ratio is None else f"{ratio:.3f}"
-    return f"{text + (f' ({count} st.)' if count else ''):>13}"
+    return f"{text + (f' ({count} st.)' if count else ''):>15}"
 
 
 def format_sensitivity(result: Dict[str, Any]) -> str:
@@ -181,7 +181,7 @@ def format_sensitivity(result: Dict[str, Any]) -> str:
         f"{len(result['cells'])} cells, {result['protocol_per_cell']['trials']} trials each; active's paired "
         "work / the other's (median), * = the paper's Table I pattern holds; (k st.): k trials of the pair "
         "stopped by the robot's joint-speed monitor, left out",
-        f"{'speed':>6} {'zeta':>5} {'beta':>6}  " + "  ".join(f"{o:>13}" for o in OTHERS),
+        f"{'speed':>6} {'zeta':>5} {'beta':>6}  " + "  ".join(f"{o:>15}" for o in OTHERS),
     ]
     for c in result["cells"]:
         values = "  ".join(_cell_value(c, o) for o in OTHERS)

@@ -345,14 +345,14 @@ class MujocoHandsOnSimulation:
         samples = np.zeros((len(record_rows), 14))
         row = rejected = limited = 0
         max_tool_speed = joint_speed_sum = 0.0
-        limits, stop_time, stop_joint = self._speed_limits, math.nan, -1
+        limits, stop_time, stop_joint, periods_run = self._speed_limits, math.nan, -1, periods
         mujoco.mj_forward(model, data)
         for k in range(periods):
             # the measurement of this period: q, qd and the kinematics of the current state
             if limits is not None:
                 over = np.flatnonzero(~(np.abs(qvel) <= limits))  # a NaN speed stops too
                 if over.size:
-                    stop_time, stop_joint = k * self.dt, int(over[0])
+                    stop_time, stop_joint, periods_run = k * self.dt, int(over[0]), k
             jac_site(model, data, jac_linear, jac_angular, site)
             np.dot(jac, qvel, out=twist)
             if stop_joint < 0:  # the means and maxima are over the periods run
@@ -390,7 +390,6 @@ class MujocoHandsOnSimulation:
                 step1(model, data)  # the kinematics of the next period's state
         if step is not None:
             self._q_desired = np.asarray(step.q_desired)
-        periods_run = periods if stop_joint < 0 else int(round(stop_time / self.dt))
         return {
             "samples": samples[:row],
             "rejected_steps": int(rejected),

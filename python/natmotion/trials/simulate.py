@@ -520,6 +520,7 @@ def run_trials(
     t0 = time.perf_counter()
     results = run_jobs(run_trial, jobs, executor, label="trials", progress=progress)
     wall = time.perf_counter() - t0
+    stopped = [r for r in results if r["stop_joint"] >= 0]  # by the robot's joint-speed monitor
     simulated = sum(r["simulated_s"] for r in results)
     loop_wall = sum(r["wall_s"] for r in results)
     summary = {
@@ -561,20 +562,14 @@ def run_trials(
             c: float(np.mean([r["mean_joint_speed"] for r, j in zip(results, jobs) if j["spec"].controller == c]))
             for c in controllers
         },
-        "stopped_trials_per_controller": {
-            c: sum(1 for r, j in zip(results, jobs) if j["spec"].controller == c and r["stop_joint"] >= 0)
-            for c in controllers
-        },
+        "stopped_trials_per_controller": {c: sum(1 for r in stopped if r["controller"] == c) for c in controllers},
         # the stops: how many at each joint (its index from the base, 0 = A1), and their earliest and latest time [s]
         "stop_joints": {
-            str(joint): n
-            for joint, n in sorted(
-                collections.Counter(r["stop_joint"] for r in results if r["stop_joint"] >= 0).items()
-            )
+            str(joint): n for joint, n in sorted(collections.Counter(r["stop_joint"] for r in stopped).items())
         },
         "stop_time_range_s": [
-            min((r["stop_time"] for r in results if r["stop_joint"] >= 0), default=None),
-            max((r["stop_time"] for r in results if r["stop_joint"] >= 0), default=None),
+            min((r["stop_time"] for r in stopped), default=None),
+            max((r["stop_time"] for r in stopped), default=None),
         ],
         "rejected_steps": sum(r["rejected_steps"] for r in results),
         "limited_steps": sum(r["limited_steps"] for r in results),

@@ -89,7 +89,9 @@ HandsOnSimulation::HandsOnSimulation(std::shared_ptr<const RobotModel> model,
         require(plant.size() == n_,
                 "plant_armature must have " + std::to_string(n_) + " entries, got " + std::to_string(plant.size()));
         for (int i = 0; i < n_; ++i) {
-            validation::non_negative("HandsOnOptions.plant_armature[" + std::to_string(i) + "]", plant[i], "kg m^2");
+            // the model's own armature bound (ModelOptions::armature)
+            validation::in_closed("HandsOnOptions.plant_armature[" + std::to_string(i) + "]", plant[i], 0.0,
+                                  kMaxInertia, "kg m^2");
         }
     }
     plant_armature_offset_ =

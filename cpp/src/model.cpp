@@ -213,7 +213,12 @@ void check_moving_body(const KDL::RigidBodyInertia& body, const std::string& nam
     inertia -= mass * (com.squaredNorm() * Eigen::Matrix3d::Identity() - com * com.transpose());  // about the CoM
     const Eigen::Vector3d moments =
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(0.5 * (inertia + inertia.transpose())).eigenvalues();
-    const double tolerance = kInertiaTolerance * std::abs(moments[2]) + kInertiaAbsoluteTolerance;
+    // The shift to the centre of mass cancels m |c|^2 against the origin's inertia: its rounding, some eps
+    // times the magnitudes cancelled, is part of the tolerance (a point mass far from its link's origin).
+    const double shifted =
+        mass * com.squaredNorm() + about_origin.data[0] + about_origin.data[4] + about_origin.data[8];
+    const double tolerance = kInertiaTolerance * std::abs(moments[2]) + kInertiaAbsoluteTolerance +
+                             64.0 * std::numeric_limits<double>::epsilon() * std::abs(shifted);
     const std::string where = "body of " + name + ": inertia about its centre of mass ";
     const std::string lenient =
         "; a lenient load accepts it (ModelOptions::strict = false; Python strict=False; "

@@ -49,6 +49,12 @@ inline void in_half_open(const std::string& field, double v, double lower, doubl
     if (!(v > lower && v <= upper)) fail(field, "in (" + number(lower) + ", " + number(upper) + "]", number(v), unit);
 }
 
+//! lower <= v <= upper.
+inline void in_closed(const std::string& field, double v, double lower, double upper, const char* unit = "") {
+    if (!(v >= lower && v <= upper))
+        fail(field, "finite in [" + number(lower) + ", " + number(upper) + "]", number(v), unit);
+}
+
 inline void at_least(const std::string& field, int v, int lower) {
     if (v < lower) fail(field, ">= " + std::to_string(lower), std::to_string(v));
 }

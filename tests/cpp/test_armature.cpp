@@ -205,7 +205,11 @@ TEST_CASE("hands-on plant: drives of its own (plant_armature) are the same plant
     CHECK_THROWS_WITH(construct(), std::invalid_argument, "plant_armature must have 7 entries, got 6");
     options.plant_armature = Eigen::VectorXd::Ones(7);
     options.plant_armature[3] = -1.0;
-    CHECK_THROWS_WITH(construct(), std::invalid_argument, "HandsOnOptions.plant_armature[3] must be finite and >= 0");
+    CHECK_THROWS_WITH(construct(), std::invalid_argument,
+                      "HandsOnOptions.plant_armature[3] must be finite in [0, 100000], got -1 kg m^2");
+    options.plant_armature[3] = 2.0 * kMaxInertia;  // the model's own armature bound
+    CHECK_THROWS_WITH(construct(), std::invalid_argument,
+                      "HandsOnOptions.plant_armature[3] must be finite in [0, 100000], got 200000 kg m^2");
 }
 
 TEST_CASE("errors: malformed transmissions and armature options are refused, naming the element") {

@@ -624,6 +624,17 @@ TEST_CASE("strict inertia checks judge what moves, lumped, against the body's ow
         load_urdf_string(
             lwr_edited(flange, R"(<inertia ixx="3.4e-05" iyy="3.4e-05" izz="7.00757e-05" ixy="0" ixz="0" iyz="0"/>)")),
         ModelError, "body of link 'lwr_link_7'");
+    // a heavy point mass far from its link's origin: the shift to its centre of mass cancels m |c|^2 of
+    // about 2e4 kg m^2, whose rounding (about 1e-12) is not a violation
+    const std::string link_7_inertial = R"(<origin xyz="0 0 -0.015815" rpy="0 0 0"/>
+      <mass value="0.108688"/>
+      <inertia ixx="4.17909e-05" iyy="4.17909e-05" izz="7.00757e-05" ixy="0" ixz="0" iyz="0"/>)";
+    for (const char* at : {"3.1 2.7 1.3", "-2.9 3.3 -1.7", "0.7 -3.9 2.3"}) {
+        const std::string heavy_far = std::string(R"(<origin xyz=")") + at + R"(" rpy="0.3 0.2 0.1"/>
+      <mass value="1000"/>
+      <inertia ixx="0" iyy="0" izz="0" ixy="0" ixz="0" iyz="0"/>)";
+        CHECK_MSG(load_urdf_string(lwr_edited(link_7_inertial, heavy_far))->dof() == 7, at);
+    }
 }
 
 TEST_CASE("locked joints outside their limits, zero velocity and effort limits, a tree of many leaves") {

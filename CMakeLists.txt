@@ -9,10 +9,19 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(BUILD_SHARED_LIBS "Build natmotion as a shared library" ON)
-option(NATMOTION_BUILD_TESTS "Build the C++ tests" ON)
-option(NATMOTION_BUILD_BENCHMARKS "Build the C++ benchmarks" ON)
-option(NATMOTION_BUILD_EXAMPLES "Build the C++ examples" ON)
-option(NATMOTION_BUILD_PYTHON "Build the Python extension module" OFF)
+# A wheel build (scikit-build-core defines SKBUILD) builds the extension module alone by default. A tree
+# configured with more keeps it: `make` builds the C++ tests and the wheel in one tree, compiling the core once.
+if(DEFINED SKBUILD)
+  set(NATMOTION_CPP_EXTRAS_DEFAULT OFF)
+  set(NATMOTION_PYTHON_DEFAULT ON)
+else()
+  set(NATMOTION_CPP_EXTRAS_DEFAULT ON)
+  set(NATMOTION_PYTHON_DEFAULT OFF)
+endif()
+option(NATMOTION_BUILD_TESTS "Build the C++ tests" ${NATMOTION_CPP_EXTRAS_DEFAULT})
+option(NATMOTION_BUILD_BENCHMARKS "Build the C++ benchmarks" ${NATMOTION_CPP_EXTRAS_DEFAULT})
+option(NATMOTION_BUILD_EXAMPLES "Build the C++ examples" ${NATMOTION_CPP_EXTRAS_DEFAULT})
+option(NATMOTION_BUILD_PYTHON "Build the Python extension module" ${NATMOTION_PYTHON_DEFAULT})
 # -march=native needs Eigen's alignment pinned to what Debian's KDL was built with, or KDL crashes.
 option(NATMOTION_NATIVE "Compile with -march=native (pins EIGEN_MAX_ALIGN_BYTES=16 for Debian's KDL)" OFF)
 

@@ -12,6 +12,9 @@ INSTALL_PREFIX := $(CURDIR)/$(BUILD)/install
 MOVED_PREFIX := $(CURDIR)/$(BUILD)/moved/natmotion
 WHEEL_DIR := $(BUILD)/dist
 JOBS ?= 2
+CMAKE_GENERATOR := Unix Makefiles
+# the wheel's build tools (pyproject.toml's build-system), installed into .venv for the shared build tree
+BUILD_TOOLS := scikit-build-core==1.2.1 pybind11==3.1.0
 DEB_PACKAGES := build-essential cmake pkg-config libeigen3-dev liborocos-kdl-dev liburdfdom-dev \
                 liburdfdom-headers-dev libconsole-bridge-dev libboost-dev python3-venv python3-dev
 TEST_DEB_PACKAGES := chromium  # headless browser of the viewer's screenshot test (tests/python/test_view.py)
@@ -59,12 +62,20 @@ deps:
 	  apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $$missing; \
 	fi
 
-## cpp: the C++ library, tests and benchmarks, installed into build/install
-cpp: deps
-	@[ -f $(CPP_BUILD)/CMakeCache.txt ] || cmake -S . -B $(CPP_BUILD) -DCMAKE_BUILD_TYPE=Release \
-	  -DCMAKE_INSTALL_PREFIX=$(INSTALL_PREFIX)
+## cpp: the C++ library, tests, benchmarks, examples and the Python module in one tree, build/cpp; the C++
+## part installed into build/install. The wheel (python) is built from the same tree, so the core compiles once.
+## Configured every time: a wheel build sets the install prefix to pip's temporary one (recompiling only
+## model_paths.cpp), and this puts it back.
+$(VENV)/.build-tools: $(VENV_PY)
+	$(VENV)/bin/pip install -q $(BUILD_TOOLS)
+	touch $@
+cpp: deps $(VENV)/.build-tools
+	cmake -S . -B $(CPP_BUILD) -G "$(CMAKE_GENERATOR)" -DCMAKE_BUILD_TYPE=Release \
+	  -DCMAKE_INSTALL_PREFIX=$(INSTALL_PREFIX) -DNATMOTION_BUILD_TESTS=ON -DNATMOTION_BUILD_BENCHMARKS=ON \
+	  -DNATMOTION_BUILD_EXAMPLES=ON -DNATMOTION_BUILD_PYTHON=ON -DPython_EXECUTABLE=$(CURDIR)/$(VENV_PY) \
+	  -Dpybind11_DIR="$$($(VENV_PY) -m pybind11 --cmakedir)" > /dev/null
 	cmake --build $(CPP_BUILD) -j$(JOBS)
-	cmake --install $(CPP_BUILD) > /dev/null
+	cmake --install $(CPP_BUILD) --component cpp > /dev/null
 
 cpp-test: cpp
 	cd $(CPP_BUILD) && ctest --output-on-failure -j$(JOBS)
@@ -73,7 +84,7 @@ cpp-test: cpp
 ## library; the installed example runs from the moved prefix (RPATH $ORIGIN/../lib, models found beside it)
 downstream: cpp
 	rm -rf $(BUILD)/moved $(BUILD)/downstream
-	cmake --install $(CPP_BUILD) --prefix $(BUILD)/moved/installed-here > /dev/null
+	cmake --install $(CPP_BUILD) --component cpp --prefix $(BUILD)/moved/installed-here > /dev/null
 	mv $(BUILD)/moved/installed-here $(MOVED_PREFIX)
 	cmake -S tests/downstream -B $(BUILD)/downstream -DCMAKE_PREFIX_PATH=$(MOVED_PREFIX) > /dev/null
 	cmake --build $(BUILD)/downstream -j$(JOBS)
@@ -94,10 +105,13 @@ $(VENV_PY):
 ## python: build the wheel from source (kept in build/dist) and install it with its default dependencies
 ## (numpy) into .venv; .extra-NAME installs an extra of pyproject.toml on top (plots for the demo, test
 ## for the tests). tests/python/test_plain_install.py installs the same wheel into a venv of its own.
+## The wheel is built in cpp's tree without build isolation (the build tools are in .venv), so that the
+## core compiled for the C++ tests is the core the wheel carries; only the module's targets are built.
 python: deps $(VENV)/.installed
-$(VENV)/.installed: $(VENV_PY) $(PY_SOURCES)
+$(VENV)/.installed: $(VENV)/.build-tools $(PY_SOURCES)
 	rm -f $(WHEEL_DIR)/natmotion-*.whl
-	$(VENV)/bin/pip wheel --no-deps --wheel-dir $(WHEEL_DIR) .
+	CMAKE_GENERATOR="$(CMAKE_GENERATOR)" CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) $(VENV)/bin/pip wheel --no-build-isolation --no-deps \
+	  -C build-dir=$(CPP_BUILD) -C build.targets=_core --wheel-dir $(WHEEL_DIR) .
 	$(VENV)/bin/pip install --force-reinstall --no-deps $(WHEEL_DIR)/natmotion-*.whl
 	$(VENV)/bin/pip install $(WHEEL_DIR)/natmotion-*.whl
 	touch $@
@@ -152,7 +166,6 @@ SAN_ENV := UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 SAN_PYTHON_TESTS := tests/python/test_api.py tests/python/test_controller.py tests/python/test_cli.py \
                     tests/python/test_robustness.py
 check-sanitizers: deps $(VENV)/.extra-test
-	$(VENV)/bin/pip install -q pybind11
 	@[ -f $(SAN_BUILD)/CMakeCache.txt ] || cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=Debug \
 	  -DCMAKE_CXX_FLAGS="$(SAN_FLAGS)" -DBUILD_SHARED_LIBS=OFF -DNATMOTION_BUILD_PYTHON=ON \
 	  -DNATMOTION_BUILD_BENCHMARKS=OFF -DNATMOTION_BUILD_EXAMPLES=ON -DPython_EXECUTABLE=$(CURDIR)/$(VENV_PY) \

@@ -1,6 +1,5 @@
 add_library(natmotion
   src/model.cpp
-  src/model_paths.cpp
   src/coupling.cpp
   src/data.cpp
   src/damped_inverse.cpp
@@ -21,8 +20,9 @@ add_library(natmotion
   src/make_step.cpp
 )
 add_library(natmotion::natmotion ALIAS natmotion)
-set_target_properties(natmotion PROPERTIES POSITION_INDEPENDENT_CODE ON VERSION ${PROJECT_VERSION}
-                                           SOVERSION ${PROJECT_VERSION_MAJOR})
+# SOVERSION without VERSION: the shared library is one file (libnatmotion.so.0) and its name link, so a
+# wheel, which cannot hold symbolic links, carries it once.
+set_target_properties(natmotion PROPERTIES POSITION_INDEPENDENT_CODE ON SOVERSION ${PROJECT_VERSION_MAJOR})
 target_include_directories(natmotion PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -35,10 +35,20 @@ target_compile_options(natmotion PRIVATE -Wall -Wextra)
 # installing), then at the configured install location, then in the source tree (build-tree tests).
 file(RELATIVE_PATH NATMOTION_MODELS_FROM_LIBDIR "${CMAKE_INSTALL_FULL_LIBDIR}"
      "${CMAKE_INSTALL_FULL_DATADIR}/natmotion/models")
-# On that one file only: a pip build installs into a new temporary prefix every time, and a definition on the
-# whole target would recompile all of it (a second `pip install '.[view]'` took 493 CPU-s).
-set_source_files_properties(src/model_paths.cpp PROPERTIES COMPILE_DEFINITIONS
-  "NATMOTION_MODELS_FROM_LIBDIR=\"${NATMOTION_MODELS_FROM_LIBDIR}\";NATMOTION_MODELS_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/natmotion/models\";NATMOTION_SOURCE_MODELS_DIR=\"${PROJECT_SOURCE_DIR}/models\"")
+# On that one file only, a target of its own: a pip build installs into a new temporary prefix every time, and
+# a definition on the whole target would recompile all of it (a second `pip install '.[view]'` took 493 CPU-s).
+# Even a per-file definition lands in the target's flags.make under the Makefile generator, which every
+# object of the target depends on.
+add_library(natmotion_model_paths OBJECT src/model_paths.cpp)
+set_target_properties(natmotion_model_paths PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(natmotion_model_paths PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(natmotion_model_paths PRIVATE natmotion_kdl)  # model.hpp's Eigen and KDL headers
+target_compile_options(natmotion_model_paths PRIVATE -Wall -Wextra)
+target_compile_definitions(natmotion_model_paths PRIVATE
+  NATMOTION_MODELS_FROM_LIBDIR="${NATMOTION_MODELS_FROM_LIBDIR}"
+  NATMOTION_MODELS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/natmotion/models"
+  NATMOTION_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+target_sources(natmotion PRIVATE $<TARGET_OBJECTS:natmotion_model_paths>)
 target_link_libraries(natmotion PRIVATE ${CMAKE_DL_LIBS})
 
 install(TARGETS natmotion natmotion_kdl EXPORT natmotionTargets

@@ -22,4 +22,9 @@ target_compile_options(_core PRIVATE -Wall -Wextra)
 target_compile_definitions(_core PRIVATE NATMOTION_VERSION="${PROJECT_VERSION}")
 
 install(TARGETS _core LIBRARY DESTINATION natmotion COMPONENT python)
+if(BUILD_SHARED_LIBS)
+  # The module finds the core beside itself in the installed package.
+  set_target_properties(_core PROPERTIES INSTALL_RPATH "$ORIGIN")
+  install(TARGETS natmotion LIBRARY DESTINATION natmotion COMPONENT python NAMELINK_SKIP)
+endif()
 install(FILES ${PROJECT_SOURCE_DIR}/models/kuka_lwr4plus.urdf DESTINATION natmotion/data COMPONENT python)

@@ -151,7 +151,9 @@ stubs: $(VENV)/.extra-test
 ## bench: every benchmark; figures in bench/results/latest.json. natmotion_bench_step is rebuilt with the
 ## peer (Pinocchio's ABA, header-only from the test extra's `pin` wheel: bench/peer_pinocchio.cpp)
 PEER_INCLUDE = $$($(VENV_PY) -c "import sysconfig; print(sysconfig.get_paths()['purelib'] + '/cmeel.prefix/include')")
+BENCH_DEB_PACKAGES := stress-ng  # the cache-polluting neighbour of the step's runs against the peer (run_all.py)
 bench: cpp $(VENV)/.extra-test
+	@$(MAKE) --no-print-directory deps DEB_PACKAGES="$(BENCH_DEB_PACKAGES)"
 	cmake -S . -B $(CPP_BUILD) -DNATMOTION_PEER_PINOCCHIO_INCLUDE="$(PEER_INCLUDE)" > /dev/null
 	cmake --build $(CPP_BUILD) -j$(JOBS) --target natmotion_bench_step
 	$(VENV)/bin/pip install -q pytest-benchmark

@@ -21,6 +21,8 @@ import json
 import math
 import os
 import platform
+import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -82,7 +84,7 @@ def machine_block() -> dict:
     }
 
 
-def run_cpp(build_dir: Path, extra_args: list[str], executable: str = "natmotion_bench") -> dict:
+def run_cpp(build_dir: Path, extra_args: list[str], executable: str = "natmotion_bench", quiet: bool = False) -> dict:
     exe = build_dir / "bench" / executable
     if not exe.exists():
         print(f"run_all: {exe} not found (build with `make cpp`)", file=sys.stderr)
@@ -91,7 +93,7 @@ def run_cpp(build_dir: Path, extra_args: list[str], executable: str = "natmotion
         out = Path(tmp) / "cpp.json"
         cmd = [str(exe), "--json", str(out), *extra_args]
         print("$", " ".join(cmd), flush=True)
-        result = subprocess.run(cmd)
+        result = subprocess.run(cmd, stdout=subprocess.DEVNULL if quiet else None)
         if not out.exists():
             print(f"run_all: {executable} failed (exit {result.returncode})", file=sys.stderr)
             return {}
@@ -108,6 +110,99 @@ def run_cpp(build_dir: Path, extra_args: list[str], executable: str = "natmotion
         entry["source"] = "cpp"
         entries[name] = entry
     return entries
+
+
+#: latest.json's key for the step against the peer over back-to-back runs, quiet and beside a neighbour
+PEER_RUNS_KEY = "step_against_peer"
+#: the cache-polluting neighbour of those runs (issue: a robot's real-time PC runs other processes too)
+NEIGHBOUR = ["stress-ng", "--cache", "1", "--quiet"]
+
+
+def step_ratios(entries: dict) -> dict | None:
+    """One natmotion_bench_step run's p50s and the ratios to its faster peer entry, or None without a peer."""
+    peer_name, peer = fastest_peer(entries)
+    step, dynamics = entries.get("step_active_zoh", {}), entries.get("step_dynamics_only", {})
+    if peer is None or step.get("failed") or not isinstance(step.get("p50_us"), (int, float)):
+        return None
+    return {
+        "step_p50_us": step["p50_us"],
+        "dynamics_p50_us": dynamics.get("p50_us"),
+        "peer": peer_name,
+        "peer_p50_us": peer["p50_us"],
+        "step_ratio": step["p50_us"] / peer["p50_us"],
+        "dynamics_ratio": dynamics["p50_us"] / peer["p50_us"] if dynamics.get("p50_us") else None,
+    }
+
+
+def run_against_peer(build_dir: Path, runs: int, steps: int, cpu: int | None) -> dict:
+    """`runs` back-to-back runs of natmotion_bench_step --filter dynamics_only, alternating a quiet machine with
+    the neighbour (stress-ng --cache 1) pinned to another CPU than the benchmark's; the median of each."""
+    usable = sorted(os.sched_getaffinity(0))
+    bench_cpu = cpu if cpu is not None else usable[-1]
+    other = [c for c in usable if c != bench_cpu]
+    extra = ["--steps", str(steps), "--filter", "dynamics_only", "--cpu", str(bench_cpu)]
+    have_neighbour = bool(other) and shutil.which(NEIGHBOUR[0]) is not None
+    neighbour_text = f"{' '.join(NEIGHBOUR[:3])} pinned to CPU {other[0]}" if have_neighbour else None
+    result: dict = {
+        "steps": steps,
+        "bench_cpu": bench_cpu,
+        "neighbour": neighbour_text,
+        "quiet": [],
+        "neighbour_runs": [],
+    }
+    for i in range(runs):
+        for condition in ("quiet", "neighbour_runs"):
+            if condition == "neighbour_runs" and not have_neighbour:
+                continue
+            print(f"run_all: step against the peer, run {i + 1} of {runs}, {condition.split('_')[0]}", flush=True)
+            process = None
+            if condition == "neighbour_runs":
+                process = subprocess.Popen(["taskset", "-c", str(other[0]), *NEIGHBOUR], stdout=subprocess.DEVNULL)
+            try:
+                ratios = step_ratios(run_cpp(build_dir, extra, "natmotion_bench_step", quiet=True))
+            finally:
+                if process is not None:
+                    process.terminate()
+                    process.wait()
+            if ratios is not None:
+                result[condition].append(ratios)
+    for condition in ("quiet", "neighbour_runs"):
+        rows = result[condition]
+        result[condition + "_median"] = (
+            {key: statistics.median(r[key] for r in rows) for key in ("step_ratio", "dynamics_ratio", "step_p50_us")}
+            if rows and all(r["dynamics_ratio"] is not None for r in rows)
+            else None
+        )
+    if not have_neighbour:
+        print(
+            "run_all: no neighbour runs: " + ("stress-ng is not installed" if other else "only one usable CPU"),
+            file=sys.stderr,
+        )
+    return result
+
+
+def print_against_peer(result: dict) -> None:
+    if not result.get("quiet"):
+        return
+    g = STEP_GOALS
+    print(f"\nthe step against the faster peer, {len(result['quiet'])} back-to-back runs of {result['steps']} steps")
+    print(f"{'condition':<46}{'step p50 us':>12}{'step/peer':>11}{'dyn/peer':>10}  goals (median)")
+    for condition, label in (("quiet", "quiet"), ("neighbour_runs", f"beside {result.get('neighbour')}")):
+        median = result.get(condition + "_median")
+        if not median:
+            print(f"{label:<46}  not measured")
+            continue
+        verdicts = ""
+        if g:
+            verdicts = (
+                f"step <= x{g['peer_p50']:g} {verdict(median['step_ratio'] <= g['peer_p50'])}, "
+                f"dynamics <= x{g['peer_dynamics']:g} {verdict(median['dynamics_ratio'] <= g['peer_dynamics'])}"
+            )
+        runs = ", ".join(f"{r['step_ratio']:.2f}" for r in result[condition])
+        print(
+            f"{label:<46}{median['step_p50_us']:12.2f}{median['step_ratio']:11.2f}{median['dynamics_ratio']:10.2f}"
+            f"  {verdicts} (runs: {runs})"
+        )
 
 
 def python_available() -> bool:
@@ -268,7 +363,7 @@ def core_note(name: str, e: dict) -> str:
 
 def print_core(entries: dict, fresh: set) -> None:
     """One row per algorithm: the C++ entry and its py_ counterpart side by side."""
-    names = sorted({n.removeprefix("py_") for n in entries if not is_step(n)})
+    names = sorted({n.removeprefix("py_") for n in entries if not is_step(n) and n != PEER_RUNS_KEY})
     if not names:
         return
     print("\ncore algorithms, per call in us  (* = kept from an earlier run)")
@@ -284,7 +379,7 @@ def print_core(entries: dict, fresh: set) -> None:
 
 
 def print_step(entries: dict, fresh: set) -> None:
-    rows = [n for n in entries if is_step(n) and not n.startswith("step_split_")]
+    rows = [n for n in entries if is_step(n) and not n.startswith("step_split_") and n != PEER_RUNS_KEY]
     if not rows:
         return
     order = [
@@ -396,6 +491,13 @@ def main() -> int:
     parser.add_argument("--skip-cpp", action="store_true", help="skip natmotion_bench")
     parser.add_argument("--skip-step", action="store_true", help="skip natmotion_bench_step")
     parser.add_argument("--skip-python", action="store_true")
+    parser.add_argument(
+        "--peer-runs",
+        type=int,
+        default=3,
+        help="back-to-back runs of the step against the peer, quiet and beside stress-ng --cache 1 (default 3; 0: none)",
+    )
+    parser.add_argument("--peer-steps", type=int, default=50000, help="steps per entry of those runs (default 50000)")
     args = parser.parse_args()
 
     build_dir = args.build_dir if args.build_dir.is_absolute() else (Path.cwd() / args.build_dir)
@@ -420,6 +522,10 @@ def main() -> int:
         step = run_cpp(build_dir, extra, "natmotion_bench_step")
         ok = ok and bool(step)
         entries.update(step)
+        if args.peer_runs > 0 and fastest_peer(step)[1] is not None:
+            against = run_against_peer(build_dir, args.peer_runs, args.peer_steps, args.cpu)
+            against["source"] = "cpp"
+            entries[PEER_RUNS_KEY] = against
     if not args.skip_python and python_available():
         py = run_python(args.rounds)
         ok = ok and bool(py)
@@ -435,6 +541,8 @@ def main() -> int:
     print_core(shown, fresh)
     print_step(shown, fresh)
     print_split({k: v for k, v in shown.items() if k in fresh})
+    if PEER_RUNS_KEY in shown:
+        print_against_peer(shown[PEER_RUNS_KEY])
     load = machine.get("load_average")
     load_text = f", load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}" if load else ""
     print(f"\nmachine: {machine['cpu_model']}, {machine['nproc']} CPUs, {machine['date']}{load_text}")

@@ -15,18 +15,18 @@ template <int N>
 void chain_derivatives(int n_runtime, Data& data, std::vector<Eigen::MatrixXd>& dmass,
                        std::vector<Matrix6Xd>& djacobian) noexcept {
     const int n = N > 0 ? N : n_runtime;
-    NATMOTION_UNROLL
+    // Only the inner loops unrolled: fully unrolled, the outer ones made this 90 KB of code, run once a step,
+    // which streamed through the instruction cache every step (cachegrind: 940 of the step's 3850 I1 misses
+    // at 32 KB); rolled, 18 KB and no slower (bench/README.md, code size).
     for (int m = 0; m < n; ++m) {
         NATMOTION_UNROLL
         for (int j = 0; j <= m; ++j) data.composite_axis[m * n + j] = data.composite[m].momentum(data.joint_axes[j]);
     }
     const KDL::Vector tool = data.tool_pose.p;
-    NATMOTION_UNROLL
     for (int k = 0; k < n; ++k) {
         const KDL::Twist& sk = data.joint_axes[k];
         double* da = dmass[k].data();  // column-major n x n
         std::fill(da, da + n * n, 0.0);
-        NATMOTION_UNROLL
         for (int i = 0; i < k; ++i) {
             const KDL::Twist cross = data.joint_axes[i] * sk;
             NATMOTION_UNROLL
@@ -39,7 +39,6 @@ void chain_derivatives(int n_runtime, Data& data, std::vector<Eigen::MatrixXd>& 
         }
         const KDL::Vector dtool = sk.vel + sk.rot * tool;  // velocity of the tool point for a unit qd_k
         double* dj = djacobian[k].data();                  // column-major 6 x n
-        NATMOTION_UNROLL
         for (int i = 0; i < n; ++i) {
             const KDL::Twist& si = data.joint_axes[i];
             const KDL::Twist dsi = k < i ? sk * si : KDL::Twist::Zero();

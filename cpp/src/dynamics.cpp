@@ -98,9 +98,8 @@ bool all_finite(const Eigen::MatrixXd& m) { return (m.array() * 0.0).sum() == 0.
 template <int N>
 void composite_mass_matrix(int n_runtime, Data& data, double* mass) noexcept {
     const int n = N > 0 ? N : n_runtime;
-    NATMOTION_UNROLL
+    // The outer loops rolled (10 KB of code unrolled, 6 KB rolled, at every integrator stage; as fast).
     for (int k = n - 2; k >= 0; --k) data.composite[k] += data.composite[k + 1];
-    NATMOTION_UNROLL
     for (int i = 0; i < n; ++i) {
         const KDL::Wrench force = data.composite[i].momentum(data.joint_axes[i]);
         NATMOTION_UNROLL

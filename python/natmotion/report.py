@@ -931,7 +931,32 @@ def _realtime(bench: str) -> List[str]:
     if missing:
         lines.append("Not in the file: " + ", ".join(missing) + ".")
     lines.append("")
-    return lines
+    return lines + _against_peer(data.get("step_against_peer"))
+
+
+def _against_peer(runs) -> List[str]:
+    """The step and the dynamics-only step against the faster Pinocchio peer: medians of bench/run_all.py's
+    back-to-back runs, quiet and beside a cache-polluting neighbour (bench/README.md)."""
+    if not isinstance(runs, dict) or not runs.get("quiet"):
+        return []
+    lines = [
+        f"Against the peer (Pinocchio's ABA in the same DP5 step, the faster of its two conventions), "
+        f"{len(runs['quiet'])} back-to-back runs of {runs.get('steps', '?')} steps each, median:",
+        "",
+        "| condition | step p50 [us] | step / peer (p50) | dynamics-only / peer (p50) | runs (step / peer) |",
+        "|---|---|---|---|---|",
+    ]
+    for key, label in (("quiet", "quiet"), ("neighbour_runs", f"beside {runs.get('neighbour')}")):
+        median = runs.get(key + "_median")
+        if not median:
+            lines.append(f"| {label} | not measured | | | |")
+            continue
+        each = ", ".join(f"{r['step_ratio']:.2f}" for r in runs.get(key, []))
+        lines.append(
+            f"| {label} | {median['step_p50_us']:.1f} | {median['step_ratio']:.2f} | "
+            f"{median['dynamics_ratio']:.2f} | {each} |"
+        )
+    return lines + [""]
 
 
 def setup(parser: argparse.ArgumentParser):

@@ -205,6 +205,14 @@ def test_report_readings_realtime_and_carry_over(tmp_path, workspace):
                     "calls": 100000,
                     "source": "cpp",
                 },
+                "step_against_peer": {
+                    "steps": 50000,
+                    "neighbour": "stress-ng --cache 1 pinned to CPU 0",
+                    "quiet": [{"step_ratio": 0.875}, {"step_ratio": 0.9}, {"step_ratio": 0.95}],
+                    "quiet_median": {"step_ratio": 0.9, "dynamics_ratio": 0.42, "step_p50_us": 11.26},
+                    "neighbour_runs": [{"step_ratio": 1.25}],
+                    "neighbour_runs_median": {"step_ratio": 1.25, "dynamics_ratio": 0.5, "step_p50_us": 15.5},
+                },
             }
         )
     )
@@ -228,6 +236,8 @@ def test_report_readings_realtime_and_carry_over(tmp_path, workspace):
     assert "were not changed to match" in body
     assert "Test CPU" in body and "55.5" in body and "950.0" in body and "over the paper's 800 us" in body
     assert "Not in the file: step_dynamics_only.max_us" in body
+    assert "| quiet | 11.3 | 0.90 | 0.42 | 0.88, 0.90, 0.95 |" in body
+    assert "| beside stress-ng --cache 1 pinned to CPU 0 | 15.5 | 1.25 | 0.50 | 1.25 |" in body
     assert "KEEP THIS LINE" in body and "Carried over from the previous report" in body
     write_report(str(results), str(out), str(bench))  # carrying over a carried-over section changes nothing
     assert out.read_text() == body

@@ -3,7 +3,10 @@
 //! asks GCC to unroll it up to 8 times; a kernel templated on its size (6 and 7: the tool's rows, the LWR's
 //! joints) is then unrolled fully, which GCC at -O3 does not do on its own for nested loops of a few trips:
 //! fewer loop and index instructions, the same operations in the same order, so the same results as the
-//! run-time sized path. Other compilers: the pragma is a no-op.
+//! run-time sized path. Other compilers: the pragma is a no-op. Unrolled code costs instruction cache: the step
+//! runs more than 128 KB of code (cachegrind: it misses a 128 KB L1i, not a 256 KB one), against a 32 KB L1i, so unroll
+//! a loop only where it measurably pays (bench/README.md, "Code size and caches"); the outer loops of a nest usually do
+//! not.
 
 #include <type_traits>
 

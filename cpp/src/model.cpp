@@ -404,8 +404,247 @@ void set_drive_inertia(RobotModel& model, const ModelOptions& options) {
     model.dynamics_armature = options.armature_scale * model.armature;
 }
 
-//! The chain's movable joints in order, and per link the body (0 = base, k = after the k-th
-//! movable joint) that carries it, with the link's pose in that body's frame.
+// The loader's phases, in the order load_urdf_string runs them: parse and validate the text, choose the base
+// and tip, resolve locked and mimic joints, plan the chain's joints, lump the tree into bodies, then fill the
+// model (coordinates' limits and dynamics, the KDL chain) and check that every coordinate moves a mass.
+
+//! Phase 1: the URDF parsed and checked (depth, tree, single elements, physical values), and the drives'
+//! reflected inertia per joint from its transmissions.
+struct ParsedUrdf {
+    urdf::ModelInterfaceSharedPtr urdf;
+    std::map<std::string, double> drive_inertia;  // joint name -> reflected inertia [kg m^2]
+
+    double drive_inertia_of(const std::string& joint) const {
+        const auto it = drive_inertia.find(joint);
+        return it == drive_inertia.end() ? 0.0 : it->second;
+    }
+};
+
+ParsedUrdf parse_and_check(const std::string& xml) {
+    check_xml_depth(xml);
+    ParsedUrdf parsed{parse_urdf(xml), {}};
+    urdf::ModelInterface& urdf = *parsed.urdf;
+    if (!urdf.getRoot()) throw ModelError("URDF has no root link");
+    try {
+        check_tree(urdf);
+    } catch (const ModelError&) {
+        // A loop is a cycle of urdfdom's shared_ptrs (child_links): break it, or the model leaks.
+        for (auto& entry : urdf.links_) {
+            entry.second->child_links.clear();
+            entry.second->child_joints.clear();
+        }
+        throw;
+    }
+    check_single_elements(xml);
+    const PhysicsCheck physics;
+    for (const auto& entry : urdf.links_) physics.link(*entry.second);
+    for (const auto& entry : urdf.joints_) physics.joint(*entry.second, urdf);
+    parsed.drive_inertia = transmission_armature(xml, urdf);
+    return parsed;
+}
+
+//! Phase 2: the base (default the root) and the tip (default the one leaf below the base), and the joints
+//! from base to tip in order.
+struct ChainEnds {
+    std::string base;
+    std::string tip;
+    urdf::LinkConstSharedPtr base_link;
+    std::vector<urdf::JointConstSharedPtr> path;  // base to tip
+};
+
+ChainEnds choose_ends(const urdf::ModelInterface& urdf, const ModelOptions& options) {
+    ChainEnds ends;
+    ends.base = options.base.empty() ? urdf.getRoot()->name : options.base;
+    ends.base_link = urdf.getLink(ends.base);
+    if (!ends.base_link) throw ModelError("base link '" + ends.base + "' is not in the URDF");
+    ends.tip = options.tip;
+    if (ends.tip.empty()) {
+        std::vector<std::string> leaves;
+        std::vector<urdf::LinkConstSharedPtr> stack{ends.base_link};
+        while (!stack.empty()) {
+            auto link = stack.back();
+            stack.pop_back();
+            if (link->child_links.empty()) leaves.push_back(link->name);
+            for (const auto& c : link->child_links) stack.push_back(c);
+        }
+        if (leaves.size() != 1) {
+            constexpr std::size_t kListed = 10;  // a tree of thousands of leaves gets a readable message
+            std::string names;
+            for (std::size_t i = 0; i < std::min(leaves.size(), kListed); ++i) {
+                names += (names.empty() ? "" : ", ") + leaves[i];
+            }
+            if (leaves.size() > kListed) names += ", and " + std::to_string(leaves.size() - kListed) + " more";
+            throw ModelError("tip link is ambiguous: the links below '" + ends.base + "' end in " +
+                             std::to_string(leaves.size()) + " leaves (" + names + "); name one as tip");
+        }
+        ends.tip = leaves.front();
+    }
+    if (!urdf.getLink(ends.tip)) throw ModelError("tip link '" + ends.tip + "' is not in the URDF");
+    for (urdf::LinkConstSharedPtr link = urdf.getLink(ends.tip); link->name != ends.base;) {
+        if (!link->getParent()) {
+            throw ModelError("tip link '" + ends.tip + "' is not below base link '" + ends.base + "'");
+        }
+        ends.path.insert(ends.path.begin(), link->parent_joint);
+        link = link->getParent();
+    }
+    return ends;
+}
+
+//! Phase 3: which joints are locked (named in ModelOptions::locked_positions, or limits lower == upper) and
+//! at what position, and whom a mimic joint follows. Constructing it checks the locked joints and every
+//! mimic chain of the file (a cycle is an error wherever it is).
+class JointResolution {
+public:
+    //! A mimic joint's root: its leader, followed through mimic joints until one that follows no other (or
+    //! is locked), with the multipliers and offsets composed: q = multiplier * q_root + offset.
+    struct MimicRoot {
+        std::string joint;
+        double multiplier = 1.0;
+        double offset = 0.0;
+    };
+
+    JointResolution(const urdf::ModelInterface& urdf, const ModelOptions& options)
+        : urdf_(urdf), locked_positions_(options.locked_positions) {
+        for (const auto& [name, value] : locked_positions_) check_locked(name, value);
+        for (const auto& entry : urdf_.joints_) {
+            if (entry.second->mimic) mimic_root(*entry.second);
+        }
+    }
+
+    bool locked(const urdf::Joint& j) const { return locked_positions_.count(j.name) || pinned_by_limits(j); }
+
+    //! A locked joint sits at its named position (default 0); an unnamed mimic joint follows its root
+    //! leader's locked position.
+    double locked_position(const urdf::Joint& j) const {
+        if (j.mimic && !locked_positions_.count(j.name)) {
+            const MimicRoot root = mimic_root(j);
+            return root.multiplier * named_position(root.joint) + root.offset;
+        }
+        return named_position(j.name);
+    }
+
+    MimicRoot mimic_root(const urdf::Joint& follower) const {
+        MimicRoot root{follower.name};
+        std::map<std::string, bool> seen{{follower.name, true}};
+        for (const urdf::Joint* at = &follower;
+             at->mimic && (at == &follower || (!locked_positions_.count(at->name) && !pinned_by_limits(*at)));
+             at = urdf_.getJoint(root.joint).get()) {
+            root.offset += root.multiplier * at->mimic->offset;
+            root.multiplier *= at->mimic->multiplier;
+            root.joint = at->mimic->joint_name;
+            if (seen[root.joint]) {
+                throw ModelError("joint '" + follower.name + "': its mimic leaders form a cycle (through '" +
+                                 root.joint + "'): no joint drives them");
+            }
+            seen[root.joint] = true;
+        }
+        if (std::abs(root.multiplier) > kMaxMimicFactor || std::abs(root.offset) > kMaxJointPosition) {
+            throw ModelError("joint '" + follower.name + "': its mimic chain gives q = " + number(root.multiplier) +
+                             " * q_" + root.joint + " + " + number(root.offset) + ", beyond the bounds " +
+                             number(kMaxMimicFactor) + " (multiplier) and " + number(kMaxJointPosition) + " (offset)");
+        }
+        return root;
+    }
+
+private:
+    //! A joint whose limits coincide (lower == upper) cannot move: it is locked at that position.
+    static bool pinned_by_limits(const urdf::Joint& j) {
+        return j.limits && j.type != urdf::Joint::CONTINUOUS && is_movable(j) && j.limits->lower == j.limits->upper;
+    }
+
+    double named_position(const std::string& name) const {
+        const auto it = locked_positions_.find(name);
+        if (it != locked_positions_.end()) return it->second;
+        const urdf::JointConstSharedPtr j = urdf_.getJoint(name);
+        return j && pinned_by_limits(*j) ? j->limits->lower : 0.0;
+    }
+
+    void check_locked(const std::string& name, double value) const {
+        if (!urdf_.getJoint(name)) throw ModelError("locked joint '" + name + "' is not in the URDF");
+        const urdf::Joint& joint = *urdf_.getJoint(name);
+        const int type = joint.type;
+        const bool limited = (type == urdf::Joint::REVOLUTE || type == urdf::Joint::PRISMATIC) && joint.limits;
+        if (limited && (value < joint.limits->lower || value > joint.limits->upper)) {
+            throw ModelError("locked joint '" + name + "' at " + number(value) + " is outside its limits [" +
+                             number(joint.limits->lower) + ", " + number(joint.limits->upper) + "]");
+        }
+        if (type == urdf::Joint::FLOATING || type == urdf::Joint::PLANAR) {
+            throw ModelError("locked joint '" + name +
+                             "' is floating or planar: it is locked at its neutral pose, "
+                             "a single position cannot be given");
+        }
+    }
+
+    const urdf::ModelInterface& urdf_;
+    const std::map<std::string, double>& locked_positions_;
+};
+
+//! Phase 4: the model's coordinates (movable path joints neither locked nor mimic followers) and the chain's
+//! joints (KDL segments), base to tip: the coordinates, and the mimic followers on the path whose root leader
+//! is a coordinate (coupled to it); every other follower on the path is locked.
+struct ChainPlan {
+    //! One joint of the chain (not Data::ChainJoint, the step's kinematic record of a chain joint).
+    struct PlannedJoint {
+        urdf::JointConstSharedPtr joint;
+        int coordinate;
+        double multiplier;
+        double offset;
+    };
+    std::vector<std::string> coordinate_names;
+    std::map<std::string, int> coordinate_index;
+    std::vector<PlannedJoint> joints;
+    std::map<std::string, int> body_of_joint;  // joint name -> body (segment index + 1)
+    std::vector<std::string> uncoupled_followers;
+
+    int dof() const { return static_cast<int>(coordinate_names.size()); }
+    int chain_size() const { return static_cast<int>(joints.size()); }
+};
+
+ChainPlan plan_chain(const urdf::ModelInterface& urdf, const ChainEnds& ends, const JointResolution& resolution) {
+    ChainPlan plan;
+    for (const auto& j : ends.path) {
+        if (is_movable(*j) && !j->mimic && !resolution.locked(*j)) {
+            plan.coordinate_index[j->name] = plan.dof();
+            plan.coordinate_names.push_back(j->name);
+        } else if (!is_movable(*j) && j->type != urdf::Joint::FIXED) {
+            throw ModelError("joint '" + j->name + "' on the chain is floating or planar");
+        }
+    }
+    for (const auto& j : ends.path) {
+        if (plan.coordinate_index.count(j->name)) {
+            plan.joints.push_back({j, plan.coordinate_index.at(j->name), 1.0, 0.0});
+        } else if (is_movable(*j) && j->mimic && !resolution.locked(*j)) {
+            const JointResolution::MimicRoot root = resolution.mimic_root(*j);
+            const auto leader = plan.coordinate_index.find(root.joint);
+            // multiplier 0: the follower stays at its offset, a locked joint.
+            if (leader == plan.coordinate_index.end() || root.multiplier == 0.0) continue;
+            plan.joints.push_back({j, leader->second, root.multiplier, root.offset});
+        } else {
+            continue;
+        }
+        plan.body_of_joint[j->name] = plan.chain_size();
+    }
+    for (const auto& [name, joint] : urdf.joints_) {
+        if (!joint->mimic || !is_movable(*joint) || resolution.locked(*joint) || plan.body_of_joint.count(name)) {
+            continue;
+        }
+        const JointResolution::MimicRoot root = resolution.mimic_root(*joint);
+        if (plan.coordinate_index.count(root.joint) && root.multiplier != 0.0) {
+            plan.uncoupled_followers.push_back(name);
+        }
+    }
+    if (plan.dof() == 0) throw ModelError("no movable joint between '" + ends.base + "' and '" + ends.tip + "'");
+    // The Data's workspace grows as n^3 (dA/dq, ...): bounded so that a load cannot exhaust memory.
+    if (plan.chain_size() > kMaxChainJoints) {
+        throw ModelError("the chain from '" + ends.base + "' to '" + ends.tip + "' has " +
+                         std::to_string(plan.chain_size()) + " movable joints, more than the bound " +
+                         std::to_string(kMaxChainJoints));
+    }
+    return plan;
+}
+
+//! Phase 5: the whole tree below the base, every link assigned to the body that carries it (0 = base,
+//! k = after the k-th chain joint) with its pose in that body's frame, and the bodies' lumped inertias.
 struct Lumping {
     struct Placement {
         int body;
@@ -417,6 +656,171 @@ struct Lumping {
     std::vector<std::string> lumped;
     double moving_mass = 0.0;
 };
+
+Lumping lump_tree(const urdf::ModelInterface& urdf, const ChainEnds& ends, const ChainPlan& plan,
+                  const JointResolution& resolution) {
+    std::map<std::string, bool> on_path{{ends.base, true}};
+    for (const auto& j : ends.path) on_path[j->child_link_name] = true;
+    Lumping lump;
+    lump.body_inertia.assign(plan.chain_size() + 1, KDL::RigidBodyInertia::Zero());
+    lump.body_links.assign(plan.chain_size() + 1, {});
+    lump.placement[ends.base] = {0, KDL::Frame::Identity()};
+    std::vector<urdf::LinkConstSharedPtr> stack{ends.base_link};
+    while (!stack.empty()) {
+        auto link = stack.back();
+        stack.pop_back();
+        const Lumping::Placement here = lump.placement.at(link->name);
+        for (const auto& j : link->child_joints) {
+            urdf::LinkConstSharedPtr child = urdf.getLink(j->child_link_name);
+            Lumping::Placement placed;
+            const auto body = plan.body_of_joint.find(j->name);
+            if (body != plan.body_of_joint.end()) {
+                placed = {body->second, KDL::Frame::Identity()};
+            } else {
+                placed = {here.body, here.pose_in_body * joint_transform(*j, resolution.locked_position(*j))};
+                if (!on_path.count(child->name) && here.body > 0) lump.lumped.push_back(child->name);
+            }
+            lump.placement[child->name] = placed;
+            const KDL::RigidBodyInertia inertia = link_inertia(*child);
+            lump.body_inertia[placed.body] = lump.body_inertia[placed.body] + placed.pose_in_body * inertia;
+            lump.body_links[placed.body].push_back(child->name);
+            if (placed.body > 0) lump.moving_mass += inertia.getMass();
+            stack.push_back(child);
+        }
+    }
+    return lump;
+}
+
+//! The strict checks on every moving body, after lumping (check_moving_body).
+void check_moving_bodies(const Lumping& lump) {
+    for (std::size_t b = 1; b < lump.body_links.size(); ++b) {
+        std::string name;
+        for (const std::string& link : lump.body_links[b]) name += (name.empty() ? "'" : ", '") + link + "'";
+        check_moving_body(lump.body_inertia[b], lump.body_links[b].size() > 1 ? "links " + name : "link " + name);
+    }
+}
+
+//! Phase 6a, the followers: each coupled mimic joint's limits, friction and drive on its coordinate.
+void add_followers(RobotModel& model, const ChainPlan& plan, const ParsedUrdf& parsed) {
+    for (const ChainPlan::PlannedJoint& c : plan.joints) {
+        if (!c.joint->mimic) continue;
+        const urdf::Joint& j = *c.joint;
+        const int k = c.coordinate;
+        const double m = c.multiplier;
+        if (j.type != urdf::Joint::CONTINUOUS && j.limits) {
+            const double a = (j.limits->lower - c.offset) / m, b = (j.limits->upper - c.offset) / m;
+            const double lower = std::max(model.lower_limits[k], std::min(a, b));
+            const double upper = std::min(model.upper_limits[k], std::max(a, b));
+            if (lower > upper) {
+                throw ModelError("mimic joint '" + j.name + "' (q = " + number(m) + " * q_" + model.joint_names[k] +
+                                 " + " + number(c.offset) + "): its limits [" + number(j.limits->lower) + ", " +
+                                 number(j.limits->upper) + "] need " + model.joint_names[k] + " in [" +
+                                 number(std::min(a, b)) + ", " + number(std::max(a, b)) + "], outside its range [" +
+                                 number(model.lower_limits[k]) + ", " + number(model.upper_limits[k]) +
+                                 "] (its own limits and those of its other followers): no position satisfies both");
+            }
+            model.lower_limits[k] = lower;
+            model.upper_limits[k] = upper;
+        }
+        if (j.limits && j.limits->velocity > 0.0) {
+            model.velocity_limits[k] = std::min(model.velocity_limits[k], j.limits->velocity / std::abs(m));
+        }
+        if (j.dynamics) {
+            model.urdf_friction[k] += std::abs(m) * j.dynamics->friction;
+            model.urdf_damping[k] += m * m * j.dynamics->damping;
+        }
+        model.armature[k] += m * m * parsed.drive_inertia_of(j.name);  // the follower's drive, felt as m^2 B_f
+    }
+}
+
+//! Phase 6a: per coordinate its own joint's limits and dynamics, then each follower's, translated to the
+//! coordinate (q = (q_f - offset) / m, qd = qd_f / m) and intersected; the follower's friction is felt
+//! through the coordinate by virtual work (tau = m tau_f(m qd)): Coulomb |m| f, viscous m^2 d.
+void fill_coordinates(RobotModel& model, const ChainPlan& plan, const ParsedUrdf& parsed) {
+    const int n = plan.dof();
+    model.lower_limits.resize(n);
+    model.upper_limits.resize(n);
+    model.velocity_limits.resize(n);
+    model.effort_limits.resize(n);
+    model.urdf_friction.resize(n);
+    model.urdf_damping.resize(n);
+    model.armature.resize(n);
+    for (const ChainPlan::PlannedJoint& c : plan.joints) {
+        if (c.joint->mimic) continue;
+        const urdf::Joint& j = *c.joint;
+        const int k = c.coordinate;
+        model.joint_names.push_back(j.name);
+        const bool bounded = j.type != urdf::Joint::CONTINUOUS && j.limits;
+        model.lower_limits[k] = bounded ? j.limits->lower : -kInf;
+        model.upper_limits[k] = bounded ? j.limits->upper : kInf;
+        model.velocity_limits[k] = (j.limits && j.limits->velocity > 0.0) ? j.limits->velocity : kInf;
+        model.effort_limits[k] = (j.limits && j.limits->effort > 0.0) ? j.limits->effort : kInf;
+        for (const auto& [field, value] :
+             {std::pair<const char*, double>{"velocity", j.limits ? j.limits->velocity : 1.0},
+              {"effort", j.limits ? j.limits->effort : 1.0}}) {
+            if (value == 0.0) {
+                model.load_warnings.push_back("joint '" + j.name + "': limit " + field + " 0 is read as no " + field +
+                                              " limit (many files write 0 for unknown)");
+            }
+        }
+        model.urdf_friction[k] = j.dynamics ? j.dynamics->friction : 0.0;
+        model.urdf_damping[k] = j.dynamics ? j.dynamics->damping : 0.0;
+        model.armature[k] = parsed.drive_inertia_of(j.name);
+    }
+    add_followers(model, plan, parsed);
+}
+
+//! Phase 6b: the KDL chain, one segment per chain joint, each carrying its lumped body; the last segment
+//! ends at the tool frame, the others at their body (child link) frame.
+void build_chain(RobotModel& model, const ChainPlan& plan, const Lumping& lump, const std::string& tip,
+                 const KDL::Frame& tool) {
+    const int n_chain = plan.chain_size();
+    model.coupled = n_chain > plan.dof();
+    model.chain_multiplier.resize(n_chain);
+    model.chain_offset.resize(n_chain);
+    const Lumping::Placement tip_placement = lump.placement.at(tip);
+    for (int s = 0; s < n_chain; ++s) {
+        const urdf::Joint& j = *plan.joints[s].joint;
+        model.chain_joint_names.push_back(j.name);
+        model.chain_coordinate.push_back(plan.joints[s].coordinate);
+        model.chain_multiplier[s] = plan.joints[s].multiplier;
+        model.chain_offset[s] = plan.joints[s].offset;
+        if (!j.mimic) model.coordinate_chain_joint.push_back(s);
+
+        // Joint frame in the frame of the previous body (the previous segment's tip).
+        const Lumping::Placement parent = lump.placement.at(j.parent_link_name);
+        const KDL::Frame joint_frame = parent.pose_in_body * to_kdl(j.parent_to_joint_origin_transform);
+        KDL::Vector axis = to_kdl(j.axis);
+        const double axis_length = std::sqrt(KDL::dot(axis, axis));  // not Norm(): it rounds below 1e-6 to 0
+        if (axis_length < 1e-12) throw ModelError("joint '" + j.name + "' has a zero axis");
+        axis = axis / axis_length;
+        const KDL::Joint::JointType type =
+            j.type == urdf::Joint::PRISMATIC ? KDL::Joint::TransAxis : KDL::Joint::RotAxis;
+        const KDL::Joint kdl_joint(j.name, joint_frame.p, joint_frame.M * axis, type);
+        const KDL::Frame body_to_tip = (s == n_chain - 1) ? tip_placement.pose_in_body * tool : KDL::Frame::Identity();
+        model.chain.addSegment(KDL::Segment(j.child_link_name, kdl_joint, joint_frame * body_to_tip,
+                                            body_to_tip.Inverse() * lump.body_inertia[s + 1]));
+    }
+}
+
+//! Phase 7: massless links are allowed (no <inertial>, or mass 0 with zero inertia), but a coordinate none of
+//! whose chain joints moves anything would make A(q) singular at every q.
+void check_every_coordinate_moves(const RobotModel& model, const ChainPlan& plan, const Lumping& lump) {
+    std::vector<bool> coordinate_moves(plan.dof(), false);
+    bool moves_inertia = false;
+    for (int s = plan.chain_size() - 1; s >= 0; --s) {
+        const KDL::RigidBodyInertia& body = lump.body_inertia[s + 1];
+        for (double v : body.getRotationalInertia().data) moves_inertia = moves_inertia || v != 0.0;
+        moves_inertia = moves_inertia || body.getMass() > 0.0;
+        if (moves_inertia) coordinate_moves[plan.joints[s].coordinate] = true;
+    }
+    for (int k = plan.dof() - 1; k >= 0; --k) {  // the joint nearest the tip first: the one the mass is missing after
+        if (!coordinate_moves[k]) {
+            throw ModelError("joint '" + model.joint_names[k] +
+                             "' moves no mass (no inertial after it): the mass matrix would be singular");
+        }
+    }
+}
 
 }  // namespace
 
@@ -457,336 +861,27 @@ void ModelOptions::validate() const {
 
 std::shared_ptr<const RobotModel> load_urdf_string(const std::string& xml, const ModelOptions& options) {
     options.validate();
-    check_xml_depth(xml);
-    const urdf::ModelInterfaceSharedPtr urdf = parse_urdf(xml);
-    if (!urdf->getRoot()) throw ModelError("URDF has no root link");
-    try {
-        check_tree(*urdf);
-    } catch (const ModelError&) {
-        // A loop is a cycle of urdfdom's shared_ptrs (child_links): break it, or the model leaks.
-        for (auto& entry : urdf->links_) {
-            entry.second->child_links.clear();
-            entry.second->child_joints.clear();
-        }
-        throw;
-    }
-    check_single_elements(xml);
-    const PhysicsCheck physics;
-    for (const auto& entry : urdf->links_) physics.link(*entry.second);
-    for (const auto& entry : urdf->joints_) physics.joint(*entry.second, *urdf);
-    const std::map<std::string, double> drive_inertia = transmission_armature(xml, *urdf);
-    const auto drive_inertia_of = [&](const std::string& joint) {
-        const auto it = drive_inertia.find(joint);
-        return it == drive_inertia.end() ? 0.0 : it->second;
-    };
-
-    const std::string base = options.base.empty() ? urdf->getRoot()->name : options.base;
-    urdf::LinkConstSharedPtr base_link = urdf->getLink(base);
-    if (!base_link) throw ModelError("base link '" + base + "' is not in the URDF");
-
-    std::string tip = options.tip;
-    if (tip.empty()) {
-        std::vector<std::string> leaves;
-        std::vector<urdf::LinkConstSharedPtr> stack{base_link};
-        while (!stack.empty()) {
-            auto link = stack.back();
-            stack.pop_back();
-            if (link->child_links.empty()) leaves.push_back(link->name);
-            for (const auto& c : link->child_links) stack.push_back(c);
-        }
-        if (leaves.size() != 1) {
-            constexpr std::size_t kListed = 10;  // a tree of thousands of leaves gets a readable message
-            std::string names;
-            for (std::size_t i = 0; i < std::min(leaves.size(), kListed); ++i) {
-                names += (names.empty() ? "" : ", ") + leaves[i];
-            }
-            if (leaves.size() > kListed) names += ", and " + std::to_string(leaves.size() - kListed) + " more";
-            throw ModelError("tip link is ambiguous: the links below '" + base + "' end in " +
-                             std::to_string(leaves.size()) + " leaves (" + names + "); name one as tip");
-        }
-        tip = leaves.front();
-    }
-    if (!urdf->getLink(tip)) throw ModelError("tip link '" + tip + "' is not in the URDF");
-    for (const auto& [name, value] : options.locked_positions) {
-        if (!urdf->getJoint(name)) throw ModelError("locked joint '" + name + "' is not in the URDF");
-        const urdf::Joint& locked_joint = *urdf->getJoint(name);
-        const int type = locked_joint.type;
-        const bool limited = (type == urdf::Joint::REVOLUTE || type == urdf::Joint::PRISMATIC) && locked_joint.limits;
-        if (limited && (value < locked_joint.limits->lower || value > locked_joint.limits->upper)) {
-            throw ModelError("locked joint '" + name + "' at " + number(value) + " is outside its limits [" +
-                             number(locked_joint.limits->lower) + ", " + number(locked_joint.limits->upper) + "]");
-        }
-        if (type == urdf::Joint::FLOATING || type == urdf::Joint::PLANAR) {
-            throw ModelError("locked joint '" + name +
-                             "' is floating or planar: it is locked at its neutral pose, "
-                             "a single position cannot be given");
-        }
-    }
-
-    // Path from base to tip, as the list of joints in order.
-    std::vector<urdf::JointConstSharedPtr> path;
-    for (urdf::LinkConstSharedPtr link = urdf->getLink(tip); link->name != base;) {
-        if (!link->getParent()) throw ModelError("tip link '" + tip + "' is not below base link '" + base + "'");
-        path.insert(path.begin(), link->parent_joint);
-        link = link->getParent();
-    }
-    // A joint whose limits coincide (lower == upper) cannot move: it is locked at that position.
-    auto pinned_by_limits = [](const urdf::Joint& j) {
-        return j.limits && j.type != urdf::Joint::CONTINUOUS && is_movable(j) && j.limits->lower == j.limits->upper;
-    };
-    auto named_position = [&](const std::string& name) {
-        auto it = options.locked_positions.find(name);
-        if (it != options.locked_positions.end()) return it->second;
-        const urdf::JointConstSharedPtr j = urdf->getJoint(name);
-        return j && pinned_by_limits(*j) ? j->limits->lower : 0.0;
-    };
-    // A mimic joint's root: its leader, followed through mimic joints until one that follows no other
-    // (or is locked), with the multipliers and offsets composed: q = multiplier * q_root + offset.
-    struct MimicRoot {
-        std::string joint;
-        double multiplier = 1.0;
-        double offset = 0.0;
-    };
-    auto mimic_root = [&](const urdf::Joint& follower) {
-        MimicRoot root{follower.name};
-        std::map<std::string, bool> seen{{follower.name, true}};
-        for (const urdf::Joint* at = &follower;
-             at->mimic && (at == &follower || (!options.locked_positions.count(at->name) && !pinned_by_limits(*at)));
-             at = urdf->getJoint(root.joint).get()) {
-            root.offset += root.multiplier * at->mimic->offset;
-            root.multiplier *= at->mimic->multiplier;
-            root.joint = at->mimic->joint_name;
-            if (seen[root.joint]) {
-                throw ModelError("joint '" + follower.name + "': its mimic leaders form a cycle (through '" +
-                                 root.joint + "'): no joint drives them");
-            }
-            seen[root.joint] = true;
-        }
-        if (std::abs(root.multiplier) > kMaxMimicFactor || std::abs(root.offset) > kMaxJointPosition) {
-            throw ModelError("joint '" + follower.name + "': its mimic chain gives q = " + number(root.multiplier) +
-                             " * q_" + root.joint + " + " + number(root.offset) + ", beyond the bounds " +
-                             number(kMaxMimicFactor) + " (multiplier) and " + number(kMaxJointPosition) + " (offset)");
-        }
-        return root;
-    };
-    for (const auto& entry : urdf->joints_) {
-        if (entry.second->mimic) mimic_root(*entry.second);  // a cycle is an error wherever it is
-    }
-    // A locked joint sits at its named position (default 0); an unnamed mimic joint follows its
-    // root leader's locked position.
-    auto locked_position = [&](const urdf::Joint& j) {
-        if (j.mimic && !options.locked_positions.count(j.name)) {
-            const MimicRoot root = mimic_root(j);
-            return root.multiplier * named_position(root.joint) + root.offset;
-        }
-        return named_position(j.name);
-    };
-    auto locked = [&](const urdf::Joint& j) { return options.locked_positions.count(j.name) || pinned_by_limits(j); };
-    // The model's coordinates: movable path joints that are neither locked nor mimic followers.
-    std::map<std::string, int> coordinate_index;
-    std::vector<std::string> coordinate_names;
-    for (const auto& j : path) {
-        if (is_movable(*j) && !j->mimic && !locked(*j)) {
-            coordinate_index[j->name] = static_cast<int>(coordinate_names.size());
-            coordinate_names.push_back(j->name);
-        } else if (!is_movable(*j) && j->type != urdf::Joint::FIXED) {
-            throw ModelError("joint '" + j->name + "' on the chain is floating or planar");
-        }
-    }
-    // Chain joints (KDL segments), base to tip: the coordinates, and the mimic followers on the path whose
-    // root leader is a coordinate (coupled to it); every other follower on the path is locked.
-    struct ChainJoint {
-        urdf::JointConstSharedPtr joint;
-        int coordinate;
-        double multiplier;
-        double offset;
-    };
-    std::vector<ChainJoint> chain_joints;
-    std::map<std::string, int> chain_index;  // joint name -> body (segment index + 1)
-    for (const auto& j : path) {
-        if (coordinate_index.count(j->name)) {
-            chain_joints.push_back({j, coordinate_index.at(j->name), 1.0, 0.0});
-        } else if (is_movable(*j) && j->mimic && !locked(*j)) {
-            const MimicRoot root = mimic_root(*j);
-            const auto leader = coordinate_index.find(root.joint);
-            // multiplier 0: the follower stays at its offset, a locked joint.
-            if (leader == coordinate_index.end() || root.multiplier == 0.0) continue;
-            chain_joints.push_back({j, leader->second, root.multiplier, root.offset});
-        } else {
-            continue;
-        }
-        chain_index[j->name] = static_cast<int>(chain_joints.size());
-    }
-    std::vector<std::string> uncoupled_followers;
-    for (const auto& [name, joint] : urdf->joints_) {
-        if (!joint->mimic || !is_movable(*joint) || locked(*joint) || chain_index.count(name)) continue;
-        const MimicRoot root = mimic_root(*joint);
-        if (coordinate_index.count(root.joint) && root.multiplier != 0.0) uncoupled_followers.push_back(name);
-    }
-    const int n = static_cast<int>(coordinate_names.size());
-    const int n_chain = static_cast<int>(chain_joints.size());
-    if (n == 0) throw ModelError("no movable joint between '" + base + "' and '" + tip + "'");
-    // The Data's workspace grows as n^3 (dA/dq, ...): bounded so that a load cannot exhaust memory.
-    if (n_chain > kMaxChainJoints) {
-        throw ModelError("the chain from '" + base + "' to '" + tip + "' has " + std::to_string(n_chain) +
-                         " movable joints, more than the bound " + std::to_string(kMaxChainJoints));
-    }
-    std::map<std::string, bool> on_path{{base, true}};
-    for (const auto& j : path) on_path[j->child_link_name] = true;
-
-    // Walk the whole tree below the base, assigning every link to the body that carries it.
-    Lumping lump;
-    lump.body_inertia.assign(n_chain + 1, KDL::RigidBodyInertia::Zero());
-    lump.body_links.assign(n_chain + 1, {});
-    lump.placement[base] = {0, KDL::Frame::Identity()};
-    std::vector<urdf::LinkConstSharedPtr> stack{base_link};
-    while (!stack.empty()) {
-        auto link = stack.back();
-        stack.pop_back();
-        const Lumping::Placement here = lump.placement.at(link->name);
-        for (const auto& j : link->child_joints) {
-            urdf::LinkConstSharedPtr child = urdf->getLink(j->child_link_name);
-            Lumping::Placement placed;
-            auto chain_it = chain_index.find(j->name);
-            if (chain_it != chain_index.end()) {
-                placed = {chain_it->second, KDL::Frame::Identity()};
-            } else {
-                placed = {here.body, here.pose_in_body * joint_transform(*j, locked_position(*j))};
-                if (!on_path.count(child->name) && here.body > 0) lump.lumped.push_back(child->name);
-            }
-            lump.placement[child->name] = placed;
-            const KDL::RigidBodyInertia inertia = link_inertia(*child);
-            lump.body_inertia[placed.body] = lump.body_inertia[placed.body] + placed.pose_in_body * inertia;
-            lump.body_links[placed.body].push_back(child->name);
-            if (placed.body > 0) lump.moving_mass += inertia.getMass();
-            stack.push_back(child);
-        }
-    }
-    if (options.strict) {
-        for (int b = 1; b <= n_chain; ++b) {
-            std::string name;
-            for (const std::string& link : lump.body_links[b]) name += (name.empty() ? "'" : ", '") + link + "'";
-            check_moving_body(lump.body_inertia[b], lump.body_links[b].size() > 1 ? "links " + name : "link " + name);
-        }
-    }
+    const ParsedUrdf parsed = parse_and_check(xml);
+    const urdf::ModelInterface& urdf = *parsed.urdf;
+    const ChainEnds ends = choose_ends(urdf, options);
+    const JointResolution resolution(urdf, options);
+    const ChainPlan plan = plan_chain(urdf, ends, resolution);
+    const Lumping lump = lump_tree(urdf, ends, plan, resolution);
+    if (options.strict) check_moving_bodies(lump);
 
     std::shared_ptr<RobotModel> model(new RobotModel());
-    model->robot_name = urdf->getName();
-    model->base_link = base;
-    model->tip_link = tip;
+    model->robot_name = urdf.getName();
+    model->base_link = ends.base;
+    model->tip_link = ends.tip;
     model->gravity = options.gravity;
     model->tool = options.tool;
     model->moving_mass = lump.moving_mass;
     model->lumped_links = lump.lumped;
-    model->uncoupled_followers = uncoupled_followers;
-    model->lower_limits.resize(n);
-    model->upper_limits.resize(n);
-    model->velocity_limits.resize(n);
-    model->effort_limits.resize(n);
-    model->urdf_friction.resize(n);
-    model->urdf_damping.resize(n);
-    model->armature.resize(n);
-
-    // Per coordinate: its own joint's limits and dynamics, then each follower's, translated to the
-    // coordinate (q = (q_f - offset) / m, qd = qd_f / m) and intersected; the follower's friction is felt
-    // through the coordinate by virtual work (tau = m tau_f(m qd)): Coulomb |m| f, viscous m^2 d.
-    for (const ChainJoint& c : chain_joints) {
-        if (c.joint->mimic) continue;
-        const urdf::Joint& j = *c.joint;
-        const int k = c.coordinate;
-        model->joint_names.push_back(j.name);
-        const bool bounded = j.type != urdf::Joint::CONTINUOUS && j.limits;
-        model->lower_limits[k] = bounded ? j.limits->lower : -kInf;
-        model->upper_limits[k] = bounded ? j.limits->upper : kInf;
-        model->velocity_limits[k] = (j.limits && j.limits->velocity > 0.0) ? j.limits->velocity : kInf;
-        model->effort_limits[k] = (j.limits && j.limits->effort > 0.0) ? j.limits->effort : kInf;
-        for (const auto& [field, value] :
-             {std::pair<const char*, double>{"velocity", j.limits ? j.limits->velocity : 1.0},
-              {"effort", j.limits ? j.limits->effort : 1.0}}) {
-            if (value == 0.0) {
-                model->load_warnings.push_back("joint '" + j.name + "': limit " + field + " 0 is read as no " + field +
-                                               " limit (many files write 0 for unknown)");
-            }
-        }
-        model->urdf_friction[k] = j.dynamics ? j.dynamics->friction : 0.0;
-        model->urdf_damping[k] = j.dynamics ? j.dynamics->damping : 0.0;
-        model->armature[k] = drive_inertia_of(j.name);
-    }
-    for (const ChainJoint& c : chain_joints) {
-        if (!c.joint->mimic) continue;
-        const urdf::Joint& j = *c.joint;
-        const int k = c.coordinate;
-        const double m = c.multiplier;
-        if (j.type != urdf::Joint::CONTINUOUS && j.limits) {
-            const double a = (j.limits->lower - c.offset) / m, b = (j.limits->upper - c.offset) / m;
-            const double lower = std::max(model->lower_limits[k], std::min(a, b));
-            const double upper = std::min(model->upper_limits[k], std::max(a, b));
-            if (lower > upper) {
-                throw ModelError("mimic joint '" + j.name + "' (q = " + number(m) + " * q_" + model->joint_names[k] +
-                                 " + " + number(c.offset) + "): its limits [" + number(j.limits->lower) + ", " +
-                                 number(j.limits->upper) + "] need " + model->joint_names[k] + " in [" +
-                                 number(std::min(a, b)) + ", " + number(std::max(a, b)) + "], outside its range [" +
-                                 number(model->lower_limits[k]) + ", " + number(model->upper_limits[k]) +
-                                 "] (its own limits and those of its other followers): no position satisfies both");
-            }
-            model->lower_limits[k] = lower;
-            model->upper_limits[k] = upper;
-        }
-        if (j.limits && j.limits->velocity > 0.0) {
-            model->velocity_limits[k] = std::min(model->velocity_limits[k], j.limits->velocity / std::abs(m));
-        }
-        if (j.dynamics) {
-            model->urdf_friction[k] += std::abs(m) * j.dynamics->friction;
-            model->urdf_damping[k] += m * m * j.dynamics->damping;
-        }
-        model->armature[k] += m * m * drive_inertia_of(j.name);  // the follower's drive, felt as m^2 B_f
-    }
+    model->uncoupled_followers = plan.uncoupled_followers;
+    fill_coordinates(*model, plan, parsed);
     set_drive_inertia(*model, options);
-    model->coupled = n_chain > n;
-    model->chain_multiplier.resize(n_chain);
-    model->chain_offset.resize(n_chain);
-
-    const Lumping::Placement tip_placement = lump.placement.at(tip);
-    for (int s = 0; s < n_chain; ++s) {
-        const urdf::Joint& j = *chain_joints[s].joint;
-        model->chain_joint_names.push_back(j.name);
-        model->chain_coordinate.push_back(chain_joints[s].coordinate);
-        model->chain_multiplier[s] = chain_joints[s].multiplier;
-        model->chain_offset[s] = chain_joints[s].offset;
-        if (!j.mimic) model->coordinate_chain_joint.push_back(s);
-
-        // Joint frame in the frame of the previous body (the previous segment's tip).
-        const Lumping::Placement parent = lump.placement.at(j.parent_link_name);
-        const KDL::Frame joint_frame = parent.pose_in_body * to_kdl(j.parent_to_joint_origin_transform);
-        KDL::Vector axis = to_kdl(j.axis);
-        const double axis_length = std::sqrt(KDL::dot(axis, axis));  // not Norm(): it rounds below 1e-6 to 0
-        if (axis_length < 1e-12) throw ModelError("joint '" + j.name + "' has a zero axis");
-        axis = axis / axis_length;
-        const KDL::Joint::JointType type =
-            j.type == urdf::Joint::PRISMATIC ? KDL::Joint::TransAxis : KDL::Joint::RotAxis;
-        const KDL::Joint kdl_joint(j.name, joint_frame.p, joint_frame.M * axis, type);
-        // The last segment ends at the tool frame; the others at their body (child link) frame.
-        const KDL::Frame body_to_tip =
-            (s == n_chain - 1) ? tip_placement.pose_in_body * options.tool : KDL::Frame::Identity();
-        model->chain.addSegment(KDL::Segment(j.child_link_name, kdl_joint, joint_frame * body_to_tip,
-                                             body_to_tip.Inverse() * lump.body_inertia[s + 1]));
-    }
-    // Massless links are allowed (no <inertial>, or mass 0 with zero inertia); a coordinate none of whose
-    // chain joints moves anything would make A(q) singular at every q.
-    std::vector<bool> coordinate_moves(n, false);
-    bool moves_inertia = false;
-    for (int s = n_chain - 1; s >= 0; --s) {
-        const KDL::RigidBodyInertia& body = lump.body_inertia[s + 1];
-        for (double v : body.getRotationalInertia().data) moves_inertia = moves_inertia || v != 0.0;
-        moves_inertia = moves_inertia || body.getMass() > 0.0;
-        if (moves_inertia) coordinate_moves[chain_joints[s].coordinate] = true;
-    }
-    for (int k = n - 1; k >= 0; --k) {  // the joint nearest the tip first: the one the mass is missing after
-        if (!coordinate_moves[k]) {
-            throw ModelError("joint '" + model->joint_names[k] +
-                             "' moves no mass (no inertial after it): the mass matrix would be singular");
-        }
-    }
+    build_chain(*model, plan, lump, ends.tip, options.tool);
+    check_every_coordinate_moves(*model, plan, lump);
     return model;
 }
 

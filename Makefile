@@ -30,25 +30,7 @@ demo: deps $(VENV)/.extra-plots
 ## results: every study and the simulated trials at full size, then docs/results.md (its real-time section
 ## reads bench/results/latest.json: run `make bench` on a quiet machine first)
 results: deps $(VENV)/.extra-all
-	$(VENV)/bin/natmotion study workspace --compare-methods --out results/workspace
-	$(VENV)/bin/natmotion study workspace --method kinematic --out results/workspace_kinematic
-	$(VENV)/bin/natmotion study workspace --method kinematic --joint-limits ignore --out results/workspace_ignore_limits
-	$(VENV)/bin/natmotion study workspace --method kinematic --beta 0.01 --out results/workspace_beta_small
-	$(VENV)/bin/natmotion study workspace --method kinematic --joint-limits ignore --beta 0.01 --out results/workspace_ignore_limits_beta_small
-	for s in 0 0.1 0.3 1; do $(VENV)/bin/natmotion study workspace --method kinematic --drive-inertia-scale $$s \
-	  --out results/workspace_drives_$$s || exit 1; done
-	$(VENV)/bin/natmotion study tradeoff --method kinematic --out results/tradeoff
-	$(VENV)/bin/natmotion study tradeoff --method kinematic --beta 0.01 --out results/tradeoff_beta_small
-	$(VENV)/bin/natmotion study uncertainty --out results/uncertainty
-	$(VENV)/bin/natmotion study uncertainty --kinds inertia --poses 1 --trials 1000 --out results/uncertainty_inertia_single_pose
-	$(VENV)/bin/natmotion trials run --out results/trials
-	$(VENV)/bin/natmotion trials run --null-damping-ratio 0.7 --out results/trials_damping_0.7
-	$(VENV)/bin/natmotion trials run --time-constant 0 --self-motion-speed inf --link-speed inf \
-	  --self-motion-acceleration inf --out results/trials_paper_gains
-	$(VENV)/bin/natmotion trials sensitivity --out results/trials_sensitivity
-	$(VENV)/bin/natmotion trials run --plant mujoco --out results/trials_mujoco
-	$(VENV)/bin/natmotion trials run --controller-drives without --out results/trials_controller_links
-	$(VENV)/bin/natmotion trials run --plant mujoco --controller-drives without --out results/trials_mujoco_controller_links
+	$(VENV_PY) -m natmotion.runs --results results
 	$(VENV)/bin/natmotion report
 
 ## test: install, build, run every test (formatting and lint, C++ unit tests, downstream consumer, Python tests)

@@ -30,7 +30,7 @@ natmotion = pytest.importorskip("natmotion")
 
 ROUNDS = int(os.environ.get("NATMOTION_BENCH_STEP_ROUNDS", "20000"))
 WARMUP = 2000
-from natmotion.report import PAPER  # noqa: E402 (after the skips)
+from natmotion.paper import PAPER  # noqa: E402 (after the skips)
 
 BUDGET_P99_US = PAPER["step_worst_case_us"]  # the paper's worst case, where the paper's numbers live
 #: The demo configuration of the Makefile, in [rad].

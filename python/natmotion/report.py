@@ -1,6 +1,7 @@
 """``natmotion report``: docs/results.md from the results folders, each figure next to the paper's number.
 
-The commands that produce each folder are listed in RUNS (and in the report); ``make results`` runs them.
+The runs that produce each folder are natmotion.runs.RUNS (each section names its command); ``make results``
+runs them.
 """
 
 from __future__ import annotations
@@ -9,104 +10,14 @@ import argparse
 import json
 import math
 import os
+import re
 import shutil
 from typing import Any, Dict, List, Optional
 
+from .paper import PAPER
+from .runs import RUNS
 from .studies.optimize import describe_figure_pose
 from .studies.result import describe_status, describe_timing, near_limit
-
-#: (folder under --results, title, command that makes it)
-RUNS = (
-    (
-        "workspace",
-        "Workspace study (Fig. 2), the paper's controller (22) in simulation, joint limits respected",
-        "natmotion study workspace --compare-methods --out results/workspace",
-    ),
-    (
-        "workspace_kinematic",
-        "Workspace study, kinematic path, joint limits respected",
-        "natmotion study workspace --method kinematic --out results/workspace_kinematic",
-    ),
-    (
-        "workspace_ignore_limits",
-        "Workspace study, kinematic path, joint limits ignored after the start pose",
-        "natmotion study workspace --method kinematic --joint-limits ignore --out results/workspace_ignore_limits",
-    ),
-    (
-        "workspace_beta_small",
-        "Workspace study, kinematic path, near-viscous friction beta = 0.01 s/rad",
-        "natmotion study workspace --method kinematic --beta 0.01 --out results/workspace_beta_small",
-    ),
-    (
-        "workspace_ignore_limits_beta_small",
-        "Workspace study, kinematic path, joint limits ignored after the start pose, beta = 0.01 s/rad",
-        "natmotion study workspace --method kinematic --joint-limits ignore --beta 0.01 "
-        "--out results/workspace_ignore_limits_beta_small",
-    ),
-    (
-        "tradeoff",
-        "Trade-off study (Figs. 3-5), kinematic path",
-        "natmotion study tradeoff --method kinematic --out results/tradeoff",
-    ),
-    (
-        "tradeoff_beta_small",
-        "Trade-off study (Figs. 3-5), kinematic path, beta = 0.01 s/rad",
-        "natmotion study tradeoff --method kinematic --beta 0.01 --out results/tradeoff_beta_small",
-    ),
-    (
-        "uncertainty",
-        "Model uncertainty (Fig. 6), kinematic path",
-        "natmotion study uncertainty --out results/uncertainty",
-    ),
-    (
-        "uncertainty_inertia_single_pose",
-        "Inertia uncertainty, the earlier work's design: one pose, 1000 estimates",
-        "natmotion study uncertainty --kinds inertia --poses 1 --trials 1000 --out results/uncertainty_inertia_single_pose",
-    ),
-    ("trials", "Simulated hands-on trials (Figs. 9-10, Table I)", "natmotion trials run --out results/trials"),
-    (
-        "trials_controller_links",
-        "The same trials with the robot's torque law on the link model (the drives' inertia unknown to it)",
-        "natmotion trials run --controller-drives without --out results/trials_controller_links",
-    ),
-    (
-        "trials_damping_0.7",
-        "Sensitivity: the same trials with null-space damping ratio 0.7 instead of the paper's 0.1",
-        "natmotion trials run --null-damping-ratio 0.7 --out results/trials_damping_0.7",
-    ),
-    (
-        "trials_paper_gains",
-        "The same trials with the paper's unbounded descent (k_p = 50, w_max = 10 rad/s, no "
-        "self-motion bounds): what the self-motion policy changes",
-        "natmotion trials run --time-constant 0 --self-motion-speed inf --link-speed inf --self-motion-acceleration inf "
-        "--out results/trials_paper_gains",
-    ),
-    (
-        "trials_sensitivity",
-        "Sensitivity map: active against the other three over self-motion speed bound x null-space "
-        "damping ratio x beta",
-        "natmotion trials sensitivity --out results/trials_sensitivity",
-    ),
-    (
-        "trials_mujoco",
-        "The same trials on the MuJoCo plant (docs/mujoco.md)",
-        "natmotion trials run --plant mujoco --out results/trials_mujoco",
-    ),
-    (
-        "trials_mujoco_controller_links",
-        "The same trials on the MuJoCo plant with the robot's torque law on the link model",
-        "natmotion trials run --plant mujoco --controller-drives without --out results/trials_mujoco_controller_links",
-    ),
-)
-
-PAPER = {
-    "mass_reduction_pct": (44.23, 20.97),
-    "friction_reduction_pct": (41.44, 21.93),
-    "friction_uncertainty": {"worst": 5.298, "mean": 0.0631, "std": 0.361},
-    # Fig. 5b: the local and global friction optima and the mass optimum along joint 3 [rad]
-    "sweep": {"friction_local": 0.4557, "friction_global": -0.8445, "mass": -0.8599},
-    "step_worst_case_us": 800.0,  # V-A: worst case 0.8 ms per 1 ms step (i7-3770, Xenomai)
-}
 
 #: The workspace readings (summary key, column head): the paper's text reads its numbers both as a
 #: magnitude and as a squared magnitude (see studies/workspace.py).
@@ -141,50 +52,14 @@ CAPTIONS = {
     "estimates). Ours: all estimates (left) and those in the true optimum's basin (right).",
 }
 
+#: the measured notes of docs/method.md's "Notes on the results" a section links to (folder -> heading)
 NOTES = {
-    "workspace": """\
-Why the numbers differ from the paper's. (1) The model: ours is the public LWR 4+ model of
-models/kuka_lwr4plus.urdf (ISIR CAD inertials, CEP limits), not KUKA's confidential dynamics, and the
-mass reduction depends on how the inertia is spread over the links. (2) Joint limits: the paper does
-not say whether its optimizations respected them; here a run that reaches a limit stops there, which
-cuts the self-motion short and the reduction with it (counts above). The limits-ignored run below shows the other reading. (3) beta: the paper does not
-give it; our default 100 s/rad makes (23) Coulomb-like (docs/method.md, "Choices of this project": Fig. 5b's values point to
-a near-viscous beta of 0.01 s/rad or less); the beta = 0.01 run below shows that regime. The readings
-table at the end puts every reading (limits, beta, F or c_f, m or sqrt(m)) side by side. Nothing here
-was tuned towards the paper's numbers.""",
-    "trials": """\
-Self-motion policy (defaults; README "Self-motion bounds"). The step bounds the self-motion it commands:
-every link frame origin at most 0.25 m/s (the reduced speed of ISO 10218-1:2011, 5.6, which ISO/TS 15066
-also sets for hand guiding), |qd_s| at most 0.5 rad/s, its change at most 2 rad/s^2 (0.25 s to full speed,
-about a human reaction time); k_p of the descent comes from a 2 s time constant (slower than a surgeon's
-0.5-1.5 s point-to-point move), w_max off. The robot's torque law is the passive one (gravity
-compensated, every null-space mode damped with the paper's ratio 0.1, the null-space spring paid from an
-energy tank; `--torque-law paper` gives the paper's b + g compensation), on a model that includes the
-drives' reflected inertia B, which the arm turns (`--armature-scale 1`, `--controller-drives with`; the
-section after this one runs the torque law on the link model instead); the measures of active use the
-link model (the drive-inertia scale 0, docs/robot-model.md 6.3). Two compensations of the self-motion
-are options, off by default because both were measured to do harm (with the paper's law, on the arm
-without its drives): supplying the friction the self-motion adds on top of the hand's,
-tau_f(qd_h + qd_s) - tau_f(qd_h), from the step's commanded qd_s (`--self-motion-friction commanded`)
-over-compensates while the arm lags q_D and pushes the tool (a small paired run, 4 trials per controller:
-active's tool path 0.92 of fixed_posture's, its work 1.19 times; without it 1.08 and 0.96), and from the
-measured N qd (`measured`) it cancels the only damping of the rotation about the tool axis, which the hand
-leaves free, and the arm spins up to about 10 rad/s (mean |qd| 10.8 rad/s in a fixed_posture trial against
-0.15 rad/s without). J^T (-Lambda dJ/dt qd), the task-space Coriolis term of (22), is a third option. KUKA's
-controller, as documented (Albu-Schaeffer, Ott, Hirzinger, IJRR 2007; Albu-Schaeffer et al., Industrial
-Robot 2007), reduces the felt motor friction by joint torque feedback and compensates gravity, and takes an
-additional commanded joint torque through FRI, where such a compensation would go; none of a null-space
-motion's friction is documented as built in. None
-of these values was fitted to Table I.""",
-    "trials_controller_links": """\
-The arm is the same (it turns all of B); only the robot's torque law differs: its null-space projector N,
-the damping of each null-space mode and the tank's capacity come from the link model, as in a controller
-designed on the rigid-link model that leaves the motor inertia to the joint torque loop. N is then not
-dynamically consistent for the arm the hand moves: a null-space torque also moves the tool.""",
-    "tradeoff": """\
-Fig. 5b's mass axis in the paper (about 2 to 7) cannot be det(Lambda_v^-1) of a public LWR 4+ model
-(below 1 kg^-3); our sweep plots det(Lambda_v) in kg^3, whose optima are those of (8), and says so.""",
+    "workspace": "Workspace study: why the numbers differ from the paper's",
+    "trials": "Trials: the self-motion policy, and the compensations left off",
+    "trials_controller_links": "Trials with the torque law on the link model",
+    "tradeoff": "Trade-off study: Fig. 5b's mass axis",
 }
+NOTES_DOC = os.path.basename("docs/method.md")  # linked from docs/results.md, beside it
 
 
 def _load(path: str) -> Optional[Dict[str, Any]]:
@@ -716,23 +591,16 @@ def write_report(
         "Paper: Petersen, Bowyer, Rodriguez y Baena, IEEE T-RO 2015 (numbers from docs/method.md).",
         "",
     ]
-    for folder, title, command in RUNS:
-        input_file = os.path.join(
-            results,
-            folder,
-            "sensitivity.json"
-            if folder == "trials_sensitivity"
-            else "analysis.json"
-            if folder.startswith("trials")
-            else "summary.json",
-        )
+    for run in (entry for entry in RUNS if entry.has_section):
+        folder, title = run.folder, run.title
+        input_file = os.path.join(results, folder, run.input_file)
         if not os.path.isfile(input_file) and NOT_RUN not in previous.get(title, [NOT_RUN]):
             lines += [f"## {title}"] + _carry_over(previous[title], input_file) + [""]
             continue
-        lines += [f"## {title}", "", f"`{command}`", ""]
-        if folder == "trials_sensitivity":
+        lines += [f"## {title}", "", f"`{run.command}`", ""]
+        if run.kind == "sensitivity":
             lines += _sensitivity(results, folder, docs)
-        elif folder.startswith("trials"):
+        elif run.kind == "trials":
             a = _load(os.path.join(results, folder, "analysis.json"))
             if a is None:
                 lines += [NOT_RUN, ""]
@@ -747,13 +615,12 @@ def write_report(
             if s is None:
                 lines += [NOT_RUN, ""]
                 continue
-            lines += {"workspace": _workspace, "tradeoff": _tradeoff, "uncertainty": _uncertainty}[s["study"]](s)
+            lines += {"workspace": _workspace, "tradeoff": _tradeoff, "uncertainty": _uncertainty}[run.kind](s)
             lines += [""] + _captioned_figures(results, folder, docs, s.get("figures", []))
             if s["study"] == "uncertainty":
                 lines += [""] + _uncertainty_note(s)
-        note = NOTES.get(folder)
-        if note:
-            lines += ["", note]
+        if folder in NOTES:
+            lines += ["", _note_link(NOTES[folder])]
         lines.append("")
     lines += _drive_inertia(results, docs, previous)
     lines += _readings(results)
@@ -762,6 +629,12 @@ def write_report(
     with open(out, "w") as f:
         f.write("\n".join(lines) + "\n")
     return out
+
+
+def _note_link(heading: str) -> str:
+    """The line that points a section to its measured note in docs/method.md (GitHub's heading anchor)."""
+    anchor = re.sub(r"[^\w\- ]", "", heading.lower()).replace(" ", "-")
+    return f"Notes: [{heading}]({NOTES_DOC}#{anchor}) (docs/method.md, Notes on the results)."
 
 
 DRIVE_INERTIA_TITLE = "Drive inertia: the workspace study with the drives' reflected inertia (docs/robot-model.md 6)"
@@ -810,8 +683,8 @@ def _readings(results: str) -> List[str]:
     """Every reading of the paper's workspace numbers (joint limits, beta, F or c_f, m or sqrt(m)) side
     by side, and the one nearest the paper's mean and std."""
     runs = []
-    for folder, _, _ in RUNS:
-        s = _load(os.path.join(results, folder, "summary.json"))
+    for run in RUNS:
+        s = _load(os.path.join(results, run.folder, "summary.json")) if run.kind == "workspace" else None
         if s and s.get("study") == "workspace":
             runs.append((_run_label(s["parameters"]), s))
     if not runs:

@@ -43,7 +43,8 @@ def test_nothing_points_outside_the_repository(path):
     in_docs = path.parent == REPO / "docs"
     for match in re.finditer(r"(\S*)method\.md", text):
         prefix = match.group(1).lstrip("`[(\"'")
-        assert prefix.endswith("docs/") or (in_docs and prefix in ("", "(")), (
+        # in docs/, a bare name or a markdown link's target: "(method.md" or "[...](method.md"
+        assert prefix.endswith("docs/") or (in_docs and (prefix in ("", "(") or prefix.endswith("]("))), (
             f"{path.relative_to(REPO)}: '{match.group(0)}' is not docs/method.md"
         )
 

@@ -17,19 +17,16 @@ from typing import Any, Dict, List, Optional
 
 import numpy as np
 
-#: the drive-inertia scales of the study: the link model, two partial torque-loop reductions, all of B
-SCALES = (0.0, 0.1, 0.3, 1.0)
+from ..runs import DRIVE_SCALES as SCALES  # the link model, two partial torque-loop reductions, all of B
+from ..runs import RUNS
+from ..runs import drive_folder as folder
+
 FIGURE = "drive_inertia.png"
 
 
-def folder(scale: float) -> str:
-    """The results folder of the workspace run at drive-inertia scale ``scale``."""
-    return f"workspace_drives_{scale:g}"
-
-
 def command(scale: float) -> str:
-    """The command that makes folder(scale) under results/."""
-    return f"natmotion study workspace --method kinematic --drive-inertia-scale {scale:g} --out results/{folder(scale)}"
+    """The command that makes folder(scale) under results/ (the runs registry's)."""
+    return next(run.command for run in RUNS if run.folder == folder(scale))
 
 
 def _rows(path: str) -> List[Dict[str, str]]:

@@ -16,6 +16,7 @@ pybind11_add_module(_core
   expose_simulation.cpp
   expose_step.cpp
   expose_posture_optimization.cpp
+  expose_hands_on_record.cpp
   expose_hands_on.cpp)
 target_link_libraries(_core PRIVATE natmotion::natmotion)
 target_compile_options(_core PRIVATE -Wall -Wextra)

@@ -6,6 +6,10 @@
 
 #include "types.hpp"
 
+namespace natmotion {
+struct TankState;
+}
+
 namespace natmotion_python {
 
 void bind_errors(pybind11::module_& m);                                    // expose_errors.cpp
@@ -18,6 +22,10 @@ void bind_controller(pybind11::module_& m);                                // ex
 void bind_simulation(pybind11::module_& m);                                // expose_simulation.cpp
 void bind_step(pybind11::module_& m);                                      // expose_step.cpp
 void bind_posture_optimization(pybind11::module_& m);                      // expose_posture_optimization.cpp
+void bind_hands_on_record(pybind11::module_& m);                           // expose_hands_on_record.cpp
 void bind_hands_on(pybind11::module_& m);                                  // expose_hands_on.cpp
+
+//! The energy tank's figures as a dict, in [J] (HandsOnRecord.tank, RobotTorqueController.tank).
+pybind11::dict tank_out(const natmotion::TankState& t);  // expose_hands_on_record.cpp
 
 }  // namespace natmotion_python

@@ -54,22 +54,6 @@ nm::TorqueLawOptions law_options(const std::string& torque_law, const nm::Energy
     return law;
 }
 
-//! The tank's figures as the record and RobotTorqueController.tank give them, in [J].
-py::dict tank_out(const nm::TankState& t) {
-    py::dict out;
-    out["initial_level"] = t.initial_level;
-    out["level"] = t.level;
-    out["capacity"] = t.capacity;
-    out["min_level"] = t.min_level;
-    out["supplied"] = t.supplied;
-    out["refilled_damping"] = t.refilled_damping;
-    out["refilled_friction"] = t.refilled_friction;
-    out["spilled"] = t.spilled;
-    out["scale"] = t.scale;
-    out["scaled_periods"] = t.scaled_periods;
-    return out;
-}
-
 constexpr const char* kTankDoc =
     "{'initial_level', 'level', 'min_level', 'capacity' (at the last q), 'supplied' (net work of the spring and "
     "compensation on the arm), 'refilled_damping', "
@@ -232,48 +216,13 @@ armature_scale 0 and plant_armature=robot.armature is a controller that ignores 
                 py::gil_scoped_release release;
                 record = h.run(p, v, n);
             }
-            py::dict out;
-            out["samples"] = matrix_out(record.samples);
-            out["rejected_steps"] = record.rejected_steps;
-            out["limited_steps"] = record.limited_steps;
-            out["max_tool_speed"] = record.max_tool_speed;
-            out["mean_joint_speed"] = record.mean_joint_speed;
-            out["mean_self_motion_speed"] = record.mean_self_motion_speed;
-            out["max_self_motion_speed"] = record.max_self_motion_speed;
-            out["mean_commanded_self_motion_speed"] = record.mean_commanded_self_motion_speed;
-            out["max_commanded_self_motion_speed"] = record.max_commanded_self_motion_speed;
-            out["friction_power"] = record.friction_power;
-            out["self_motion_friction_power"] = record.self_motion_friction_power;
-            out["stop_time"] = record.stop_time;
-            out["stop_joint"] = record.stop_joint;
-            out["max_joint_speed"] = record.max_joint_speed;
-            out["max_commanded_self_motion_acceleration"] = record.max_commanded_self_motion_acceleration;
-            out["tank"] = tank_out(record.tank);
-            out["hand_work"] = record.hand_work;
-            out["friction_work"] = record.friction_work;
-            out["robot_work"] = record.robot_work;
-            out["kinetic_energy_change"] = record.kinetic_energy_change;
-            out["tool_kinetic_energy_change"] = record.tool_kinetic_energy_change;
-            out["tool_friction_work"] = record.tool_friction_work;
-            out["tool_kinetic_energy_swing"] = record.tool_kinetic_energy_swing;
-            return out;
+            return record;
         },
         "hand_position"_a, "hand_velocity"_a, "normal"_a,
         "Moves the hand along the reference (one row per period, (N, 3) in [m] and [m/s]) keeping the tool axis "
-        "along normal (unit, base frame). Returns {'samples': (M, 14) rows t, p(3), quaternion wxyz, force(3), "
-        "torque(3) of the hand on the tool (base frame, tool point), 'rejected_steps', 'limited_steps', "
-        "'max_tool_speed' [m/s], 'mean_joint_speed' [rad/s], the self-motion qd_s = N qd of the arm: "
-        "'mean_self_motion_speed', 'max_self_motion_speed' [rad/s], the step's commanded one: "
-        "'mean_commanded_self_motion_speed', 'max_commanded_self_motion_speed' [rad/s], and the mean joint friction "
-        "power 'friction_power' = tau_f . qd and 'self_motion_friction_power' = tau_f . qd_s [W]; 'stop_time' [s] and "
-        "'stop_joint' of the joint-speed stop (nan and -1: none; the samples and means end there), "
-        "'max_joint_speed' (the largest |qd_i|) [rad/s], 'max_commanded_self_motion_acceleration' (the largest "
-        "|qd_s(k) - qd_s(k-1)| / dt of the step's) [rad/s^2], and 'tank': the passive law's energy tank over the "
-        "run (zero for the paper's law), a dict of RobotTorqueController.tank's keys, and the plant's energy balance "
-        "[J]: 'hand_work', 'friction_work', 'robot_work' (tau_cmd - g), 'kinetic_energy_change', and their parts "
-        "along the tool 'tool_kinetic_energy_change', 'tool_friction_work', and 'tool_kinetic_energy_swing' (the sum "
-        "of "
-        "the absolute changes of the tool's kinetic energy; HandsOnRecord)}. Releases the GIL "
+        "along normal (unit, base frame). Returns a HandsOnRecord: its samples (the tool's pose and the hand's wrench "
+        "per recorded period), the self-motion's speeds, the joint friction's power, the joint-speed stop, the energy "
+        "tank and the plant's energy balance. Releases the GIL "
         "while it runs: meanwhile no other thread may use this HandsOnSimulation or its step.");
     hands_on.def_property_readonly(
         "q", [](const nm::HandsOnSimulation& h) { return vector_out(h.q()); }, "Arm q [rad].");

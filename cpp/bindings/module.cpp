@@ -50,5 +50,6 @@ PYBIND11_MODULE(_core, m) {
     bind_simulation(m);
     bind_step(m);
     bind_posture_optimization(m);
+    bind_hands_on_record(m);
     bind_hands_on(m);
 }

@@ -261,7 +261,7 @@ HandsOnRecord HandsOnSimulation::run(const Eigen::MatrixXd& hand_position, const
     const long periods = hand_position.rows();
     const long records = (periods - 1) / options_.record_every + 1 + ((periods - 1) % options_.record_every ? 1 : 0);
     HandsOnRecord record;
-    record.samples.setZero(records, 14);
+    record.samples.setZero(records, HandsOnRecord::kSampleColumns);
     long row = 0;
     Eigen::Vector3d position;
     Eigen::Vector4d quaternion;
@@ -286,8 +286,13 @@ HandsOnRecord HandsOnSimulation::run(const Eigen::MatrixXd& hand_position, const
         quaternion << w, x, y, z;
         if (k % options_.record_every == 0 || k == periods - 1 || over >= 0) {
             hand_wrench(hp, hv, normal);
-            record.samples.row(row) << k * options_.dt, position.transpose(), quaternion.transpose(),
-                wrench_.transpose();
+            auto sample = record.samples.row(row);
+            sample[HandsOnRecord::kTimeColumn] = k * options_.dt;
+            sample.segment<3>(HandsOnRecord::kPositionColumn) = position.transpose();
+            sample.segment<4>(HandsOnRecord::kQuaternionColumn) = quaternion.transpose();
+            static_assert(HandsOnRecord::kTorqueColumn == HandsOnRecord::kForceColumn + 3 &&
+                          HandsOnRecord::kSampleColumns == HandsOnRecord::kTorqueColumn + 3);
+            sample.segment<6>(HandsOnRecord::kForceColumn) = wrench_.transpose();  // force, then torque
             ++row;
         }
         if (over >= 0) {

@@ -32,6 +32,7 @@ _EXPORTS: Dict[str, str] = {
     "ModelError": "._core",
     "NullSpaceController": "._core",
     "OperationalSpace": "._core",
+    "HandsOnRecord": "._core",
     "HandsOnSimulation": "._core",
     "PostureOptimizationMethod": "._core",
     "PostureOptimizationOptions": "._core",

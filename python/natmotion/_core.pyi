@@ -13,7 +13,7 @@ import numpy
 import os
 import numpy.typing
 import typing
-__all__: list[str] = ['ActiveStepOptions', 'ActiveStrategy', 'AtanFriction', 'CoulombViscousFriction', 'DEFAULT_TORQUE_LAW', 'DampedStrategy', 'DescentCalibration', 'DescentTiming', 'ElbowUpStrategy', 'EnergyTank', 'FixedPostureStrategy', 'FrictionModel', 'GradientTiming', 'HandImpedance', 'HandsOnSimulation', 'JointLimitHandling', 'Measure', 'MeasureTerm', 'ModelError', 'NullSpaceController', 'NullSpaceImpedance', 'OperationalSpace', 'PoseConstraint', 'PoseProjectionOptions', 'PoseProjectionResult', 'PoseProjectionStatus', 'PostureOptimizationMethod', 'PostureOptimizationOptions', 'PostureOptimizationResult', 'PostureOptimizationStatus', 'PostureTask', 'RealtimeStep', 'RedundancyStrategy', 'Robot', 'RobotTorqueController', 'SelfMotionLimits', 'SentisGains', 'Simulation', 'StepOptions', 'StepStatus', 'TORQUE_LAWS', 'Task', 'ToolTask', 'calibrate_descent', 'calibrate_elbow_descent', 'optimize_posture', 'pose_error', 'project_to_pose']
+__all__: list[str] = ['ActiveStepOptions', 'ActiveStrategy', 'AtanFriction', 'CoulombViscousFriction', 'DEFAULT_TORQUE_LAW', 'DampedStrategy', 'DescentCalibration', 'DescentTiming', 'ElbowUpStrategy', 'EnergyTank', 'FixedPostureStrategy', 'FrictionModel', 'GradientTiming', 'HandImpedance', 'HandsOnRecord', 'HandsOnSimulation', 'JointLimitHandling', 'Measure', 'MeasureTerm', 'ModelError', 'NullSpaceController', 'NullSpaceImpedance', 'OperationalSpace', 'PoseConstraint', 'PoseProjectionOptions', 'PoseProjectionResult', 'PoseProjectionStatus', 'PostureOptimizationMethod', 'PostureOptimizationOptions', 'PostureOptimizationResult', 'PostureOptimizationStatus', 'PostureTask', 'RealtimeStep', 'RedundancyStrategy', 'Robot', 'RobotTorqueController', 'SelfMotionLimits', 'SentisGains', 'Simulation', 'StepOptions', 'StepStatus', 'TORQUE_LAWS', 'Task', 'ToolTask', 'calibrate_descent', 'calibrate_elbow_descent', 'optimize_posture', 'pose_error', 'project_to_pose']
 class ModelError(ValueError):
     """
     A problem with a robot description or with the options used to load it (malformed URDF, unknown or ambiguous links, ...). A subclass of ValueError.
@@ -2128,6 +2128,226 @@ class PostureOptimizationResult:
         """
         Measure at q.
         """
+class HandsOnRecord:
+    """
+    What a hands-on run records: the samples (one row per recorded period) and the run's figures (C++ natmotion::HandsOnRecord, which documents each).
+    """
+    SAMPLE_COLUMNS: typing.ClassVar[dict] = {'time': (0, 1), 'tool_position': (1, 4), 'tool_quaternion_wxyz': (4, 8), 'hand_force': (8, 11), 'hand_torque': (11, 14)}
+    def __init__(self) -> None:
+        """
+        An empty record (a plant written in Python fills one).
+        """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def friction_power(self) -> float:
+        """
+        Mean tau_f . qd [W].
+        """
+    @friction_power.setter
+    def friction_power(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def friction_work(self) -> float:
+        """
+        [J].
+        """
+    @friction_work.setter
+    def friction_work(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def hand_force(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (M, 3) [N].
+        """
+    @property
+    def hand_torque(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (M, 3) [Nm].
+        """
+    @property
+    def hand_work(self) -> float:
+        """
+        The plant's energy balance [J]: the hand's work.
+        """
+    @hand_work.setter
+    def hand_work(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def kinetic_energy_change(self) -> float:
+        """
+        [J].
+        """
+    @kinetic_energy_change.setter
+    def kinetic_energy_change(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def limited_steps(self) -> int:
+        """
+        Steps whose self-motion was dropped at a limit.
+        """
+    @limited_steps.setter
+    def limited_steps(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_commanded_self_motion_acceleration(self) -> float:
+        """
+        The largest |qd_s(k) - qd_s(k-1)| / dt of the step's [rad/s^2].
+        """
+    @max_commanded_self_motion_acceleration.setter
+    def max_commanded_self_motion_acceleration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_commanded_self_motion_speed(self) -> float:
+        """
+        [rad/s].
+        """
+    @max_commanded_self_motion_speed.setter
+    def max_commanded_self_motion_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_joint_speed(self) -> float:
+        """
+        The largest |qd_i| [rad/s].
+        """
+    @max_joint_speed.setter
+    def max_joint_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_self_motion_speed(self) -> float:
+        """
+        [rad/s].
+        """
+    @max_self_motion_speed.setter
+    def max_self_motion_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_tool_speed(self) -> float:
+        """
+        [m/s].
+        """
+    @max_tool_speed.setter
+    def max_tool_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def mean_commanded_self_motion_speed(self) -> float:
+        """
+        The step's commanded self-motion, mean [rad/s].
+        """
+    @mean_commanded_self_motion_speed.setter
+    def mean_commanded_self_motion_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def mean_joint_speed(self) -> float:
+        """
+        Mean |qd| [rad/s].
+        """
+    @mean_joint_speed.setter
+    def mean_joint_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def mean_self_motion_speed(self) -> float:
+        """
+        Mean |N qd| [rad/s].
+        """
+    @mean_self_motion_speed.setter
+    def mean_self_motion_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rejected_steps(self) -> int:
+        """
+        RealtimeStep statuses other than ok.
+        """
+    @rejected_steps.setter
+    def rejected_steps(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def robot_work(self) -> float:
+        """
+        The torque law's work beyond gravity compensation [J].
+        """
+    @robot_work.setter
+    def robot_work(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def samples(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (M, 14): t [s], tool point p (3) [m], quaternion w x y z, the hand's force (3) [N] and torque (3) [Nm] on the tool (base frame, tool point); the parts by name: SAMPLE_COLUMNS and the properties below.
+        """
+    @samples.setter
+    def samples(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        ...
+    @property
+    def self_motion_friction_power(self) -> float:
+        """
+        Mean tau_f . N qd [W].
+        """
+    @self_motion_friction_power.setter
+    def self_motion_friction_power(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stop_joint(self) -> int:
+        """
+        The joint-speed stop's joint (-1: none).
+        """
+    @stop_joint.setter
+    def stop_joint(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stop_time(self) -> float:
+        """
+        The joint-speed stop's time [s] (nan: none).
+        """
+    @stop_time.setter
+    def stop_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tank(self) -> dict:
+        """
+        The passive law's energy tank over the run [J], a dict of RobotTorqueController.tank's keys.
+        """
+    @tank.setter
+    def tank(self, arg1: dict) -> None:
+        ...
+    @property
+    def time(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (M,) t [s].
+        """
+    @property
+    def tool_friction_work(self) -> float:
+        """
+        The friction felt at the tool [J].
+        """
+    @tool_friction_work.setter
+    def tool_friction_work(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tool_kinetic_energy_change(self) -> float:
+        """
+        Of 1/2 v^T Lambda v, v = J qd [J].
+        """
+    @tool_kinetic_energy_change.setter
+    def tool_kinetic_energy_change(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tool_kinetic_energy_swing(self) -> float:
+        """
+        Sum of the absolute changes of the tool's kinetic energy [J].
+        """
+    @tool_kinetic_energy_swing.setter
+    def tool_kinetic_energy_swing(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tool_position(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (M, 3) [m].
+        """
+    @property
+    def tool_quaternion_wxyz(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (M, 4) w x y z.
+        """
 class EnergyTank:
     """
     The passive torque law's energy tank (robot_torque.hpp): the energy the null-space spring (and any
@@ -2233,9 +2453,9 @@ class HandsOnSimulation:
         """
         The arm at rest at q [rad] (the step reset there).
         """
-    def run(self, hand_position: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], hand_velocity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], normal: numpy.typing.ArrayLike) -> dict:
+    def run(self, hand_position: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], hand_velocity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], normal: numpy.typing.ArrayLike) -> HandsOnRecord:
         """
-        Moves the hand along the reference (one row per period, (N, 3) in [m] and [m/s]) keeping the tool axis along normal (unit, base frame). Returns {'samples': (M, 14) rows t, p(3), quaternion wxyz, force(3), torque(3) of the hand on the tool (base frame, tool point), 'rejected_steps', 'limited_steps', 'max_tool_speed' [m/s], 'mean_joint_speed' [rad/s], the self-motion qd_s = N qd of the arm: 'mean_self_motion_speed', 'max_self_motion_speed' [rad/s], the step's commanded one: 'mean_commanded_self_motion_speed', 'max_commanded_self_motion_speed' [rad/s], and the mean joint friction power 'friction_power' = tau_f . qd and 'self_motion_friction_power' = tau_f . qd_s [W]; 'stop_time' [s] and 'stop_joint' of the joint-speed stop (nan and -1: none; the samples and means end there), 'max_joint_speed' (the largest |qd_i|) [rad/s], 'max_commanded_self_motion_acceleration' (the largest |qd_s(k) - qd_s(k-1)| / dt of the step's) [rad/s^2], and 'tank': the passive law's energy tank over the run (zero for the paper's law), a dict of RobotTorqueController.tank's keys, and the plant's energy balance [J]: 'hand_work', 'friction_work', 'robot_work' (tau_cmd - g), 'kinetic_energy_change', and their parts along the tool 'tool_kinetic_energy_change', 'tool_friction_work', and 'tool_kinetic_energy_swing' (the sum of the absolute changes of the tool's kinetic energy; HandsOnRecord)}. Releases the GIL while it runs: meanwhile no other thread may use this HandsOnSimulation or its step.
+        Moves the hand along the reference (one row per period, (N, 3) in [m] and [m/s]) keeping the tool axis along normal (unit, base frame). Returns a HandsOnRecord: its samples (the tool's pose and the hand's wrench per recorded period), the self-motion's speeds, the joint friction's power, the joint-speed stop, the energy tank and the plant's energy balance. Releases the GIL while it runs: meanwhile no other thread may use this HandsOnSimulation or its step.
         """
     @property
     def q(self) -> numpy.typing.NDArray[numpy.float64]:

@@ -171,16 +171,16 @@ def test_plant_holds_the_tool_at_rest_and_a_hand_pulls_it(robot, friction_law):
     still = mujoco_plant.MujocoHandsOnSimulation(robot, friction=friction, fixed_target=q0, friction_law=friction_law)
     still.reset(q0)
     rest = still.run(hand, np.zeros_like(hand), simulate.TOOL_NORMAL)
-    assert np.abs(rest["samples"][:, 1:4] - start).max() < 1e-4
+    assert np.abs(rest.samples[:, 1:4] - start).max() < 1e-4
     hand[:, 0] += 0.02
     pulled = mujoco_plant.MujocoHandsOnSimulation(robot, friction=friction, fixed_target=q0, friction_law=friction_law)
     pulled.reset(q0)
     record = pulled.run(hand, np.zeros_like(hand), simulate.TOOL_NORMAL)
-    samples = record["samples"]
+    samples = record.samples
     assert samples.shape == (51, 14) and np.all(np.isfinite(samples))
     assert samples[0, 8] == pytest.approx(300.0 * 0.02, rel=1e-6)  # default hand stiffness, 2 cm
     assert samples[-1, 1] - start[0] > 1e-3  # the tool followed the hand
-    assert record["max_tool_speed"] > 0 and record["mean_joint_speed"] > 0
+    assert record.max_tool_speed > 0 and record.mean_joint_speed > 0
 
 
 def test_both_plants_stop_at_the_joint_speed_limits():
@@ -205,14 +205,14 @@ def test_both_plants_stop_at_the_joint_speed_limits():
             plant = make(stop_at_speed_limit=monitor)
             plant.reset(q0)
             record = plant.run(hand, np.zeros_like(hand), simulate.TOOL_NORMAL)
-            samples = record["samples"]
+            samples = record.samples
             if not monitor:
-                assert record["stop_joint"] == -1 and len(samples) == 51, name
+                assert record.stop_joint == -1 and len(samples) == 51, name
                 continue
-            joint = record["stop_joint"]
-            assert joint in range(slow.dof) and 0.0 < record["stop_time"] < 0.5, (name, record["stop_time"])
+            joint = record.stop_joint
+            assert joint in range(slow.dof) and 0.0 < record.stop_time < 0.5, (name, record.stop_time)
             assert abs(plant.qd[joint]) > slow.velocity_limits[joint], name
-            assert samples[-1, 0] == pytest.approx(record["stop_time"], abs=1e-12) and len(samples) < 51, name
+            assert samples[-1, 0] == pytest.approx(record.stop_time, abs=1e-12) and len(samples) < 51, name
 
 
 def test_same_arm_on_both_plants_gives_the_same_trial(robot):
@@ -228,12 +228,12 @@ def test_same_arm_on_both_plants_gives_the_same_trial(robot):
     velocity = np.outer(0.05 * np.pi / 2 * np.cos(np.pi * t / 2), direction)
     native = natmotion.HandsOnSimulation(robot, friction=friction, fixed_target=q0, substeps=1)
     native.reset(q0)
-    expected = native.run(hand, velocity, simulate.TOOL_NORMAL)["samples"]
+    expected = native.run(hand, velocity, simulate.TOOL_NORMAL).samples
     plant = mujoco_plant.MujocoHandsOnSimulation(
         robot, friction=friction, fixed_target=q0, plant_armature=np.zeros(7), friction_law="atan"
     )
     plant.reset(q0)
-    samples = plant.run(hand, velocity, simulate.TOOL_NORMAL)["samples"]
+    samples = plant.run(hand, velocity, simulate.TOOL_NORMAL).samples
     assert np.abs(expected[:, 1:4] - start).max() > 0.02
     assert np.abs(samples[:, 1:4] - expected[:, 1:4]).max() < 1e-4
     assert np.abs(samples[:, 8:11] - expected[:, 8:11]).max() < 0.05

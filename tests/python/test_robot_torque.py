@@ -67,11 +67,11 @@ def test_the_tank_books_the_springs_work_and_never_runs_dry(lwr):
         sim = natmotion.HandsOnSimulation(lwr, fixed_target=q + z, stop_at_speed_limit=False, torque_law=law, **none)
         sim.reset(q)
         runs[law] = sim.run(*hand)
-    tank = runs["passive"]["tank"]
+    tank = runs["passive"].tank
     assert tank["scaled_periods"] > 0 and tank["min_level"] >= 0.0
     assert tank["supplied"] > 10 * tank["initial_level"]  # refilled by the damping and paid out again
-    assert runs["passive"]["max_joint_speed"] < float(np.min(lwr.velocity_limits))
-    assert not runs["paper"]["max_joint_speed"] < float(np.max(lwr.velocity_limits))  # runs away (or NaN)
+    assert runs["passive"].max_joint_speed < float(np.min(lwr.velocity_limits))
+    assert not runs["paper"].max_joint_speed < float(np.max(lwr.velocity_limits))  # runs away (or NaN)
     with pytest.raises(ValueError, match="EnergyTank.speed"):
         natmotion.EnergyTank(speed=0.0)
     with pytest.raises(ValueError, match="torque_law"):

@@ -32,7 +32,7 @@ def test_without_hand_force_or_friction_the_tool_does_not_move(lwr, setup, contr
         sim = natmotion.HandsOnSimulation(lwr, fixed_target=q0, **kw)
     sim.reset(q0)
     record = sim.run(*_still_hand(q0, 1.0, lwr), simulate.TOOL_NORMAL)
-    samples = record["samples"]
+    samples = record.samples
     assert np.abs(samples[:, 1:4] - samples[0, 1:4]).max() < 1e-9
     assert np.abs(samples[:, 8:]).max() == 0.0  # no hand, no wrench
 
@@ -46,7 +46,7 @@ def test_active_self_motion_without_hand_barely_moves_the_tool(lwr, setup):
         lwr, step=step, hand_stiffness=0.0, hand_damping=0.0, hand_tilt_stiffness=0.0, hand_tilt_damping=0.0
     )
     sim.reset(q0)
-    samples = sim.run(*_still_hand(q0, 1.0, lwr), simulate.TOOL_NORMAL)["samples"]
+    samples = sim.run(*_still_hand(q0, 1.0, lwr), simulate.TOOL_NORMAL).samples
     moved = np.linalg.norm(np.asarray(sim.q) - q0)
     drift = np.linalg.norm(samples[:, 1:4] - samples[0, 1:4], axis=1).max()
     assert moved > 1e-3  # the posture did change
@@ -198,8 +198,8 @@ def test_the_paper_law_runs_away_the_passive_law_does_not(lwr, tmp_path):
     point = simulate.reference_points()[spec.order[0]]
     hold = int(simulate.PRE_ROLL / simulate.DT)
     record = free.run(np.repeat(point[None, :], hold, axis=0), np.zeros((hold, 3)), simulate.TOOL_NORMAL)
-    assert record["stop_joint"] == -1
-    assert record["mean_joint_speed"] > 3 * float(np.max(lwr.velocity_limits))  # the drives' inertia slows it
+    assert record.stop_joint == -1
+    assert record.mean_joint_speed > 3 * float(np.max(lwr.velocity_limits))  # the drives' inertia slows it
     # The passive law: the whole trial, never a joint at its velocity limit (the monitor, on, never stops it).
     passive = dataclasses.replace(paper, torque_law="passive")
     result = simulate.run_trial({"setup": passive, "spec": spec, "out_dir": str(trials)})

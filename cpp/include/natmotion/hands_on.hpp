@@ -72,7 +72,16 @@ struct HandsOnOptions {
 };
 
 struct HandsOnRecord {
-    //! One row per recorded period: t [s], p (3) [m], quaternion w x y z, force (3) [N], torque (3) [Nm].
+    //! The first column of each part of a sample row, and the row's width: t [s], the tool point p (3) [m] and
+    //! orientation (quaternion w x y z), the hand's force (3) [N] and torque (3) [Nm] on the tool (base frame,
+    //! tool point).
+    static constexpr int kTimeColumn = 0;
+    static constexpr int kPositionColumn = 1;
+    static constexpr int kQuaternionColumn = 4;
+    static constexpr int kForceColumn = 8;
+    static constexpr int kTorqueColumn = 11;
+    static constexpr int kSampleColumns = 14;
+    //! One row per recorded period, columns as above.
     Eigen::MatrixXd samples;
     int rejected_steps = 0;         //!< RealtimeStep statuses other than ok
     int limited_steps = 0;          //!< steps whose self-motion was dropped at a joint limit

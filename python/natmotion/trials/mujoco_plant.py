@@ -71,11 +71,31 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Any, Dict, Optional, Sequence
+from typing import Optional, Sequence
 
 import numpy as np
 
-from .._core import HandImpedance, HandsOnSimulation, NullSpaceImpedance
+from .._core import HandImpedance, HandsOnRecord, HandsOnSimulation, NullSpaceImpedance
+
+#: the sample columns of HandsOnRecord (first, end), the native plant's own
+COLUMNS = HandsOnRecord.SAMPLE_COLUMNS
+#: the record's figures this plant does not measure (NaN in its record): the self-motion's speeds and friction
+#: power, and the plant's energy balance
+NOT_RECORDED = (
+    "mean_self_motion_speed",
+    "max_self_motion_speed",
+    "mean_commanded_self_motion_speed",
+    "max_commanded_self_motion_speed",
+    "friction_power",
+    "self_motion_friction_power",
+    "hand_work",
+    "friction_work",
+    "robot_work",
+    "kinetic_energy_change",
+    "tool_kinetic_energy_change",
+    "tool_friction_work",
+    "tool_kinetic_energy_swing",
+)
 
 #: the defaults of the native plant, read from the core (one home for every parameter)
 _NULL_SPACE, _HAND = NullSpaceImpedance(), HandImpedance()
@@ -304,9 +324,9 @@ class MujocoHandsOnSimulation:
             self.step.reset(q)
             self._q_desired = np.asarray(self.step.q_desired)
 
-    def run(self, hand_position, hand_velocity, normal) -> Dict[str, Any]:
+    def run(self, hand_position, hand_velocity, normal) -> HandsOnRecord:
         """Moves the hand along the reference, one row per period: (N, 3) in [m] and [m/s]; normal:
-        the target normal (unit). Returns HandsOnSimulation.run's record."""
+        the target normal (unit). Returns a HandsOnRecord, as HandsOnSimulation.run does (NaN where NOT_RECORDED)."""
         mujoco = import_mujoco()
         from .._core import StepStatus
 
@@ -346,7 +366,7 @@ class MujocoHandsOnSimulation:
         damping = model.dof_damping  # written every MuJoCo step with the atan law (zero otherwise)
         periods = len(positions)
         record_rows = set(range(0, periods, self.record_every)) | {periods - 1}
-        samples = np.zeros((len(record_rows), 14))
+        samples = np.zeros((len(record_rows), COLUMNS["hand_torque"][1]))
         row = rejected = limited = 0
         max_tool_speed = joint_speed_sum = max_joint_speed = max_acceleration = 0.0
         last_commanded = self._last_commanded
@@ -366,10 +386,10 @@ class MujocoHandsOnSimulation:
                 joint_speed_sum += math.sqrt(float(qvel @ qvel))
             wrench = wrench_of(site_position, site_rotation @ axis_column, twist, positions[k], velocities[k], normal)
             if k in record_rows or stop_joint >= 0:
-                samples[row, 0] = k * self.dt
-                samples[row, 1:4] = site_position
-                samples[row, 4:8] = _quaternion_wxyz(site_rotation)
-                samples[row, 8:14] = wrench
+                samples[row, slice(*COLUMNS["time"])] = k * self.dt
+                samples[row, slice(*COLUMNS["tool_position"])] = site_position
+                samples[row, slice(*COLUMNS["tool_quaternion_wxyz"])] = _quaternion_wxyz(site_rotation)
+                samples[row, COLUMNS["hand_force"][0] : COLUMNS["hand_torque"][1]] = wrench  # force, then torque
                 row += 1
             if stop_joint >= 0:
                 break
@@ -400,18 +420,20 @@ class MujocoHandsOnSimulation:
         if step is not None:
             self._q_desired = np.asarray(step.q_desired)
         self._last_commanded = last_commanded
-        return {
-            "samples": samples[:row],
-            "rejected_steps": int(rejected),
-            "limited_steps": int(limited),
-            "max_tool_speed": max_tool_speed,
-            "mean_joint_speed": joint_speed_sum / periods_run if periods_run else 0.0,
-            "stop_time": stop_time,
-            "stop_joint": stop_joint,
-            "max_joint_speed": max_joint_speed,
-            "max_commanded_self_motion_acceleration": max_acceleration,
-            "tank": controller.tank,
-        }
+        record = HandsOnRecord()
+        record.samples = samples[:row]
+        record.rejected_steps = int(rejected)
+        record.limited_steps = int(limited)
+        record.max_tool_speed = max_tool_speed
+        record.mean_joint_speed = joint_speed_sum / periods_run if periods_run else 0.0
+        record.stop_time = stop_time
+        record.stop_joint = stop_joint
+        record.max_joint_speed = max_joint_speed
+        record.max_commanded_self_motion_acceleration = max_acceleration
+        record.tank = controller.tank
+        for name in NOT_RECORDED:
+            setattr(record, name, math.nan)
+        return record
 
     @property
     def q(self) -> np.ndarray:

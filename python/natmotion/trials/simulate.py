@@ -48,7 +48,7 @@ from typing import Any, Dict, List, Optional, Sequence
 
 import numpy as np
 
-from .._core import AtanFriction, NullSpaceImpedance
+from .._core import AtanFriction, HandsOnRecord, NullSpaceImpedance
 from ..controllers import DEFAULT_TIME_CONSTANT, DESCENT_STRATEGIES, STRATEGIES
 from ..studies.config import RobotSpec
 from ..studies.optimize import cached_robot
@@ -451,52 +451,56 @@ def run_trial(job: Dict[str, Any]) -> Dict[str, Any]:
     held = sim.run(np.repeat(points[:1], hold, axis=0), np.zeros((hold, 3)), TOOL_NORMAL)
     position, velocity = minimum_jerk_path(points, spec.subject, rng)
     t0, c0 = time.perf_counter(), time.process_time()
-    if held["stop_joint"] >= 0:
-        record = {**held, "samples": np.empty((0, 14)), "stop_time": 0.0}
+    if held.stop_joint >= 0:
+        record = held  # stopped in the hold: no trial samples, stopped at the trial's start
+        record.samples = np.empty((0, HandsOnRecord.SAMPLE_COLUMNS["hand_torque"][1]))
+        record.stop_time = 0.0
     else:
         record = sim.run(position, velocity, TOOL_NORMAL)
         for name in ROBOT_RECORD:  # the hold is part of the robot's run
-            record[name] = max(record[name], held[name])
+            setattr(record, name, max(getattr(record, name), getattr(held, name)))
     wall = time.perf_counter() - t0
     cpu = time.process_time() - c0  # this process's core time: on a loaded machine wall time also counts waiting
-    samples = np.asarray(record["samples"])
-    stop_joint = int(record["stop_joint"])
+    stop_joint = int(record.stop_joint)
     name = f"s{spec.subject.index:02d}_{spec.controller}_p{spec.path}_r{spec.repetition}.csv"
     folder = job["out_dir"] if stop_joint < 0 else os.path.join(os.path.dirname(job["out_dir"]), STOPPED_DIR)
     path = os.path.join(folder, name)
-    if len(samples) < 2:  # stopped before a second sample: nothing to write
-        return _trial_figures(spec, None, position[:1], samples, record, wall, cpu, axis)
+    if len(record.time) < 2:  # stopped before a second sample: nothing to write
+        return _trial_figures(spec, None, position[:1], record, wall, cpu, axis)
     os.makedirs(folder, exist_ok=True)
     write_trial(
         path,
-        samples[:, 0],
-        samples[:, 1:4],
-        samples[:, 4:8],
-        samples[:, 8:11],
-        samples[:, 11:14],
+        record.time,
+        record.tool_position,
+        record.tool_quaternion_wxyz,
+        record.hand_force,
+        record.hand_torque,
         subject=spec.subject.index,
         controller=spec.controller,
         path_id=spec.path,
         repetition=spec.repetition,
     )
     # The hand reference at the recorded periods (every record_every-th, the last, a stop's), as the tool.
-    recorded = np.rint(samples[:, 0] / DT).astype(int)
-    return _trial_figures(spec, path, position[recorded], samples, record, wall, cpu, axis)
+    recorded = np.rint(record.time / DT).astype(int)
+    return _trial_figures(spec, path, position[recorded], record, wall, cpu, axis)
 
 
-def _trial_figures(spec: TrialSpec, path, hand, samples, record, wall: float, cpu: float, axis) -> Dict[str, Any]:
+def _trial_figures(spec: TrialSpec, path, hand, record, wall: float, cpu: float, axis) -> Dict[str, Any]:
     """run_trial's result: the trial file (None: none written) and the run's figures; hand: the hand
-    reference at the recorded periods [m]; axis: the tool axis in the tool frame (max_tool_tilt_deg)."""
-    tool = samples[:, 1:4]
+    reference at the recorded periods [m]; record: the plant's HandsOnRecord; axis: the tool axis in the
+    tool frame (max_tool_tilt_deg)."""
+    tool = record.tool_position
+    times = record.time
     hand_path = float(np.sum(np.linalg.norm(np.diff(hand, axis=0), axis=1)))
     tool_path = float(np.sum(np.linalg.norm(np.diff(tool, axis=0), axis=1)))
-    figures = {name: float(record.get(name, math.nan)) for name in SELF_MOTION_RECORD}  # nan: not from this plant
-    figures.update({name: float(record[name]) for name in ROBOT_RECORD})
-    figures.update({f"tank_{name}": record["tank"][name] for name in TANK_RECORD})
+    figures = {name: float(getattr(record, name)) for name in SELF_MOTION_RECORD}  # nan: not from this plant
+    figures.update({name: float(getattr(record, name)) for name in ROBOT_RECORD})
+    tank = record.tank
+    figures.update({f"tank_{name}": tank[name] for name in TANK_RECORD})
     figures.update(work_shares(record))  # of the trial, the 1 s hold before it left out
-    stop_time = float(record["stop_time"])
+    stop_time = float(record.stop_time)
     # periods run: up to the stop, or to the last recorded one (the last period is always recorded)
-    simulated = stop_time if math.isfinite(stop_time) else float(samples[-1, 0]) + DT
+    simulated = stop_time if math.isfinite(stop_time) else float(times[-1]) + DT
     return {
         "file": path,
         "subject": spec.subject.index,
@@ -506,17 +510,17 @@ def _trial_figures(spec: TrialSpec, path, hand, samples, record, wall: float, cp
         "simulated_s": simulated,
         "wall_s": wall,
         "cpu_s": cpu,
-        "rejected_steps": record["rejected_steps"],
-        "limited_steps": record["limited_steps"],
-        "max_tool_speed": record["max_tool_speed"],
-        "mean_joint_speed": record["mean_joint_speed"],
+        "rejected_steps": record.rejected_steps,
+        "limited_steps": record.limited_steps,
+        "max_tool_speed": record.max_tool_speed,
+        "mean_joint_speed": record.mean_joint_speed,
         "hand_path_length": hand_path,
         "tool_path_length": tool_path,
         "tool_path_ratio": tool_path / hand_path if hand_path > 0 else math.nan,
         "max_hand_lag": float(np.max(np.linalg.norm(hand - tool, axis=1))) if len(tool) else math.nan,
         "stop_time": stop_time,
-        "stop_joint": int(record["stop_joint"]),
-        "max_tool_tilt_deg": max_tool_tilt_deg(samples[:, 4:8], TOOL_NORMAL, axis),
+        "stop_joint": int(record.stop_joint),
+        "max_tool_tilt_deg": max_tool_tilt_deg(record.tool_quaternion_wxyz, TOOL_NORMAL, axis),
         **figures,
     }
 

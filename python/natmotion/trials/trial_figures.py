@@ -67,9 +67,10 @@ WORK_SHARES = ("work_share_felt_mass", "work_share_friction", "work_share_other"
 SWING_SHARE = "work_share_felt_mass_swing"
 
 
-def work_shares(record: Dict[str, Any]) -> Dict[str, float]:
-    """The record's ENERGY_RECORD and the three WORK_SHARES (module docstring); NaN for a plant without them."""
-    energy = {name: float(record.get(name, math.nan)) for name in ENERGY_RECORD}
+def work_shares(record) -> Dict[str, float]:
+    """The HandsOnRecord's ENERGY_RECORD and the three WORK_SHARES (module docstring); NaN for a plant that
+    records no energy balance (its record holds NaN there)."""
+    energy = {name: float(getattr(record, name)) for name in ENERGY_RECORD}
     work = energy["hand_work"]
     felt = energy["tool_kinetic_energy_change"]
     friction = energy["tool_friction_work"]

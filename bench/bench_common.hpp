@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "natmotion/model.hpp"
+#include "natmotion/model/model.hpp"
 
 namespace bench {
 

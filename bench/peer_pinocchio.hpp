@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "natmotion/model.hpp"
+#include "natmotion/model/model.hpp"
 
 namespace bench {
 

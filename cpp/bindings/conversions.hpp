@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 #include <kdl/frames.hpp>
 
-#include "natmotion/model.hpp"
+#include "natmotion/model/model.hpp"
 
 namespace natmotion_python {
 

@@ -8,9 +8,9 @@
 
 #include <vector>
 
-#include "natmotion/controller.hpp"
-#include "natmotion/operational_space.hpp"
-#include "natmotion/strategies.hpp"
+#include "natmotion/algorithm/operational_space.hpp"
+#include "natmotion/control/controller.hpp"
+#include "natmotion/control/strategies.hpp"
 
 #include "bindings.hpp"
 

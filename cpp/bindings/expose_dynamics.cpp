@@ -1,8 +1,8 @@
 // Kinematics, dynamics and the operational space of a Robot at q (OperationalSpace).
 
-#include "natmotion/derivatives.hpp"
-#include "natmotion/dynamics.hpp"
-#include "natmotion/operational_space.hpp"
+#include "natmotion/algorithm/derivatives.hpp"
+#include "natmotion/algorithm/dynamics.hpp"
+#include "natmotion/algorithm/operational_space.hpp"
 
 #include "bindings.hpp"
 

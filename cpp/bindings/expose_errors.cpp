@@ -5,7 +5,7 @@
 
 #include <stdexcept>
 
-#include "natmotion/model.hpp"
+#include "natmotion/model/model.hpp"
 
 #include "bindings.hpp"
 

@@ -3,7 +3,7 @@
 #include <optional>
 #include <vector>
 
-#include "natmotion/friction.hpp"
+#include "natmotion/algorithm/friction.hpp"
 
 #include "bindings.hpp"
 

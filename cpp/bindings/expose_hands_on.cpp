@@ -1,9 +1,9 @@
 // Hands-on trials: HandsOnSimulation, the robot's torque law (RobotTorqueController), HandImpedance.
 
-#include "natmotion/dynamics.hpp"
-#include "natmotion/hands_on.hpp"
-#include "natmotion/robot_torque.hpp"
-#include "natmotion/step.hpp"
+#include "natmotion/algorithm/dynamics.hpp"
+#include "natmotion/control/robot_torque.hpp"
+#include "natmotion/control/step.hpp"
+#include "natmotion/sim/hands_on.hpp"
 
 #include "bindings.hpp"
 

@@ -1,7 +1,7 @@
 // HandsOnRecord: what a hands-on run records (HandsOnSimulation.run, and the MuJoCo plant's run in Python), a
 // typed record with the sample columns named, and the energy tank's figures.
 
-#include "natmotion/hands_on.hpp"
+#include "natmotion/sim/hands_on.hpp"
 
 #include "bindings.hpp"
 

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "natmotion/measures.hpp"
+#include "natmotion/algorithm/measures.hpp"
 
 #include "bindings.hpp"
 

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "natmotion/data.hpp"
-#include "natmotion/model.hpp"
-#include "natmotion/operational_space.hpp"
+#include "natmotion/algorithm/operational_space.hpp"
+#include "natmotion/model/data.hpp"
+#include "natmotion/model/model.hpp"
 
 #include "bindings.hpp"
 

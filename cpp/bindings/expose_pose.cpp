@@ -5,8 +5,8 @@
 #include <pybind11/pybind11.h>
 
 #include "bindings.hpp"
-#include "natmotion/pose.hpp"
-#include "natmotion/pose_projection.hpp"
+#include "natmotion/algorithm/pose_projection.hpp"
+#include "natmotion/math/pose.hpp"
 
 namespace natmotion_python {
 

@@ -3,7 +3,7 @@
 #include <string>
 #include <utility>
 
-#include "natmotion/posture_optimization.hpp"
+#include "natmotion/sim/posture_optimization.hpp"
 
 #include "bindings.hpp"
 

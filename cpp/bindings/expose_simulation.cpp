@@ -1,6 +1,6 @@
 // Simulation: the arm under a null-space controller, integrated with Dormand-Prince 5.
 
-#include "natmotion/simulation.hpp"
+#include "natmotion/control/simulation.hpp"
 
 #include "bindings.hpp"
 

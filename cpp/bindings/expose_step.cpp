@@ -4,9 +4,9 @@
 #include <iterator>
 #include <utility>
 
-#include "natmotion/descent_timing.hpp"
-#include "natmotion/make_step.hpp"
-#include "natmotion/step.hpp"
+#include "natmotion/control/descent_timing.hpp"
+#include "natmotion/control/make_step.hpp"
+#include "natmotion/control/step.hpp"
 
 #include "bindings.hpp"
 

@@ -10,13 +10,13 @@
 #include <pybind11/pybind11.h>
 
 #include "conversions.hpp"
-#include "natmotion/controller.hpp"
-#include "natmotion/data.hpp"
-#include "natmotion/friction.hpp"
-#include "natmotion/measures.hpp"
-#include "natmotion/model.hpp"
-#include "natmotion/operational_space.hpp"
-#include "natmotion/strategies.hpp"
+#include "natmotion/algorithm/friction.hpp"
+#include "natmotion/algorithm/measures.hpp"
+#include "natmotion/algorithm/operational_space.hpp"
+#include "natmotion/control/controller.hpp"
+#include "natmotion/control/strategies.hpp"
+#include "natmotion/model/data.hpp"
+#include "natmotion/model/model.hpp"
 
 namespace natmotion_python {
 

@@ -1,12 +1,12 @@
-#include "natmotion/controller.hpp"
+#include "natmotion/control/controller.hpp"
 
 #include <algorithm>
 #include <stdexcept>
 #include <typeinfo>
 
 #include "internal/task_inverse.hpp"
-#include "natmotion/dynamics.hpp"
-#include "natmotion/pose.hpp"
+#include "natmotion/algorithm/dynamics.hpp"
+#include "natmotion/math/pose.hpp"
 #include "validation.hpp"
 
 namespace natmotion {

@@ -1,4 +1,4 @@
-#include "natmotion/coupling.hpp"
+#include "natmotion/model/coupling.hpp"
 
 namespace natmotion {
 

@@ -1,4 +1,4 @@
-#include "natmotion/damped_inverse.hpp"
+#include "natmotion/math/damped_inverse.hpp"
 
 #include <cmath>
 

@@ -1,6 +1,6 @@
-#include "natmotion/data.hpp"
+#include "natmotion/model/data.hpp"
 
-#include "natmotion/operational_space.hpp"
+#include "natmotion/algorithm/operational_space.hpp"
 
 #include <cmath>
 

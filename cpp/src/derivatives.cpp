@@ -1,10 +1,10 @@
-#include "natmotion/derivatives.hpp"
+#include "natmotion/algorithm/derivatives.hpp"
 
 #include <algorithm>
 
 #include "internal/unroll.hpp"
-#include "natmotion/coupling.hpp"
-#include "natmotion/dynamics.hpp"
+#include "natmotion/algorithm/dynamics.hpp"
+#include "natmotion/model/coupling.hpp"
 
 namespace natmotion {
 

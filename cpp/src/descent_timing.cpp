@@ -1,4 +1,4 @@
-#include "natmotion/descent_timing.hpp"
+#include "natmotion/control/descent_timing.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -8,9 +8,9 @@
 
 #include <Eigen/SVD>
 
-#include "natmotion/data.hpp"
-#include "natmotion/dynamics.hpp"
-#include "natmotion/pose_projection.hpp"
+#include "natmotion/algorithm/dynamics.hpp"
+#include "natmotion/algorithm/pose_projection.hpp"
+#include "natmotion/model/data.hpp"
 #include "validation.hpp"
 
 namespace natmotion {

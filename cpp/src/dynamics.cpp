@@ -1,8 +1,8 @@
-#include "natmotion/dynamics.hpp"
+#include "natmotion/algorithm/dynamics.hpp"
 
 #include "internal/unroll.hpp"
-#include "natmotion/coupling.hpp"
-#include "natmotion/damped_inverse.hpp"
+#include "natmotion/math/damped_inverse.hpp"
+#include "natmotion/model/coupling.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "natmotion/friction.hpp"
+#include "natmotion/algorithm/friction.hpp"
 
 #include <cmath>
 #include <sstream>

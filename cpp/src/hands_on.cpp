@@ -1,11 +1,11 @@
-#include "natmotion/hands_on.hpp"
+#include "natmotion/sim/hands_on.hpp"
 
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
-#include "natmotion/dynamics.hpp"
+#include "natmotion/algorithm/dynamics.hpp"
 #include "validation.hpp"
 
 namespace natmotion {

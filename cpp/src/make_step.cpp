@@ -1,13 +1,13 @@
-#include "natmotion/make_step.hpp"
+#include "natmotion/control/make_step.hpp"
 
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
-#include "natmotion/controller.hpp"
-#include "natmotion/data.hpp"
-#include "natmotion/simulation.hpp"
+#include "natmotion/control/controller.hpp"
+#include "natmotion/control/simulation.hpp"
+#include "natmotion/model/data.hpp"
 #include "validation.hpp"
 
 namespace natmotion {

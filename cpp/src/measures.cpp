@@ -1,11 +1,11 @@
-#include "natmotion/measures.hpp"
+#include "natmotion/algorithm/measures.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "natmotion/derivatives.hpp"
-#include "natmotion/dynamics.hpp"
-#include "natmotion/operational_space.hpp"
+#include "natmotion/algorithm/derivatives.hpp"
+#include "natmotion/algorithm/dynamics.hpp"
+#include "natmotion/algorithm/operational_space.hpp"
 #include "validation.hpp"
 
 namespace natmotion {

@@ -1,4 +1,4 @@
-#include "natmotion/model.hpp"
+#include "natmotion/model/model.hpp"
 
 #include <cmath>
 #include <cstring>

@@ -7,7 +7,7 @@
 #include <string>
 #include <system_error>
 
-#include "natmotion/model.hpp"
+#include "natmotion/model/model.hpp"
 
 namespace natmotion {
 

@@ -1,11 +1,11 @@
-#include "natmotion/operational_space.hpp"
+#include "natmotion/algorithm/operational_space.hpp"
 
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
 
-#include "natmotion/dynamics.hpp"
+#include "natmotion/algorithm/dynamics.hpp"
 
 namespace natmotion {
 

@@ -1,4 +1,4 @@
-#include "natmotion/pose_projection.hpp"
+#include "natmotion/algorithm/pose_projection.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +8,8 @@
 
 #include <Eigen/Cholesky>
 
-#include "natmotion/dynamics.hpp"
-#include "natmotion/pose.hpp"
+#include "natmotion/algorithm/dynamics.hpp"
+#include "natmotion/math/pose.hpp"
 
 namespace natmotion {
 namespace {

@@ -1,4 +1,4 @@
-#include "natmotion/posture_optimization.hpp"
+#include "natmotion/sim/posture_optimization.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,12 +9,12 @@
 
 #include <Eigen/Cholesky>
 
-#include "natmotion/controller.hpp"
-#include "natmotion/dynamics.hpp"
-#include "natmotion/pose.hpp"
-#include "natmotion/pose_projection.hpp"
-#include "natmotion/simulation.hpp"
-#include "natmotion/step.hpp"
+#include "natmotion/algorithm/dynamics.hpp"
+#include "natmotion/algorithm/pose_projection.hpp"
+#include "natmotion/control/controller.hpp"
+#include "natmotion/control/simulation.hpp"
+#include "natmotion/control/step.hpp"
+#include "natmotion/math/pose.hpp"
 #include "validation.hpp"
 
 namespace natmotion {

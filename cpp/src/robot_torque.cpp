@@ -1,4 +1,4 @@
-#include "natmotion/robot_torque.hpp"
+#include "natmotion/control/robot_torque.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +7,8 @@
 #include <utility>
 
 #include "internal/nullspace_modes.hpp"
-#include "natmotion/dynamics.hpp"
-#include "natmotion/operational_space.hpp"
+#include "natmotion/algorithm/dynamics.hpp"
+#include "natmotion/algorithm/operational_space.hpp"
 #include "validation.hpp"
 
 namespace natmotion {

@@ -1,10 +1,10 @@
-#include "natmotion/simulation.hpp"
+#include "natmotion/control/simulation.hpp"
 
 #include <cmath>
 #include <functional>
 #include <stdexcept>
 
-#include "natmotion/dynamics.hpp"
+#include "natmotion/algorithm/dynamics.hpp"
 
 #include "internal/dormand_prince.hpp"
 

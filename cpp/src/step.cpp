@@ -1,4 +1,4 @@
-#include "natmotion/step.hpp"
+#include "natmotion/control/step.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,10 +8,10 @@
 #include <utility>
 
 #include "internal/task_inverse.hpp"
-#include "natmotion/coupling.hpp"
-#include "natmotion/dynamics.hpp"
-#include "natmotion/operational_space.hpp"
-#include "natmotion/pose.hpp"
+#include "natmotion/algorithm/dynamics.hpp"
+#include "natmotion/algorithm/operational_space.hpp"
+#include "natmotion/math/pose.hpp"
+#include "natmotion/model/coupling.hpp"
 #include "validation.hpp"
 
 namespace natmotion {

@@ -1,6 +1,6 @@
-#include "natmotion/strategies.hpp"
+#include "natmotion/control/strategies.hpp"
 
-#include "natmotion/coupling.hpp"
+#include "natmotion/model/coupling.hpp"
 
 #include <cmath>
 #include <stdexcept>

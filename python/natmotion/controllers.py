@@ -52,7 +52,7 @@ _STEP_FIELDS = (
 #: Default time constant of the descent, in [s] (C++ DescentTiming; reasons in descent_timing.hpp).
 DEFAULT_TIME_CONSTANT = ActiveStepOptions().time_constant  # the C++ factory's default (make_step.hpp)
 
-#: The defaults of the active step, defined once in C++ (natmotion/make_step.hpp, make_active_step).
+#: The defaults of the active step, defined once in C++ (natmotion/control/make_step.hpp, make_active_step).
 DEFAULTS = ActiveStepOptions()
 DEFAULT_WEIGHTS = (DEFAULTS.mass_weight, DEFAULTS.friction_weight)
 

@@ -7,9 +7,9 @@
 
 #include "check.hpp"
 #include "fixtures.hpp"
-#include "natmotion/dynamics.hpp"
-#include "natmotion/friction.hpp"
-#include "natmotion/posture_optimization.hpp"
+#include "natmotion/algorithm/dynamics.hpp"
+#include "natmotion/algorithm/friction.hpp"
+#include "natmotion/sim/posture_optimization.hpp"
 
 using namespace natmotion;
 using Status = PostureOptimizationStatus;

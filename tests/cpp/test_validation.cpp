@@ -9,17 +9,17 @@
 
 #include "check.hpp"
 #include "fixtures.hpp"
-#include "natmotion/descent_timing.hpp"
-#include "natmotion/friction.hpp"
-#include "natmotion/hands_on.hpp"
-#include "natmotion/make_step.hpp"
-#include "natmotion/measures.hpp"
-#include "natmotion/model.hpp"
-#include "natmotion/posture_optimization.hpp"
-#include "natmotion/robot_torque.hpp"
-#include "natmotion/simulation.hpp"
-#include "natmotion/step.hpp"
-#include "natmotion/strategies.hpp"
+#include "natmotion/algorithm/friction.hpp"
+#include "natmotion/algorithm/measures.hpp"
+#include "natmotion/control/descent_timing.hpp"
+#include "natmotion/control/make_step.hpp"
+#include "natmotion/control/robot_torque.hpp"
+#include "natmotion/control/simulation.hpp"
+#include "natmotion/control/step.hpp"
+#include "natmotion/control/strategies.hpp"
+#include "natmotion/model/model.hpp"
+#include "natmotion/sim/hands_on.hpp"
+#include "natmotion/sim/posture_optimization.hpp"
 
 using namespace natmotion;
 

@@ -17,7 +17,7 @@ def user_facing_files():
     files = [
         REPO / "README.md",
         *sorted((REPO / "docs").glob("*.md")),
-        *sorted((REPO / "cpp" / "include" / "natmotion").glob("*.hpp")),
+        *sorted((REPO / "cpp" / "include" / "natmotion").rglob("*.hpp")),
         *sorted((REPO / "cpp" / "bindings").glob("*.?pp")),
         *sorted((REPO / "python" / "natmotion").rglob("*.py")),
         REPO / "python" / "natmotion" / "_core.pyi",

@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "natmotion/damped_inverse.hpp"
+#include "natmotion/math/damped_inverse.hpp"
 
 namespace natmotion::internal {
 

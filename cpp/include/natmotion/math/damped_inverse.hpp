@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "natmotion/spectral_inverse.hpp"
+#include "natmotion/math/spectral_inverse.hpp"
 
 namespace natmotion {
 

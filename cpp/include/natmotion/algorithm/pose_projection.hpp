@@ -9,8 +9,8 @@
 #include <Eigen/Core>
 #include <kdl/frames.hpp>
 
-#include "natmotion/data.hpp"
-#include "natmotion/model.hpp"
+#include "natmotion/model/data.hpp"
+#include "natmotion/model/model.hpp"
 
 namespace natmotion {
 

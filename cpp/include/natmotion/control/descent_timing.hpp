@@ -24,8 +24,8 @@
 
 #include <Eigen/Core>
 
-#include "natmotion/measures.hpp"
-#include "natmotion/model.hpp"
+#include "natmotion/algorithm/measures.hpp"
+#include "natmotion/model/model.hpp"
 
 namespace natmotion {
 

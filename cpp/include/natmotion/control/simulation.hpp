@@ -9,9 +9,9 @@
 
 #include <Eigen/Core>
 
-#include "natmotion/controller.hpp"
-#include "natmotion/data.hpp"
-#include "natmotion/friction.hpp"
+#include "natmotion/algorithm/friction.hpp"
+#include "natmotion/control/controller.hpp"
+#include "natmotion/model/data.hpp"
 
 namespace natmotion {
 

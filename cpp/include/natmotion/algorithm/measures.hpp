@@ -30,9 +30,9 @@
 
 #include <Eigen/Core>
 
-#include "natmotion/data.hpp"
-#include "natmotion/friction.hpp"
-#include "natmotion/model.hpp"
+#include "natmotion/algorithm/friction.hpp"
+#include "natmotion/model/data.hpp"
+#include "natmotion/model/model.hpp"
 
 namespace natmotion {
 

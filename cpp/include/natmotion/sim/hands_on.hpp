@@ -22,10 +22,10 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
-#include "natmotion/data.hpp"
-#include "natmotion/friction.hpp"
-#include "natmotion/robot_torque.hpp"
-#include "natmotion/step.hpp"
+#include "natmotion/algorithm/friction.hpp"
+#include "natmotion/control/robot_torque.hpp"
+#include "natmotion/control/step.hpp"
+#include "natmotion/model/data.hpp"
 
 namespace natmotion {
 

@@ -15,9 +15,9 @@
 #include <kdl/jntarrayvel.hpp>
 #include <kdl/jntspaceinertiamatrix.hpp>
 
-#include "natmotion/model.hpp"
-#include "natmotion/spatial_inertia.hpp"
-#include "natmotion/spectral_inverse.hpp"
+#include "natmotion/math/spatial_inertia.hpp"
+#include "natmotion/math/spectral_inverse.hpp"
+#include "natmotion/model/model.hpp"
 
 namespace natmotion {
 

@@ -21,9 +21,9 @@
 
 #include <Eigen/Core>
 
-#include "natmotion/measures.hpp"
-#include "natmotion/step.hpp"
-#include "natmotion/strategies.hpp"
+#include "natmotion/algorithm/measures.hpp"
+#include "natmotion/control/step.hpp"
+#include "natmotion/control/strategies.hpp"
 
 namespace natmotion {
 

@@ -33,10 +33,10 @@
 
 #include <Eigen/Core>
 
-#include "natmotion/data.hpp"
-#include "natmotion/friction.hpp"
-#include "natmotion/model.hpp"
-#include "natmotion/step.hpp"
+#include "natmotion/algorithm/friction.hpp"
+#include "natmotion/control/step.hpp"
+#include "natmotion/model/data.hpp"
+#include "natmotion/model/model.hpp"
 
 namespace natmotion {
 namespace internal {

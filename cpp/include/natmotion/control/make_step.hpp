@@ -15,11 +15,11 @@
 
 #include <Eigen/Core>
 
-#include "natmotion/descent_timing.hpp"
-#include "natmotion/friction.hpp"
-#include "natmotion/measures.hpp"
-#include "natmotion/step.hpp"
-#include "natmotion/strategies.hpp"
+#include "natmotion/algorithm/friction.hpp"
+#include "natmotion/algorithm/measures.hpp"
+#include "natmotion/control/descent_timing.hpp"
+#include "natmotion/control/step.hpp"
+#include "natmotion/control/strategies.hpp"
 
 namespace natmotion {
 

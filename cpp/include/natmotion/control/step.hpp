@@ -48,7 +48,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "natmotion/simulation.hpp"
+#include "natmotion/control/simulation.hpp"
 
 namespace natmotion {
 

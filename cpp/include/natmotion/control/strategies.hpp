@@ -8,8 +8,8 @@
 
 #include <Eigen/Core>
 
-#include "natmotion/data.hpp"
-#include "natmotion/measures.hpp"
+#include "natmotion/algorithm/measures.hpp"
+#include "natmotion/model/data.hpp"
 
 namespace natmotion {
 

@@ -13,9 +13,9 @@
 
 #include <Eigen/Core>
 
-#include "natmotion/damped_inverse.hpp"
-#include "natmotion/data.hpp"
-#include "natmotion/strategies.hpp"
+#include "natmotion/control/strategies.hpp"
+#include "natmotion/math/damped_inverse.hpp"
+#include "natmotion/model/data.hpp"
 
 namespace natmotion {
 

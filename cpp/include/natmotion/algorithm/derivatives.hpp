@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "natmotion/data.hpp"
+#include "natmotion/model/data.hpp"
 
 namespace natmotion {
 

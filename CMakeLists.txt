@@ -22,6 +22,9 @@ option(NATMOTION_BUILD_TESTS "Build the C++ tests" ${NATMOTION_CPP_EXTRAS_DEFAUL
 option(NATMOTION_BUILD_BENCHMARKS "Build the C++ benchmarks" ${NATMOTION_CPP_EXTRAS_DEFAULT})
 option(NATMOTION_BUILD_EXAMPLES "Build the C++ examples" ${NATMOTION_CPP_EXTRAS_DEFAULT})
 option(NATMOTION_BUILD_PYTHON "Build the Python extension module" ${NATMOTION_PYTHON_DEFAULT})
+# scikit-build-core passes SKBUILD on each of its configures; kept in the cache, it would make a later plain
+# configure of the same tree take the wheel's defaults for options it has not seen yet.
+unset(SKBUILD CACHE)
 # -march=native needs Eigen's alignment pinned to what Debian's KDL was built with, or KDL crashes.
 option(NATMOTION_NATIVE "Compile with -march=native (pins EIGEN_MAX_ALIGN_BYTES=16 for Debian's KDL)" OFF)
 

@@ -20,8 +20,11 @@ DEB_PACKAGES := build-essential cmake pkg-config libeigen3-dev liborocos-kdl-dev
 TEST_DEB_PACKAGES := chromium  # headless browser of the viewer's screenshot test (tests/python/test_view.py)
 PY_SOURCES := $(shell find cpp python models cmake -type f -not -path '*/__pycache__/*') CMakeLists.txt pyproject.toml
 
+# One build tree (build/cpp) serves the C++ targets and the wheel: its steps must not run at once (make -j).
+.NOTPARALLEL:
+
 .PHONY: demo results test deps cpp cpp-test python python-test downstream lint format stubs bench check-sanitizers \
-        fuzz bench-realtime clean
+        fuzz bench-realtime clean check-pip-install
 
 ## demo: install (the package and its plots extra only), build, run the main job: a reduced workspace study
 demo: deps $(VENV)/.extra-plots
@@ -29,7 +32,7 @@ demo: deps $(VENV)/.extra-plots
 
 ## results: every study and the simulated trials at full size, then docs/results.md (its real-time section
 ## reads bench/results/latest.json: run `make bench` on a quiet machine first)
-results: deps $(VENV)/.extra-all
+results: deps $(VENV)/.extra-all $(VENV)/.extra-mujoco
 	$(VENV_PY) -m natmotion.runs --results results
 	$(VENV)/bin/natmotion report
 
@@ -57,7 +60,7 @@ cpp: deps $(VENV)/.build-tools
 	  -DNATMOTION_BUILD_EXAMPLES=ON -DNATMOTION_BUILD_PYTHON=ON -DPython_EXECUTABLE=$(CURDIR)/$(VENV_PY) \
 	  -Dpybind11_DIR="$$($(VENV_PY) -m pybind11 --cmakedir)" > /dev/null
 	cmake --build $(CPP_BUILD) -j$(JOBS)
-	cmake --install $(CPP_BUILD) --component cpp > /dev/null
+	cmake --install $(CPP_BUILD) --component cpp --prefix $(INSTALL_PREFIX) > /dev/null
 
 cpp-test: cpp
 	cd $(CPP_BUILD) && ctest --output-on-failure -j$(JOBS)
@@ -93,7 +96,8 @@ python: deps $(VENV)/.installed
 $(VENV)/.installed: $(VENV)/.build-tools $(PY_SOURCES)
 	rm -f $(WHEEL_DIR)/natmotion-*.whl
 	CMAKE_GENERATOR="$(CMAKE_GENERATOR)" CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) $(VENV)/bin/pip wheel --no-build-isolation --no-deps \
-	  -C build-dir=$(CPP_BUILD) -C build.targets=_core --wheel-dir $(WHEEL_DIR) .
+	  -C build-dir=$(CPP_BUILD) -C build.targets=_core -C cmake.define.NATMOTION_BUILD_PYTHON=ON \
+	  --wheel-dir $(WHEEL_DIR) .
 	$(VENV)/bin/pip install --force-reinstall --no-deps $(WHEEL_DIR)/natmotion-*.whl
 	$(VENV)/bin/pip install $(WHEEL_DIR)/natmotion-*.whl
 	touch $@
@@ -164,6 +168,19 @@ check-sanitizers: deps $(VENV)/.extra-test
 	$(SAN_ENV) ASAN_OPTIONS=detect_leaks=0:halt_on_error=1 PYTHONPATH=$(CURDIR)/$(SAN_BUILD)/site \
 	  LD_PRELOAD="$$(gcc -print-file-name=libasan.so) $$(gcc -print-file-name=libstdc++.so)" \
 	  $(VENV_PY) -m pytest -q -p no:cacheprovider $(SAN_PYTHON_TESTS)
+
+## check-pip-install: the README's `pip install .` as a user runs it: build isolation, scikit-build-core's own
+## build folder from scratch (pyproject.toml's build-dir), a venv of its own; the installed module imports, finds
+## its core beside itself ahead of LD_LIBRARY_PATH (DT_RPATH $ORIGIN), and `natmotion inspect` runs
+PIP_CHECK := $(BUILD)/pip-check
+check-pip-install: deps
+	rm -rf $(PIP_CHECK) $(BUILD)/wheel
+	$(PYTHON) -m venv $(PIP_CHECK)/venv
+	$(PIP_CHECK)/venv/bin/pip install -q --upgrade pip
+	CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) $(PIP_CHECK)/venv/bin/pip install -q .
+	readelf -d $(PIP_CHECK)/venv/lib/python3*/site-packages/natmotion/_core*.so | grep -q '(RPATH).*\$$ORIGIN'
+	cd $(PIP_CHECK) && venv/bin/natmotion inspect --robot lwr4plus --q "-0.5,0.3,0.2,1.2,-0.4,0.8,0.1" | head -1 \
+	  | grep -q "^robot kuka_lwr4plus: 7 joints"
 
 ## fuzz: time-boxed property-based fuzzing (hypothesis) of the loader, the CLI, the step and trial files
 FUZZ_SECONDS ?= 180

@@ -83,7 +83,7 @@ constexpr double kGoalP999 = 80.0;
 constexpr double kBudgetP99 = 800.0;
 // Goals against the peer of the same run (same machine, same moment: a ratio a faster or slower machine changes
 // less than a time): the whole step p50 <= 1.0x and p99.9 <= 3x the peer's DP5 dynamics-only step (p50 vs p50,
-// p99.9 vs p99.9), our dynamics-only p50 <= 0.6x the peer's. run_all.py judges the p50 ratios on the median of
+// p99.9 vs p99.9), our dynamics-only p50 <= 0.6x the peer's. run_all.py also prints the p50 verdicts for the median of
 // three back-to-back runs, quiet and beside a cache-polluting neighbour.
 constexpr double kGoalPeerP50 = 1.0;
 constexpr double kGoalPeerP999 = 3.0;

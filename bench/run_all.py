@@ -8,9 +8,10 @@
 3. the Python ones (only when `import natmotion` works): pytest bench/test_bench_python.py --benchmark-json <tmp>,
    and pytest bench/test_bench_step_python.py, which writes bench/results/step_python.json (merged too)
 
-latest.json is one flat object: every key but "machine" is an entry
-{"p50_us", "p99_us", "p999_us", "max_us", "calls", "source", ...}. Entries already in the file that
-this run does not produce are kept (and marked in the table).
+latest.json is one flat object: every key but "machine" and "step_against_peer" is an entry
+{"p50_us", "p99_us", "p999_us", "max_us", "calls", "source", ...}; "step_against_peer" holds the step's
+back-to-back runs against the peer, quiet and beside a neighbour (bench/README.md). Entries already in the
+file that this run does not produce are kept (and marked in the tables).
 """
 
 from __future__ import annotations
@@ -114,15 +115,20 @@ def run_cpp(build_dir: Path, extra_args: list[str], executable: str = "natmotion
 
 #: latest.json's key for the step against the peer over back-to-back runs, quiet and beside a neighbour
 PEER_RUNS_KEY = "step_against_peer"
+#: the largest relative difference of the peer's qdd from ours for its times to count (bench/README.md)
+PEER_AGREEMENT = 1e-9
 #: the cache-polluting neighbour of those runs (issue: a robot's real-time PC runs other processes too)
 NEIGHBOUR = ["stress-ng", "--cache", "1", "--quiet"]
 
 
 def step_ratios(entries: dict) -> dict | None:
-    """One natmotion_bench_step run's p50s and the ratios to its faster peer entry, or None without a peer."""
+    """One natmotion_bench_step run's p50s and the ratios to its faster peer entry, or None without a peer (or
+    one whose dynamics disagree with ours: natmotion_bench_step prints no ratios then either)."""
     peer_name, peer = fastest_peer(entries)
     step, dynamics = entries.get("step_active_zoh", {}), entries.get("step_dynamics_only", {})
     if peer is None or step.get("failed") or not isinstance(step.get("p50_us"), (int, float)):
+        return None
+    if not peer.get("max_relative_difference_from_ours", 1.0) <= PEER_AGREEMENT:
         return None
     return {
         "step_p50_us": step["p50_us"],
@@ -142,7 +148,11 @@ def run_against_peer(build_dir: Path, runs: int, steps: int, cpu: int | None) ->
     other = [c for c in usable if c != bench_cpu]
     extra = ["--steps", str(steps), "--filter", "dynamics_only", "--cpu", str(bench_cpu)]
     have_neighbour = bool(other) and shutil.which(NEIGHBOUR[0]) is not None
-    neighbour_text = f"{' '.join(NEIGHBOUR[:3])} pinned to CPU {other[0]}" if have_neighbour else None
+    neighbour_text = (
+        f"{' '.join(NEIGHBOUR[:3])} pinned to CPU {other[0]}"
+        if have_neighbour
+        else f"{' '.join(NEIGHBOUR[:3])} (not run: " + ("stress-ng is not installed)" if other else "one usable CPU)")
+    )
     result: dict = {
         "steps": steps,
         "bench_cpu": bench_cpu,
@@ -181,11 +191,14 @@ def run_against_peer(build_dir: Path, runs: int, steps: int, cpu: int | None) ->
     return result
 
 
-def print_against_peer(result: dict) -> None:
+def print_against_peer(result: dict, fresh: bool) -> None:
     if not result.get("quiet"):
         return
     g = STEP_GOALS
-    print(f"\nthe step against the faster peer, {len(result['quiet'])} back-to-back runs of {result['steps']} steps")
+    kept = "" if fresh else f"  (* kept from the run of {result.get('date', 'an earlier date')})"
+    print(
+        f"\nthe step against the faster peer, {len(result['quiet'])} back-to-back runs of {result['steps']} steps{kept}"
+    )
     print(f"{'condition':<46}{'step p50 us':>12}{'step/peer':>11}{'dyn/peer':>10}  goals (median)")
     for condition, label in (("quiet", "quiet"), ("neighbour_runs", f"beside {result.get('neighbour')}")):
         median = result.get(condition + "_median")
@@ -542,7 +555,7 @@ def main() -> int:
     print_step(shown, fresh)
     print_split({k: v for k, v in shown.items() if k in fresh})
     if PEER_RUNS_KEY in shown:
-        print_against_peer(shown[PEER_RUNS_KEY])
+        print_against_peer(shown[PEER_RUNS_KEY], PEER_RUNS_KEY in fresh)
     load = machine.get("load_average")
     load_text = f", load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}" if load else ""
     print(f"\nmachine: {machine['cpu_model']}, {machine['nproc']} CPUs, {machine['date']}{load_text}")

@@ -20,9 +20,11 @@ add_library(natmotion
   src/make_step.cpp
 )
 add_library(natmotion::natmotion ALIAS natmotion)
-# SOVERSION without VERSION: the shared library is one file (libnatmotion.so.0) and its name link, so a
-# wheel, which cannot hold symbolic links, carries it once.
-set_target_properties(natmotion PROPERTIES POSITION_INDEPENDENT_CODE ON SOVERSION ${PROJECT_VERSION_MAJOR})
+# SOVERSION without VERSION: the shared library is one file and its name link, so a wheel, which cannot hold
+# symbolic links, carries it once. Major.minor while the major version is 0 (0.x releases break the ABI):
+# libnatmotion.so.0.1.
+set_target_properties(natmotion PROPERTIES POSITION_INDEPENDENT_CODE ON
+                                           SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 target_include_directories(natmotion PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -24,8 +24,10 @@ target_compile_definitions(_core PRIVATE NATMOTION_VERSION="${PROJECT_VERSION}")
 
 install(TARGETS _core LIBRARY DESTINATION natmotion COMPONENT python)
 if(BUILD_SHARED_LIBS)
-  # The module finds the core beside itself in the installed package.
+  # The module finds the core beside itself in the installed package, before LD_LIBRARY_PATH: DT_RPATH
+  # (--disable-new-dtags), not DT_RUNPATH, which LD_LIBRARY_PATH would override with another build's core.
   set_target_properties(_core PROPERTIES INSTALL_RPATH "$ORIGIN")
+  target_link_options(_core PRIVATE "LINKER:--disable-new-dtags")
   install(TARGETS natmotion LIBRARY DESTINATION natmotion COMPONENT python NAMELINK_SKIP)
 endif()
 install(FILES ${PROJECT_SOURCE_DIR}/models/kuka_lwr4plus.urdf DESTINATION natmotion/data COMPONENT python)

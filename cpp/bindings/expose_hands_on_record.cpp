@@ -50,9 +50,67 @@ nm::TankState tank_in(const py::dict& d) {
     return t;
 }
 
+//! The samples of a record whose width is the layout's (a C++ caller may have set any matrix).
+const Eigen::MatrixXd& checked_samples(const Record& r) {
+    if (r.samples.cols() != Record::kSampleColumns) {
+        throw py::value_error("HandsOnRecord.samples has " + std::to_string(r.samples.cols()) + " columns, not " +
+                              std::to_string(Record::kSampleColumns));
+    }
+    return r.samples;
+}
+
 //! Columns [first, first + count) of the samples, a fresh (M, count) array.
 py::array_t<double> columns(const Record& r, int first, int count) {
-    return matrix_out(r.samples.middleCols(first, count));
+    return matrix_out(checked_samples(r).middleCols(first, count));
+}
+
+//! The scalar fields, pickled by name (beside the samples and the tank).
+// clang-format off
+#define NATMOTION_RECORD_SCALARS(X) \
+    X(rejected_steps) \
+    X(limited_steps) \
+    X(max_tool_speed) \
+    X(mean_joint_speed) \
+    X(mean_self_motion_speed) \
+    X(max_self_motion_speed) \
+    X(mean_commanded_self_motion_speed) \
+    X(max_commanded_self_motion_speed) \
+    X(friction_power) \
+    X(self_motion_friction_power) \
+    X(stop_time) \
+    X(stop_joint) \
+    X(max_joint_speed) \
+    X(max_commanded_self_motion_acceleration) \
+    X(hand_work) \
+    X(friction_work) \
+    X(robot_work) \
+    X(kinetic_energy_change) \
+    X(tool_kinetic_energy_change) \
+    X(tool_friction_work) \
+    X(tool_kinetic_energy_swing)
+// clang-format on
+
+py::tuple record_state(const Record& r) {
+    py::dict scalars;
+#define NATMOTION_SAVE(field) scalars[#field] = r.field;
+    NATMOTION_RECORD_SCALARS(NATMOTION_SAVE)
+#undef NATMOTION_SAVE
+    return py::make_tuple(matrix_out(r.samples), tank_out(r.tank), scalars);
+}
+
+Record record_from_state(const py::tuple& state) {
+    if (state.size() != 3)
+        throw py::value_error("HandsOnRecord: a pickled state of 3 parts, got " + std::to_string(state.size()));
+    Record r;
+    const auto samples = state[0].cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    if (samples.ndim() == 2) r.samples = Eigen::Map<const RowMajor>(samples.data(), samples.shape(0), samples.shape(1));
+    r.tank = tank_in(state[1].cast<py::dict>());
+    const py::dict scalars = state[2].cast<py::dict>();
+#define NATMOTION_LOAD(field) r.field = scalars[#field].cast<decltype(r.field)>();
+    NATMOTION_RECORD_SCALARS(NATMOTION_LOAD)
+#undef NATMOTION_LOAD
+    return r;
 }
 
 }  // namespace
@@ -62,6 +120,9 @@ void bind_hands_on_record(py::module_& m) {
                               "What a hands-on run records: the samples (one row per recorded period) and the "
                               "run's figures (C++ natmotion::HandsOnRecord, which documents each).");
     record.def(py::init<>(), "An empty record (a plant written in Python fills one).");
+    record.def(py::pickle(&record_state, &record_from_state));
+    record.def("__copy__", [](const Record& r) { return r; });
+    record.def("__deepcopy__", [](const Record& r, const py::dict&) { return r; }, "memo"_a);
     py::dict layout;
     layout["time"] = py::make_tuple(Record::kTimeColumn, Record::kPositionColumn);
     layout["tool_position"] = py::make_tuple(Record::kPositionColumn, Record::kQuaternionColumn);
@@ -80,9 +141,10 @@ void bind_hands_on_record(py::module_& m) {
             r.samples = Eigen::Map<const RowMajor>(a.data(), a.shape(0), Record::kSampleColumns);
         },
         "(M, 14): t [s], tool point p (3) [m], quaternion w x y z, the hand's force (3) [N] and torque (3) [Nm] on "
-        "the tool (base frame, tool point); the parts by name: SAMPLE_COLUMNS and the properties below.");
+        "the tool (base frame, tool point); the parts by name: SAMPLE_COLUMNS and the properties below. Each read "
+        "is a fresh copy: change the record by assigning the whole array.");
     record.def_property_readonly(
-        "time", [](const Record& r) { return vector_out(r.samples.col(Record::kTimeColumn)); }, "(M,) t [s].");
+        "time", [](const Record& r) { return vector_out(checked_samples(r).col(Record::kTimeColumn)); }, "(M,) t [s].");
     record.def_property_readonly(
         "tool_position", [](const Record& r) { return columns(r, Record::kPositionColumn, 3); }, "(M, 3) [m].");
     record.def_property_readonly(
@@ -95,7 +157,8 @@ void bind_hands_on_record(py::module_& m) {
     record.def_property(
         "tank", [](const Record& r) { return tank_out(r.tank); },
         [](Record& r, const py::dict& d) { r.tank = tank_in(d); },
-        "The passive law's energy tank over the run [J], a dict of RobotTorqueController.tank's keys.");
+        "The passive law's energy tank over the run [J], a dict of RobotTorqueController.tank's keys (a fresh copy "
+        "on each read: assign a whole dict to change it).");
     record.def_readwrite("rejected_steps", &Record::rejected_steps, "RealtimeStep statuses other than ok.")
         .def_readwrite("limited_steps", &Record::limited_steps, "Steps whose self-motion was dropped at a limit.")
         .def_readwrite("max_tool_speed", &Record::max_tool_speed, "[m/s].")

@@ -443,8 +443,7 @@ ParsedUrdf parse_and_check(const std::string& xml) {
     return parsed;
 }
 
-//! Phase 2: the base (default the root) and the tip (default the one leaf below the base), and the joints
-//! from base to tip in order.
+//! Phase 2: the base (default the root) and the tip (default the one leaf below the base).
 struct ChainEnds {
     std::string base;
     std::string tip;
@@ -480,6 +479,11 @@ ChainEnds choose_ends(const urdf::ModelInterface& urdf, const ModelOptions& opti
         ends.tip = leaves.front();
     }
     if (!urdf.getLink(ends.tip)) throw ModelError("tip link '" + ends.tip + "' is not in the URDF");
+    return ends;
+}
+
+//! Phase 2, continued (after the locked joints are checked): the joints from base to tip, in order.
+void walk_path(const urdf::ModelInterface& urdf, ChainEnds& ends) {
     for (urdf::LinkConstSharedPtr link = urdf.getLink(ends.tip); link->name != ends.base;) {
         if (!link->getParent()) {
             throw ModelError("tip link '" + ends.tip + "' is not below base link '" + ends.base + "'");
@@ -487,12 +491,10 @@ ChainEnds choose_ends(const urdf::ModelInterface& urdf, const ModelOptions& opti
         ends.path.insert(ends.path.begin(), link->parent_joint);
         link = link->getParent();
     }
-    return ends;
 }
 
 //! Phase 3: which joints are locked (named in ModelOptions::locked_positions, or limits lower == upper) and
-//! at what position, and whom a mimic joint follows. Constructing it checks the locked joints and every
-//! mimic chain of the file (a cycle is an error wherever it is).
+//! at what position, and whom a mimic joint follows.
 class JointResolution {
 public:
     //! A mimic joint's root: its leader, followed through mimic joints until one that follows no other (or
@@ -503,9 +505,14 @@ public:
         double offset = 0.0;
     };
 
+    //! Checks each locked joint (in the URDF, within its limits, not floating or planar).
     JointResolution(const urdf::ModelInterface& urdf, const ModelOptions& options)
         : urdf_(urdf), locked_positions_(options.locked_positions) {
         for (const auto& [name, value] : locked_positions_) check_locked(name, value);
+    }
+
+    //! Every mimic chain of the file resolves: a cycle is an error wherever it is.
+    void check_mimic_chains() const {
         for (const auto& entry : urdf_.joints_) {
             if (entry.second->mimic) mimic_root(*entry.second);
         }
@@ -700,7 +707,7 @@ void check_moving_bodies(const Lumping& lump) {
     }
 }
 
-//! Phase 6a, the followers: each coupled mimic joint's limits, friction and drive on its coordinate.
+//! Phase 6b: the followers, each coupled mimic joint's limits, friction and drive on its coordinate.
 void add_followers(RobotModel& model, const ChainPlan& plan, const ParsedUrdf& parsed) {
     for (const ChainPlan::PlannedJoint& c : plan.joints) {
         if (!c.joint->mimic) continue;
@@ -770,7 +777,7 @@ void fill_coordinates(RobotModel& model, const ChainPlan& plan, const ParsedUrdf
     add_followers(model, plan, parsed);
 }
 
-//! Phase 6b: the KDL chain, one segment per chain joint, each carrying its lumped body; the last segment
+//! Phase 6c: the KDL chain, one segment per chain joint, each carrying its lumped body; the last segment
 //! ends at the tool frame, the others at their body (child link) frame.
 void build_chain(RobotModel& model, const ChainPlan& plan, const Lumping& lump, const std::string& tip,
                  const KDL::Frame& tool) {
@@ -863,8 +870,11 @@ std::shared_ptr<const RobotModel> load_urdf_string(const std::string& xml, const
     options.validate();
     const ParsedUrdf parsed = parse_and_check(xml);
     const urdf::ModelInterface& urdf = *parsed.urdf;
-    const ChainEnds ends = choose_ends(urdf, options);
+    // In the order of the checks' messages: the ends, the locked joints, the path, the mimic chains.
+    ChainEnds ends = choose_ends(urdf, options);
     const JointResolution resolution(urdf, options);
+    walk_path(urdf, ends);
+    resolution.check_mimic_chains();
     const ChainPlan plan = plan_chain(urdf, ends, resolution);
     const Lumping lump = lump_tree(urdf, ends, plan, resolution);
     if (options.strict) check_moving_bodies(lump);

@@ -819,7 +819,7 @@ def _against_peer(runs) -> List[str]:
         "| condition | step p50 [us] | step / peer (p50) | dynamics-only / peer (p50) | runs (step / peer) |",
         "|---|---|---|---|---|",
     ]
-    for key, label in (("quiet", "quiet"), ("neighbour_runs", f"beside {runs.get('neighbour')}")):
+    for key, label in (("quiet", "quiet"), ("neighbour_runs", f"beside {runs.get('neighbour') or 'a neighbour'}")):
         median = runs.get(key + "_median")
         if not median:
             lines.append(f"| {label} | not measured | | | |")

@@ -637,6 +637,18 @@ TEST_CASE("strict inertia checks judge what moves, lumped, against the body's ow
     }
 }
 
+TEST_CASE("the loader's checks in order: the ends, then the locked joints, then the path") {
+    ModelOptions both;  // an unknown locked joint and a tip that is not below the base
+    both.locked_positions["no_such_joint"] = 0.0;
+    both.base = "lwr_link_7";
+    both.tip = "lwr_link_1";
+    CHECK_THROWS_WITH(load_urdf_file(fixtures::lwr_path(), both), ModelError,
+                      "locked joint 'no_such_joint' is not in the URDF");
+    both.locked_positions.clear();
+    CHECK_THROWS_WITH(load_urdf_file(fixtures::lwr_path(), both), ModelError,
+                      "tip link 'lwr_link_1' is not below base link 'lwr_link_7'");
+}
+
 TEST_CASE("locked joints outside their limits, zero velocity and effort limits, a tree of many leaves") {
     ModelOptions locked;
     locked.locked_positions["lwr_a3"] = 2.5;  // limits +-2.0944

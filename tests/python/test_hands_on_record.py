@@ -30,7 +30,8 @@ def test_named_columns_are_the_samples_layout(lwr):
 
 def test_a_python_plant_fills_one_and_bad_values_are_refused():
     record = natmotion.HandsOnRecord()
-    assert record.samples.shape == (0, 0) and record.stop_joint == -1
+    assert record.samples.shape == (0, 14) and record.stop_joint == -1
+    assert record.time.shape == (0,) and record.tool_position.shape == (0, 3)
     record.samples = np.zeros((3, 14))
     record.hand_work = float("nan")
     assert record.samples.shape == (3, 14) and np.isnan(record.hand_work)
@@ -44,3 +45,19 @@ def test_a_python_plant_fills_one_and_bad_values_are_refused():
         record.tank = {**tank, "levle": 1.0}
     with pytest.raises(KeyError):
         record.tank = {"level": 1.0}
+
+
+def test_a_record_pickles_and_copies():
+    import copy
+    import pickle
+
+    record = natmotion.HandsOnRecord()
+    record.samples = np.arange(28.0).reshape(2, 14)
+    record.stop_joint, record.stop_time, record.hand_work = 3, 0.25, float("nan")
+    tank = record.tank
+    tank["supplied"] = 1.5
+    record.tank = tank
+    for clone in (pickle.loads(pickle.dumps(record)), copy.copy(record), copy.deepcopy(record)):
+        assert np.array_equal(clone.samples, record.samples)
+        assert (clone.stop_joint, clone.stop_time) == (3, 0.25) and np.isnan(clone.hand_work)
+        assert clone.tank == record.tank

@@ -82,7 +82,7 @@ struct HandsOnRecord {
     static constexpr int kTorqueColumn = 11;
     static constexpr int kSampleColumns = 14;
     //! One row per recorded period, columns as above.
-    Eigen::MatrixXd samples;
+    Eigen::MatrixXd samples = Eigen::MatrixXd(0, kSampleColumns);
     int rejected_steps = 0;         //!< RealtimeStep statuses other than ok
     int limited_steps = 0;          //!< steps whose self-motion was dropped at a joint limit
     double max_tool_speed = 0.0;    //!< in [m/s]

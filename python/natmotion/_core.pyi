@@ -2133,11 +2133,19 @@ class HandsOnRecord:
     What a hands-on run records: the samples (one row per recorded period) and the run's figures (C++ natmotion::HandsOnRecord, which documents each).
     """
     SAMPLE_COLUMNS: typing.ClassVar[dict] = {'time': (0, 1), 'tool_position': (1, 4), 'tool_quaternion_wxyz': (4, 8), 'hand_force': (8, 11), 'hand_torque': (11, 14)}
+    def __copy__(self) -> HandsOnRecord:
+        ...
+    def __deepcopy__(self, memo: dict) -> HandsOnRecord:
+        ...
+    def __getstate__(self) -> tuple:
+        ...
     def __init__(self) -> None:
         """
         An empty record (a plant written in Python fills one).
         """
     def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     @property
     def friction_power(self) -> float:
@@ -2272,7 +2280,7 @@ class HandsOnRecord:
     @property
     def samples(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        (M, 14): t [s], tool point p (3) [m], quaternion w x y z, the hand's force (3) [N] and torque (3) [Nm] on the tool (base frame, tool point); the parts by name: SAMPLE_COLUMNS and the properties below.
+        (M, 14): t [s], tool point p (3) [m], quaternion w x y z, the hand's force (3) [N] and torque (3) [Nm] on the tool (base frame, tool point); the parts by name: SAMPLE_COLUMNS and the properties below. Each read is a fresh copy: change the record by assigning the whole array.
         """
     @samples.setter
     def samples(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
@@ -2304,7 +2312,7 @@ class HandsOnRecord:
     @property
     def tank(self) -> dict:
         """
-        The passive law's energy tank over the run [J], a dict of RobotTorqueController.tank's keys.
+        The passive law's energy tank over the run [J], a dict of RobotTorqueController.tank's keys (a fresh copy on each read: assign a whole dict to change it).
         """
     @tank.setter
     def tank(self, arg1: dict) -> None:

@@ -76,26 +76,13 @@ from typing import Optional, Sequence
 import numpy as np
 
 from .._core import HandImpedance, HandsOnRecord, HandsOnSimulation, NullSpaceImpedance
+from .trial_figures import ENERGY_RECORD, SELF_MOTION_RECORD
 
 #: the sample columns of HandsOnRecord (first, end), the native plant's own
 COLUMNS = HandsOnRecord.SAMPLE_COLUMNS
 #: the record's figures this plant does not measure (NaN in its record): the self-motion's speeds and friction
 #: power, and the plant's energy balance
-NOT_RECORDED = (
-    "mean_self_motion_speed",
-    "max_self_motion_speed",
-    "mean_commanded_self_motion_speed",
-    "max_commanded_self_motion_speed",
-    "friction_power",
-    "self_motion_friction_power",
-    "hand_work",
-    "friction_work",
-    "robot_work",
-    "kinetic_energy_change",
-    "tool_kinetic_energy_change",
-    "tool_friction_work",
-    "tool_kinetic_energy_swing",
-)
+NOT_RECORDED = SELF_MOTION_RECORD + ENERGY_RECORD
 
 #: the defaults of the native plant, read from the core (one home for every parameter)
 _NULL_SPACE, _HAND = NullSpaceImpedance(), HandImpedance()

@@ -55,6 +55,7 @@ from ..studies.optimize import cached_robot
 from .starts import DEFAULT_STARTS, STARTS, descent_gains_at, reachable_arc, trial_gains, trial_start
 from .trial_figures import (
     ENERGY_RECORD,
+    SELF_MOTION_RECORD,
     SWING_SHARE,
     TOOL_AXIS,
     WORK_SHARES,
@@ -73,15 +74,6 @@ TOOL_NORMAL = np.array([0.0, 0.0, -1.0])  #: the tool axis is kept along this (p
 #: a nominal posture whose tool points down near the target, the seed of the start configuration
 NOMINAL_POSTURE = np.array([0.0, -0.6, 0.0, 1.4, 0.0, -1.1, 0.0])
 DT = 1e-3
-#: per-trial figures of the arm's self-motion from HandsOnSimulation.run (units in its documentation)
-SELF_MOTION_RECORD = (
-    "mean_self_motion_speed",
-    "max_self_motion_speed",
-    "mean_commanded_self_motion_speed",
-    "max_commanded_self_motion_speed",
-    "friction_power",
-    "self_motion_friction_power",
-)
 #: per-trial figures of the robot side: the largest measured joint speed [rad/s], the largest change of the
 #: step's commanded self-motion per second [rad/s^2] (both over the 1 s hold and the trial), and the passive
 #: torque law's energy tank over both [J] (RobotTorqueController.tank; zero with the paper's law)

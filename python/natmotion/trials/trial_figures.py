@@ -52,6 +52,16 @@ def max_tool_tilt_deg(
     return float(np.degrees(np.max(np.arccos(np.clip(cosine, -1.0, 1.0)))))
 
 
+#: per-trial figures of the arm's self-motion in the plant's HandsOnRecord (units in its documentation)
+SELF_MOTION_RECORD = (
+    "mean_self_motion_speed",
+    "max_self_motion_speed",
+    "mean_commanded_self_motion_speed",
+    "max_commanded_self_motion_speed",
+    "friction_power",
+    "self_motion_friction_power",
+)
+
 #: the plant's energy balance over a trial (HandsOnSimulation.run's record, [J]), written to simulation_metrics.csv
 ENERGY_RECORD = (
     "hand_work",

@@ -90,6 +90,18 @@ py::array_t<double> columns(const Record& r, int first, int count) {
     X(tool_kinetic_energy_swing)
 // clang-format on
 
+using SamplesArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+//! The samples from an (M, kSampleColumns) array (the setter's and the unpickling's one check).
+Eigen::MatrixXd samples_in(const SamplesArray& a) {
+    if (a.ndim() != 2 || a.shape(1) != Record::kSampleColumns) {
+        throw py::value_error("HandsOnRecord.samples must be (M, " + std::to_string(Record::kSampleColumns) +
+                              "), got " + shape_string(a));
+    }
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Record::kSampleColumns, Eigen::RowMajor>;
+    return Eigen::Map<const RowMajor>(a.data(), a.shape(0), Record::kSampleColumns);
+}
+
 py::tuple record_state(const Record& r) {
     py::dict scalars;
 #define NATMOTION_SAVE(field) scalars[#field] = r.field;
@@ -102,9 +114,7 @@ Record record_from_state(const py::tuple& state) {
     if (state.size() != 3)
         throw py::value_error("HandsOnRecord: a pickled state of 3 parts, got " + std::to_string(state.size()));
     Record r;
-    const auto samples = state[0].cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
-    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    if (samples.ndim() == 2) r.samples = Eigen::Map<const RowMajor>(samples.data(), samples.shape(0), samples.shape(1));
+    r.samples = samples_in(state[0].cast<SamplesArray>());
     r.tank = tank_in(state[1].cast<py::dict>());
     const py::dict scalars = state[2].cast<py::dict>();
 #define NATMOTION_LOAD(field) r.field = scalars[#field].cast<decltype(r.field)>();
@@ -132,14 +142,7 @@ void bind_hands_on_record(py::module_& m) {
     record.attr("SAMPLE_COLUMNS") = layout;
     record.def_property(
         "samples", [](const Record& r) { return matrix_out(r.samples); },
-        [](Record& r, const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
-            if (a.ndim() != 2 || a.shape(1) != Record::kSampleColumns) {
-                throw py::value_error("HandsOnRecord.samples must be (M, " + std::to_string(Record::kSampleColumns) +
-                                      "), got " + shape_string(a));
-            }
-            using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Record::kSampleColumns, Eigen::RowMajor>;
-            r.samples = Eigen::Map<const RowMajor>(a.data(), a.shape(0), Record::kSampleColumns);
-        },
+        [](Record& r, const SamplesArray& a) { r.samples = samples_in(a); },
         "(M, 14): t [s], tool point p (3) [m], quaternion w x y z, the hand's force (3) [N] and torque (3) [Nm] on "
         "the tool (base frame, tool point); the parts by name: SAMPLE_COLUMNS and the properties below. Each read "
         "is a fresh copy: change the record by assigning the whole array.");
